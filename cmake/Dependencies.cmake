@@ -1,0 +1,68 @@
+# Every third-party dependency of humanoid_nbv is found here, and only here.
+# Each one is a Debian package; a missing one stops configuration with the package to install
+# (scripts/setup.sh installs them all).
+find_package(PkgConfig)
+if(NOT PKG_CONFIG_FOUND)
+  message(FATAL_ERROR "pkg-config not found: install the Debian package 'pkg-config' "
+                      "(or run scripts/setup.sh)")
+endif()
+
+# hnbv_require_pkg(<target-suffix> <pkg-config module> <Debian package>)
+# defines the imported target hnbv::dep::<target-suffix>.
+function(hnbv_require_pkg name module debian_package)
+  pkg_check_modules(HNBV_PC_${name} QUIET IMPORTED_TARGET GLOBAL ${module})
+  if(NOT HNBV_PC_${name}_FOUND)
+    message(FATAL_ERROR "humanoid_nbv needs ${name} (pkg-config module '${module}'), which was "
+                        "not found: install the Debian package '${debian_package}' "
+                        "(apt-get install ${debian_package}, or run scripts/setup.sh)")
+  endif()
+  add_library(hnbv::dep::${name} ALIAS PkgConfig::HNBV_PC_${name})
+  message(STATUS "humanoid_nbv: ${name} ${HNBV_PC_${name}_VERSION}")
+  set(HNBV_${name}_VERSION ${HNBV_PC_${name}_VERSION} PARENT_SCOPE)
+endfunction()
+
+hnbv_require_pkg(eigen eigen3 libeigen3-dev)
+hnbv_require_pkg(nlopt nlopt libnlopt-dev)
+hnbv_require_pkg(octomap octomap liboctomap-dev)
+hnbv_require_pkg(ipopt ipopt coinor-libipopt-dev)
+hnbv_require_pkg(urdfdom urdfdom liburdfdom-dev)
+hnbv_require_pkg(osmesa osmesa libosmesa6-dev)
+# The GL API itself (glDrawElements, ...) comes from libOpenGL through glvnd for EGL and from
+# libOSMesa for OSMesa; both use the same headers.
+hnbv_require_pkg(gl gl libgl-dev)
+
+if(HNBV_WITH_EGL)
+  pkg_check_modules(HNBV_PC_egl QUIET IMPORTED_TARGET GLOBAL egl)
+  pkg_check_modules(HNBV_PC_opengl QUIET IMPORTED_TARGET GLOBAL opengl)
+  if(HNBV_PC_egl_FOUND AND HNBV_PC_opengl_FOUND)
+    add_library(hnbv::dep::egl ALIAS PkgConfig::HNBV_PC_egl)
+    add_library(hnbv::dep::opengl ALIAS PkgConfig::HNBV_PC_opengl)
+    message(STATUS "humanoid_nbv: EGL ${HNBV_PC_egl_VERSION} (second GL backend)")
+  else()
+    message(WARNING "EGL not found (Debian package 'libegl-dev'): building OSMesa only. "
+                    "Pass -DHNBV_WITH_EGL=OFF to silence this.")
+    set(HNBV_WITH_EGL OFF CACHE BOOL "" FORCE)
+  endif()
+endif()
+
+if(HNBV_BUILD_TESTS)
+  find_package(GTest CONFIG QUIET)
+  if(NOT GTest_FOUND)
+    find_package(GTest QUIET)
+  endif()
+  if(NOT GTest_FOUND)
+    message(FATAL_ERROR "GoogleTest not found: install the Debian package 'libgtest-dev' "
+                        "(or pass -DHNBV_BUILD_TESTS=OFF)")
+  endif()
+endif()
+
+if(HNBV_BUILD_PYTHON)
+  find_package(Python 3.9 REQUIRED COMPONENTS Interpreter Development.Module)
+  set(PYBIND11_FINDPYTHON ON)
+  find_package(pybind11 2.10 CONFIG QUIET)
+  if(NOT pybind11_FOUND)
+    message(FATAL_ERROR "pybind11 (CMake config) not found: install the Debian package "
+                        "'pybind11-dev' (or run scripts/setup.sh)")
+  endif()
+  message(STATUS "humanoid_nbv: pybind11 ${pybind11_VERSION}")
+endif()

@@ -1,0 +1,8 @@
+"""
+humanoid_nbv compiled engine (one submodule per pipeline stage)
+"""
+from __future__ import annotations
+from . import core
+__all__: list[str] = ['core']
+__pybind11_version__: tuple[int, int, int]
+__version__: str = '0.1.0'

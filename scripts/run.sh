@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# The main job, set-up included (README command 1): install humanoid_nbv into .venv, then run
+# `humanoid-nbv` with the given arguments (default: the built-in demonstration).
+set -euo pipefail
+repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+cd "$repo"
+bash scripts/setup.sh
+# shellcheck disable=SC1091
+source .venv/bin/activate
+python -m pip install --no-build-isolation --no-deps -q . -Cbuild-dir=build/wheel
+if [ $# -eq 0 ]; then
+  set -- demo
+fi
+exec humanoid-nbv "$@"

@@ -1,0 +1,5 @@
+include(GoogleTest)
+get_property(_stages GLOBAL PROPERTY HNBV_BUILT_STAGES)
+foreach(stage IN LISTS _stages)
+  hnbv_add_stage_tests(${stage})
+endforeach()
