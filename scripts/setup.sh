@@ -17,6 +17,7 @@ debian_packages=(
   libeigen3-dev pybind11-dev libnlopt-dev libnlopt-cxx-dev liboctomap-dev
   coinor-libipopt-dev liburdfdom-dev liburdfdom-headers-dev
   libgl-dev libegl-dev libegl-mesa0 libgles-dev libgtest-dev libgmock-dev
+  clang-format
 )
 # OSMesa is gone from Mesa 25.1 on: take it where the distribution still has it, else the
 # renderer uses EGL (surfaceless llvmpipe) alone.
@@ -69,7 +70,10 @@ stamp="$venv/.hnbv-requirements"
 wanted_hash=$(cat "$repo/pyproject.toml" "$constraints" "$0" | sha256sum | cut -d' ' -f1)
 if [ "$(cat "$stamp" 2>/dev/null)" != "$wanted_hash" ]; then
   log "installing Python build and test dependencies into $venv"
-  "$venv/bin/python" -m pip install -q --upgrade pip
+  pip_log="$venv/hnbv-pip.log"
+  pip() { "$venv/bin/python" -m pip "$@" >>"$pip_log" 2>&1 || { cat "$pip_log" >&2; exit 1; }; }
+  : >"$pip_log"
+  pip install -q --upgrade pip
   # Build tools for `pip install --no-build-isolation .`, then the package's own dependencies
   # (runtime + test + dev extras, read from pyproject.toml).
   deps=$("$venv/bin/python" - "$repo/pyproject.toml" <<'PY'
@@ -87,7 +91,7 @@ print("\n".join(deps))
 PY
 )
   mapfile -t dep_list <<<"$deps"
-  "$venv/bin/python" -m pip install -q -c "$constraints" \
+  pip install -q -c "$constraints" \
     "scikit-build-core>=0.10" "cmake>=3.20" ninja "${dep_list[@]}"
   echo "$wanted_hash" >"$stamp"
 fi

@@ -8,6 +8,8 @@ Conventions (frames, units, Euler angles) are documented on :class:`CameraPose`.
 
 from __future__ import annotations
 
+import importlib as _importlib
+
 import numpy as _np
 
 from . import _core
@@ -23,8 +25,14 @@ if _core.__pybind11_version__ < (2, 12, 0) and int(_np.__version__.split(".")[0]
         "(scripts/setup.sh does this on Debian 12)"
     )
 
-core = _core.core
-from ._core.core import (  # noqa: E402  (after the numpy check)
+# One Python module per pipeline stage (humanoid_nbv/<stage>.py re-exports _core.<stage>), in
+# pipeline order; a stage not built into this extension is simply absent.
+_STAGES = ("core", "scene", "sensor", "grid", "render", "nbv", "robot", "posture", "modeling")
+for _stage in _STAGES:
+    if hasattr(_core, _stage):
+        _importlib.import_module(f"{__name__}.{_stage}")
+
+from .core import (  # noqa: E402  (after the numpy check)
     CameraPose,
     euler_from_rotation,
     pose_l1_distance,
@@ -35,7 +43,6 @@ from ._core.core import (  # noqa: E402  (after the numpy check)
 __all__ = [
     "CameraPose",
     "__version__",
-    "core",
     "euler_from_rotation",
     "pose_l1_distance",
     "rotation_from_euler",

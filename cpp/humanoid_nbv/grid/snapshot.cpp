@@ -1,0 +1,83 @@
+#include "humanoid_nbv/grid/snapshot.h"
+
+#include <cmath>
+
+#include "humanoid_nbv/core/check.h"
+
+namespace hnbv {
+
+const char* toString(VoxelState state) {
+  switch (state) {
+    case VoxelState::Free:
+      return "free";
+    case VoxelState::Unknown:
+      return "unknown";
+    case VoxelState::Occupied:
+      return "occupied";
+  }
+  return "invalid";
+}
+
+GridSnapshot::GridSnapshot(const Eigen::Vector3d& origin, double resolution,
+                           const Eigen::Vector3i& dims, std::vector<VoxelState> states)
+    : origin_(origin), resolution_(resolution), dims_(dims), states_(std::move(states)) {
+  requireArg(origin.allFinite(), "snapshot origin holds NaN or infinity");
+  requireArg(std::isfinite(resolution) && resolution > 0.0,
+             "grid resolution must be positive and finite, got ", resolution, " m");
+  requireArg(dims.minCoeff() > 0, "snapshot dims must be positive, got (", dims.x(), ", ",
+             dims.y(), ", ", dims.z(), ")");
+  const std::int64_t expected = static_cast<std::int64_t>(dims.x()) * dims.y() * dims.z();
+  requireArg(static_cast<std::int64_t>(states_.size()) == expected, "snapshot holds ",
+             states_.size(), " states, expected nx·ny·nz = ", expected);
+  for (VoxelState s : states_)
+    requireArg(static_cast<std::uint8_t>(s) <= 2, "invalid voxel state value ",
+               static_cast<int>(s), " (0 free, 1 unknown, 2 occupied)");
+}
+
+GridSnapshot GridSnapshot::filled(const Eigen::Vector3d& origin, double resolution,
+                                  const Eigen::Vector3i& dims, VoxelState state) {
+  requireArg(dims.minCoeff() > 0, "snapshot dims must be positive");
+  return {origin, resolution, dims,
+          std::vector<VoxelState>(static_cast<std::size_t>(dims.x()) * dims.y() * dims.z(), state)};
+}
+
+Eigen::Vector3i GridSnapshot::voxelOf(const Eigen::Vector3d& p) const {
+  const Eigen::Vector3d v = ((p - origin_) / resolution_).array().floor();
+  return v.cast<int>();
+}
+
+VoxelState GridSnapshot::stateAt(const Eigen::Vector3d& p) const {
+  const Eigen::Vector3i v = voxelOf(p);
+  return state(v.x(), v.y(), v.z());
+}
+
+void GridSnapshot::set(int i, int j, int k, VoxelState state) {
+  requireArg(contains(i, j, k), "voxel (", i, ", ", j, ", ", k, ") is outside the snapshot");
+  states_[index(i, j, k)] = state;
+}
+
+std::array<std::int64_t, 3> GridSnapshot::counts() const {
+  std::array<std::int64_t, 3> c{0, 0, 0};
+  for (VoxelState s : states_) ++c[static_cast<int>(s)];
+  return c;
+}
+
+bool GridSnapshot::isBorder(int i, int j, int k) const {
+  if (state(i, j, k) == VoxelState::Free) return false;
+  static constexpr int kOffsets[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0},
+                                         {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  for (const auto& o : kOffsets)
+    if (state(i + o[0], j + o[1], k + o[2]) == VoxelState::Free) return true;
+  return false;
+}
+
+std::vector<Eigen::Vector3i> GridSnapshot::borderVoxels(VoxelState which) const {
+  std::vector<Eigen::Vector3i> out;
+  for (int i = 0; i < dims_.x(); ++i)
+    for (int j = 0; j < dims_.y(); ++j)
+      for (int k = 0; k < dims_.z(); ++k)
+        if (states_[index(i, j, k)] == which && isBorder(i, j, k)) out.emplace_back(i, j, k);
+  return out;
+}
+
+}  // namespace hnbv
