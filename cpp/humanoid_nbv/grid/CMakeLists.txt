@@ -1,1 +1,2 @@
-hnbv_add_stage(grid SOURCES snapshot.cpp distance_field.cpp DEPS hnbv::core)
+hnbv_add_stage(grid SOURCES snapshot.cpp distance_field.cpp occupancy_grid.cpp ground_truth.cpp
+               DEPS hnbv::core hnbv::scene hnbv::sensor hnbv::dep::octomap)

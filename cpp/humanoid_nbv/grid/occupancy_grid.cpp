@@ -1,0 +1,519 @@
+#include "humanoid_nbv/grid/occupancy_grid.h"
+
+#include <octomap/OcTree.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <limits>
+#include <random>
+#include <stdexcept>
+#include <unordered_map>
+
+#include "humanoid_nbv/core/check.h"
+
+namespace hnbv {
+
+namespace {
+constexpr std::int64_t kMaxVoxels = std::int64_t(1) << 26;
+constexpr int kKeyOffset = 32768;  // octomap's tree_max_val for 16 levels
+constexpr double kNudge = 1e-6;    // m along the ray: a hit on a voxel boundary marks the voxel behind
+
+inline VoxelState stateOf(float l) {
+  if (std::isnan(l)) return VoxelState::Unknown;
+  return l > 0.0f ? VoxelState::Occupied : VoxelState::Free;
+}
+
+std::unique_ptr<octomap::OcTree> makeTree(double resolution) {
+  auto tree = std::make_unique<octomap::OcTree>(resolution);
+  tree->setProbHit(0.7);
+  tree->setProbMiss(0.4);
+  tree->setClampingThresMin(0.1192);
+  tree->setClampingThresMax(0.971);
+  tree->setOccupancyThres(0.5);
+  return tree;
+}
+
+std::string extensionOf(const std::string& path) {
+  const auto dot = path.find_last_of('.');
+  if (dot == std::string::npos) return "";
+  std::string ext = path.substr(dot);
+  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  return ext;
+}
+}  // namespace
+
+OccupancyGrid::OccupancyGrid(const Eigen::AlignedBox3d& roi, double resolution)
+    : resolution_(resolution) {
+  requireArg(std::isfinite(resolution) && resolution > 0.0,
+             "grid resolution must be positive and finite, got ", resolution, " m");
+  requireArg(roi.min().allFinite() && roi.max().allFinite(),
+             "region of interest holds NaN or infinity");
+  requireArg(!roi.isEmpty() && (roi.max() - roi.min()).minCoeff() > 0.0,
+             "region of interest is empty: min (", roi.min().transpose(), ") max (",
+             roi.max().transpose(), ")");
+  requireArg(roi.max().z() > 0.0, "region of interest lies below the ground (max z = ",
+             roi.max().z(), " m)");
+  Eigen::Vector3d lo = roi.min(), hi = roi.max();
+  lo.z() = 0.0;
+  Eigen::Vector3i kmin, kmax;
+  for (int a = 0; a < 3; ++a) {
+    const double l = std::floor(lo[a] / resolution + 1e-9), h = std::ceil(hi[a] / resolution - 1e-9);
+    requireArg(l > -kKeyOffset + 1 && h < kKeyOffset - 1, "region of interest exceeds OctoMap's ",
+               "key range of ±", (kKeyOffset - 1) * resolution, " m at resolution ", resolution);
+    kmin[a] = int(l);
+    kmax[a] = std::max(int(h), int(l) + 1);
+  }
+  originKey_ = kmin;
+  dims_ = kmax - kmin;
+  const std::int64_t n = std::int64_t(dims_.x()) * dims_.y() * dims_.z();
+  requireArg(n <= kMaxVoxels, "region of interest holds ", n, " voxels at ", resolution,
+             " m, more than the limit of ", kMaxVoxels, ": use a coarser resolution or a smaller region");
+  origin_ = kmin.cast<double>() * resolution;
+  region_ = Eigen::AlignedBox3d(origin_, kmax.cast<double>() * resolution);
+  logOdds_.assign(std::size_t(n), std::numeric_limits<float>::quiet_NaN());
+  stamp_.assign(std::size_t(n), 0u);
+  dirtyFlag_.assign(std::size_t(n), 0u);
+  tree_ = makeTree(resolution);
+}
+
+OccupancyGrid::~OccupancyGrid() = default;
+OccupancyGrid::OccupancyGrid(OccupancyGrid&&) noexcept = default;
+OccupancyGrid& OccupancyGrid::operator=(OccupancyGrid&&) noexcept = default;
+OccupancyGrid::OccupancyGrid(const OccupancyGrid& o)
+    : resolution_(o.resolution_),
+      region_(o.region_),
+      origin_(o.origin_),
+      dims_(o.dims_),
+      originKey_(o.originKey_),
+      logOdds_(o.logOdds_),
+      stamp_(o.stamp_),
+      scan_(o.scan_),
+      occupiedIsFinal_(o.occupiedIsFinal_),
+      dirty_(o.dirty_),
+      dirtyFlag_(o.dirtyFlag_),
+      tree_(std::make_unique<octomap::OcTree>(*o.tree_)),
+      landmarks_(o.landmarks_) {}
+OccupancyGrid& OccupancyGrid::operator=(const OccupancyGrid& o) {
+  if (this != &o) *this = OccupancyGrid(o);
+  return *this;
+}
+
+Eigen::AlignedBox3d OccupancyGrid::regionAround(const Scene& scene, double margin) {
+  requireArg(std::isfinite(margin) && margin >= 0.0, "margin must be ≥ 0 m, got ", margin);
+  requireArg(!scene.object.empty(), "scene '", scene.name, "' has an empty object");
+  Eigen::AlignedBox3d b = scene.object.bounds();
+  requireArg(b.min().allFinite() && b.max().allFinite(), "scene object bounds are not finite");
+  b.min().array() -= margin;
+  b.max().array() += margin;
+  b.min().z() = 0.0;
+  return b;
+}
+
+void OccupancyGrid::requireContains(const Eigen::AlignedBox3d& box, const char* what) const {
+  const double eps = 1e-9;
+  Eigen::Vector3d lo = box.min(), hi = box.max();
+  lo.z() = std::max(lo.z(), 0.0);  // below the ground is known anyway
+  requireArg(!box.isEmpty() && (lo.array() >= region_.min().array() - eps).all() &&
+                 (hi.array() <= region_.max().array() + eps).all(),
+             "the region of interest [", region_.min().transpose(), "] – [",
+             region_.max().transpose(), "] does not contain the ", what, " [",
+             box.min().transpose(), "] – [", box.max().transpose(), "]");
+}
+
+void OccupancyGrid::touch(std::int64_t idx) const {
+  if (!dirtyFlag_[idx]) {
+    dirtyFlag_[idx] = 1;
+    dirty_.push_back(idx);
+  }
+}
+
+CarveStats OccupancyGrid::carve(const PointCloud& cloud, const Eigen::Vector3d& o) {
+  requireArg(o.allFinite(), "sensor origin holds NaN or infinity");
+  requireArg(cloud.points.allFinite() && cloud.freeRayEnds.allFinite(),
+             "point cloud holds NaN or infinity");
+  CarveStats stats;
+  stats.rays = cloud.points.rows() + cloud.freeRayEnds.rows();
+  // Fresh stamps: 2·scan marks "free this call", 2·scan + 1 "occupied this call".
+  if (scan_ >= 0x7FFFFFF0u) {
+    std::fill(stamp_.begin(), stamp_.end(), 0u);
+    scan_ = 0;
+  }
+  ++scan_;
+  const std::uint32_t freeMark = 2 * scan_, occMark = 2 * scan_ + 1;
+  const double inv = 1.0 / resolution_;
+  const int nx = dims_.x(), ny = dims_.y(), nz = dims_.z();
+  const Eigen::Vector3d g0 = (o - origin_) * inv;  // origin in voxel units
+  std::vector<std::int64_t> occList, freeList;
+  occList.reserve(std::size_t(cloud.points.rows()));
+  freeList.reserve(std::size_t(cloud.points.rows()) * 8);
+
+  // End voxel of each hit (−1 when outside the ROI).
+  const Eigen::Index nHits = cloud.points.rows();
+  std::vector<std::int64_t> endIdx(std::size_t(nHits), -1);
+  for (Eigen::Index n = 0; n < nHits; ++n) {
+    const Eigen::Vector3d p = cloud.points.row(n).transpose();
+    Eigen::Vector3d d = p - o;
+    const double len = d.norm();
+    if (len > 0.0) d /= len;
+    const Eigen::Vector3d g = (p + kNudge * d - origin_) * inv;
+    const Eigen::Vector3d f = g.array().floor();
+    if ((f.array() < 0.0).any() || f.x() >= nx || f.y() >= ny || f.z() >= nz) continue;
+    const std::int64_t idx = index(int(f.x()), int(f.y()), int(f.z()));
+    endIdx[std::size_t(n)] = idx;
+    if (stamp_[idx] != occMark) {
+      stamp_[idx] = occMark;
+      occList.push_back(idx);
+    }
+  }
+
+  // Amanatides–Woo traversal of the segment o → e, clipped to the ROI, in voxel units.
+  auto traverse = [&](const Eigen::Vector3d& e, std::int64_t stopIdx) {
+    const Eigen::Vector3d ge = (e - origin_) * inv;
+    const Eigen::Vector3d d = ge - g0;
+    double t0 = 0.0, t1 = 1.0;
+    for (int a = 0; a < 3; ++a) {
+      const double hi = a == 0 ? nx : a == 1 ? ny : nz;
+      if (d[a] == 0.0) {
+        if (g0[a] < 0.0 || g0[a] >= hi) return;
+        continue;
+      }
+      double ta = (0.0 - g0[a]) / d[a], tb = (hi - g0[a]) / d[a];
+      if (ta > tb) std::swap(ta, tb);
+      t0 = std::max(t0, ta);
+      t1 = std::min(t1, tb);
+    }
+    if (t0 >= t1) return;
+    const Eigen::Vector3d start = g0 + t0 * d;
+    int v[3], step[3], hiIdx[3] = {nx - 1, ny - 1, nz - 1};
+    double tMax[3], tDelta[3];
+    for (int a = 0; a < 3; ++a) {
+      v[a] = std::clamp(int(std::floor(start[a])), 0, hiIdx[a]);
+      if (d[a] > 0.0) {
+        step[a] = 1;
+        tDelta[a] = 1.0 / d[a];
+        tMax[a] = (v[a] + 1 - g0[a]) / d[a];
+      } else if (d[a] < 0.0) {
+        step[a] = -1;
+        tDelta[a] = -1.0 / d[a];
+        tMax[a] = (v[a] - g0[a]) / d[a];
+      } else {
+        step[a] = 0;
+        tDelta[a] = tMax[a] = std::numeric_limits<double>::infinity();
+      }
+    }
+    const std::int64_t sx = std::int64_t(ny) * nz, sy = nz;
+    std::int64_t idx = v[0] * sx + v[1] * sy + v[2];
+    const std::int64_t stride[3] = {sx, sy, 1};
+    for (int guard = nx + ny + nz + 3; guard > 0; --guard) {
+      if (idx == stopIdx) return;
+      std::uint32_t& s = stamp_[idx];
+      if (s < freeMark) {
+        s = freeMark;
+        freeList.push_back(idx);
+      }
+      const int a = tMax[0] < tMax[1] ? (tMax[0] < tMax[2] ? 0 : 2) : (tMax[1] < tMax[2] ? 1 : 2);
+      if (tMax[a] > t1) return;
+      v[a] += step[a];
+      if (v[a] < 0 || v[a] > hiIdx[a]) return;
+      idx += step[a] * stride[a];
+      tMax[a] += tDelta[a];
+    }
+  };
+  for (Eigen::Index n = 0; n < nHits; ++n)
+    traverse(cloud.points.row(n).transpose(), endIdx[std::size_t(n)]);
+  for (Eigen::Index n = 0; n < cloud.freeRayEnds.rows(); ++n)
+    traverse(cloud.freeRayEnds.row(n).transpose(), -1);
+
+  auto apply = [&](std::int64_t idx, float delta) {
+    float& l = logOdds_[idx];
+    const VoxelState before = stateOf(l);
+    l = std::clamp((std::isnan(l) ? 0.0f : l) + delta, kClampMin, kClampMax);
+    const VoxelState after = stateOf(l);
+    stats.revealed += before == VoxelState::Unknown;
+    if (after != before) {
+      stats.newlyFree += after == VoxelState::Free;
+      stats.newlyOccupied += after == VoxelState::Occupied;
+    }
+    touch(idx);
+  };
+  for (std::int64_t idx : freeList)
+    if (stamp_[idx] == freeMark) {
+      ++stats.freeUpdates;
+      if (occupiedIsFinal_ && logOdds_[idx] > 0.0f) continue;  // NaN > 0 is false
+      apply(idx, kMiss);
+    }
+  for (std::int64_t idx : occList) {
+    ++stats.occupiedUpdates;
+    if (occupiedIsFinal_ && logOdds_[idx] < 0.0f) logOdds_[idx] = 0.0f;  // a hit outweighs misses
+    apply(idx, kHit);
+  }
+  return stats;
+}
+
+CarveStats OccupancyGrid::carveWithOctomap(const PointCloud& cloud, const Eigen::Vector3d& o) {
+  requireArg(o.allFinite(), "sensor origin holds NaN or infinity");
+  requireArg(cloud.points.allFinite() && cloud.freeRayEnds.allFinite(),
+             "point cloud holds NaN or infinity");
+  syncOctree();
+  octomap::OcTree& tree = *tree_;
+  const std::vector<float> before = logOdds_;
+  octomap::Pointcloud pc;
+  pc.reserve(std::size_t(cloud.points.rows()));
+  for (Eigen::Index n = 0; n < cloud.points.rows(); ++n)
+    pc.push_back(float(cloud.points(n, 0)), float(cloud.points(n, 1)), float(cloud.points(n, 2)));
+  // No bounding-box limit: with one, OctoMap drops every ray whose end lies outside the box.
+  const octomap::point3d origin(float(o.x()), float(o.y()), float(o.z()));
+  tree.insertPointCloud(pc, origin, -1.0, false, false);
+  // Free rays: OctoMap's maxrange truncation marks the truncated end free, not occupied.
+  if (cloud.freeRayEnds.rows() > 0) {
+    octomap::Pointcloud far;
+    double maxLen = 0.0;
+    for (Eigen::Index n = 0; n < cloud.freeRayEnds.rows(); ++n) {
+      far.push_back(float(cloud.freeRayEnds(n, 0)), float(cloud.freeRayEnds(n, 1)),
+                    float(cloud.freeRayEnds(n, 2)));
+      maxLen = std::max(maxLen, (cloud.freeRayEnds.row(n).transpose() - o).norm());
+    }
+    // Each free ray end is at Z = maxRange, so at least maxRange from the origin: a range just
+    // below maxRange truncates them all (free up to there, no hit). A second call, so unlike
+    // carve() a free ray may clear a voxel that a hit of the same view marked.
+    tree.insertPointCloud(far, origin, 0.999 * (cloud.maxRange > 0 ? cloud.maxRange : maxLen),
+                          false, false);
+  }
+  // Copy back the ROI and count the changes.
+  fromOctree(tree);
+  CarveStats stats;
+  stats.rays = cloud.points.rows() + cloud.freeRayEnds.rows();
+  for (std::size_t i = 0; i < logOdds_.size(); ++i) {
+    const VoxelState b = stateOf(before[i]), a = stateOf(logOdds_[i]);
+    stats.revealed += b == VoxelState::Unknown && a != VoxelState::Unknown;
+    if (a != b) {
+      stats.newlyFree += a == VoxelState::Free;
+      stats.newlyOccupied += a == VoxelState::Occupied;
+    }
+  }
+  return stats;
+}
+
+VoxelState OccupancyGrid::voxelState(int i, int j, int k) const {
+  if (i >= 0 && j >= 0 && k >= 0 && i < dims_.x() && j < dims_.y() && k < dims_.z())
+    return stateOf(logOdds_[index(i, j, k)]);
+  return origin_.z() + resolution_ * (k + 0.5) < 0.0 ? VoxelState::Occupied : VoxelState::Free;
+}
+
+VoxelState OccupancyGrid::state(const Eigen::Vector3d& p) const {
+  requireArg(p.allFinite(), "point holds NaN or infinity");
+  const Eigen::Vector3d f = ((p - origin_) / resolution_).array().floor();
+  if (p.z() < 0.0) return VoxelState::Occupied;
+  return voxelState(int(std::clamp(f.x(), -1.0, double(dims_.x()))),
+                    int(std::clamp(f.y(), -1.0, double(dims_.y()))),
+                    int(std::clamp(f.z(), -1.0, double(dims_.z()))));
+}
+
+float OccupancyGrid::logOdds(int i, int j, int k) const {
+  requireArg(i >= 0 && j >= 0 && k >= 0 && i < dims_.x() && j < dims_.y() && k < dims_.z(),
+             "voxel (", i, ", ", j, ", ", k, ") is outside the region of interest");
+  return logOdds_[index(i, j, k)];
+}
+
+GridSnapshot OccupancyGrid::snapshot() const {
+  std::vector<VoxelState> states(logOdds_.size());
+  for (std::size_t i = 0; i < logOdds_.size(); ++i) states[i] = stateOf(logOdds_[i]);
+  return {origin_, resolution_, dims_, std::move(states)};
+}
+
+std::array<std::int64_t, 3> OccupancyGrid::counts() const {
+  std::array<std::int64_t, 3> c{0, 0, 0};
+  for (float l : logOdds_) ++c[static_cast<int>(stateOf(l))];
+  return c;
+}
+
+std::vector<Landmark> OccupancyGrid::pickLandmarks(const PointCloud& view, const CameraPose& pose,
+                                                   const CameraIntrinsics& k, int count,
+                                                   std::uint64_t seed, int viewIndex, int firstId,
+                                                   double pminFraction) {
+  k.validate();
+  requireArg(count >= 0, "landmark count must be ≥ 0, got ", count);
+  requireArg(std::isfinite(pminFraction) && pminFraction > 0.0,
+             "pmin fraction must be positive, got ", pminFraction);
+  requireArg(pose.position().allFinite() && pose.angles().allFinite(),
+             "view pose holds NaN or infinity");
+  requireArg(int(view.triangleIds.size()) == view.points.rows() &&
+                 view.normals.rows() == view.points.rows(),
+             "point cloud arrays disagree in length");
+  std::vector<std::uint8_t> taken(logOdds_.size(), 0);
+  for (const auto& l : landmarks_) {
+    const Eigen::Vector3i& v = l.voxel;
+    if (v.x() >= 0 && v.y() >= 0 && v.z() >= 0 && v.x() < dims_.x() && v.y() < dims_.y() &&
+        v.z() < dims_.z())
+      taken[index(v.x(), v.y(), v.z())] = 1;
+  }
+  // Candidate voxels in order of first appearance; normals summed per voxel.
+  std::vector<std::int64_t> candidates;
+  std::vector<Eigen::Vector3d> normalSum;
+  std::unordered_map<std::int64_t, int> where;
+  for (Eigen::Index n = 0; n < view.points.rows(); ++n) {
+    if (view.triangleIds[std::size_t(n)] < 0) continue;
+    const Eigen::Vector3d p = view.points.row(n).transpose();
+    Eigen::Vector3d d = p - view.origin;
+    if (d.norm() > 0) d.normalize();
+    const Eigen::Vector3d f = ((p + kNudge * d - origin_) / resolution_).array().floor();
+    if ((f.array() < 0.0).any() || f.x() >= dims_.x() || f.y() >= dims_.y() || f.z() >= dims_.z())
+      continue;
+    const std::int64_t idx = index(int(f.x()), int(f.y()), int(f.z()));
+    if (taken[idx] || stateOf(logOdds_[idx]) != VoxelState::Occupied) continue;
+    auto it = where.find(idx);
+    if (it == where.end()) {
+      where.emplace(idx, int(candidates.size()));
+      candidates.push_back(idx);
+      normalSum.push_back(view.normals.row(n).transpose());
+    } else {
+      normalSum[it->second] += view.normals.row(n).transpose();
+    }
+  }
+  std::vector<int> order(candidates.size());
+  for (std::size_t i = 0; i < order.size(); ++i) order[i] = int(i);
+  std::mt19937_64 rng(seed);
+  const int take = std::min<int>(count, int(order.size()));
+  for (int i = 0; i < take; ++i) {  // partial Fisher–Yates
+    std::uniform_int_distribution<int> pick(i, int(order.size()) - 1);
+    std::swap(order[i], order[pick(rng)]);
+  }
+  const Eigen::Matrix3d Rt = pose.rotation().transpose();
+  std::vector<Landmark> out;
+  for (int i = 0; i < take; ++i) {
+    const int c = order[i];
+    const std::int64_t idx = candidates[c];
+    Landmark l;
+    l.id = firstId + i;
+    const int vi = int(idx / (std::int64_t(dims_.y()) * dims_.z()));
+    const int vj = int((idx / dims_.z()) % dims_.y());
+    const int vk = int(idx % dims_.z());
+    l.voxel = Eigen::Vector3i(vi, vj, vk);
+    l.position = origin_ + resolution_ * (Eigen::Vector3d(vi, vj, vk).array() + 0.5).matrix();
+    Eigen::Vector3d nrm = normalSum[c];
+    l.normal = nrm.norm() > 0 ? nrm.normalized() : Eigen::Vector3d(-(l.position - view.origin).normalized());
+    const double z = (Rt * (l.position - pose.position())).x();
+    const double side = z > 1e-9 ? resolution_ / z : 0.0;
+    l.minPixels = std::max(1.0, pminFraction * (k.fx * side) * (k.fy * side));
+    l.viewIndex = viewIndex;
+    out.push_back(l);
+    landmarks_.push_back(l);
+  }
+  return out;
+}
+
+void OccupancyGrid::syncOctree() const {
+  octomap::OcTree& tree = *tree_;
+  for (std::int64_t idx : dirty_) {
+    dirtyFlag_[idx] = 0;
+    const int i = int(idx / (std::int64_t(dims_.y()) * dims_.z()));
+    const int j = int((idx / dims_.z()) % dims_.y());
+    const int k = int(idx % dims_.z());
+    const octomap::OcTreeKey key(octomap::key_type(originKey_.x() + i + kKeyOffset),
+                                 octomap::key_type(originKey_.y() + j + kKeyOffset),
+                                 octomap::key_type(originKey_.z() + k + kKeyOffset));
+    const float l = logOdds_[idx];
+    if (std::isnan(l)) {
+      tree.deleteNode(key);
+    } else {
+      tree.setNodeValue(key, l, true);
+    }
+  }
+  if (!dirty_.empty()) tree.updateInnerOccupancy();
+  dirty_.clear();
+}
+
+const octomap::OcTree& OccupancyGrid::octree() const {
+  syncOctree();
+  return *tree_;
+}
+
+void OccupancyGrid::fromOctree(const octomap::OcTree& tree) {
+  std::fill(logOdds_.begin(), logOdds_.end(), std::numeric_limits<float>::quiet_NaN());
+  const double r = resolution_;
+  const octomap::point3d lo(float(region_.min().x() + 0.5 * r), float(region_.min().y() + 0.5 * r),
+                            float(region_.min().z() + 0.5 * r));
+  const octomap::point3d hi(float(region_.max().x() - 0.5 * r), float(region_.max().y() - 0.5 * r),
+                            float(region_.max().z() - 0.5 * r));
+  for (auto it = tree.begin_leafs_bbx(lo, hi), end = tree.end_leafs_bbx(); it != end; ++it) {
+    const double size = it.getSize();
+    const int cells = std::max(1, int(std::lround(size / r)));
+    const octomap::point3d c = it.getCoordinate();
+    const int i0 = int(std::lround((c.x() - 0.5 * size) / r)) - originKey_.x();
+    const int j0 = int(std::lround((c.y() - 0.5 * size) / r)) - originKey_.y();
+    const int k0 = int(std::lround((c.z() - 0.5 * size) / r)) - originKey_.z();
+    const float l = it->getLogOdds();
+    for (int i = std::max(0, i0); i < std::min(dims_.x(), i0 + cells); ++i)
+      for (int j = std::max(0, j0); j < std::min(dims_.y(), j0 + cells); ++j)
+        for (int k = std::max(0, k0); k < std::min(dims_.z(), k0 + cells); ++k)
+          logOdds_[index(i, j, k)] = l;
+  }
+  // The dense array now matches the tree: nothing to sync.
+  for (std::int64_t idx : dirty_) dirtyFlag_[idx] = 0;
+  dirty_.clear();
+}
+
+void OccupancyGrid::save(const std::string& path) const {
+  const std::string ext = extensionOf(path);
+  requireArg(ext == ".bt" || ext == ".ot", "grid files must end in .bt or .ot, got '", path, "'");
+  syncOctree();
+  const bool ok = ext == ".bt" ? tree_->writeBinaryConst(path) : tree_->write(path);
+  if (!ok) throw std::runtime_error(concat("could not write the grid to '", path, "'"));
+}
+
+namespace {
+std::unique_ptr<octomap::OcTree> readTree(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw std::runtime_error(concat("cannot open grid file '", path, "'"));
+  std::string first;
+  std::getline(in, first);
+  in.close();
+  if (first.rfind("# Octomap OcTree binary file", 0) == 0) {
+    auto tree = std::make_unique<octomap::OcTree>(0.1);
+    std::ifstream s(path, std::ios::binary);
+    if (!tree->readBinary(s) || s.bad())
+      throw std::invalid_argument(concat("'", path, "' is not a valid OctoMap .bt file (corrupt or truncated)"));
+    return tree;
+  }
+  if (first.rfind("# Octomap OcTree file", 0) == 0) {
+    std::unique_ptr<octomap::AbstractOcTree> abstract(octomap::AbstractOcTree::read(path));
+    if (!abstract)
+      throw std::invalid_argument(concat("'", path, "' is not a valid OctoMap .ot file (corrupt or truncated)"));
+    auto* tree = dynamic_cast<octomap::OcTree*>(abstract.get());
+    if (!tree)
+      throw std::invalid_argument(concat("'", path, "' holds an OctoMap ", abstract->getTreeType(),
+                                         ", not an OcTree"));
+    abstract.release();
+    return std::unique_ptr<octomap::OcTree>(tree);
+  }
+  throw std::invalid_argument(concat("'", path, "' is not an OctoMap .bt/.ot file (no OctoMap header)"));
+}
+}  // namespace
+
+OccupancyGrid OccupancyGrid::load(const std::string& path, const Eigen::AlignedBox3d& roi) {
+  auto tree = readTree(path);
+  const double r = tree->getResolution();
+  requireArg(std::isfinite(r) && r > 0.0, "'", path, "' has an invalid resolution ", r);
+  OccupancyGrid grid(roi, r);
+  grid.fromOctree(*tree);
+  grid.tree_ = std::move(tree);
+  return grid;
+}
+
+OccupancyGrid OccupancyGrid::load(const std::string& path) {
+  auto tree = readTree(path);
+  requireArg(tree->getNumLeafNodes() > 0, "'", path, "' holds an empty tree: pass the region of interest");
+  double x0, y0, z0, x1, y1, z1;
+  tree->getMetricMin(x0, y0, z0);
+  tree->getMetricMax(x1, y1, z1);
+  const double r = tree->getResolution();
+  OccupancyGrid grid(Eigen::AlignedBox3d(Eigen::Vector3d(x0, y0, std::max(0.0, z0)),
+                                         Eigen::Vector3d(x1, y1, std::max(z1, r))),
+                     r);
+  grid.fromOctree(*tree);
+  grid.tree_ = std::move(tree);
+  return grid;
+}
+
+}  // namespace hnbv

@@ -1,0 +1,173 @@
+#pragma once
+// The occupancy grid of the modeling session (paper §II-A): unknown / free / occupied voxels over
+// a region of interest (ROI) around the object, carved from the virtual stereo point clouds.
+//
+// Storage. The ROI's log-odds live in a dense array on the same voxel lattice as OctoMap's keys
+// (voxel boundaries at integer multiples of the resolution), which carving and snapshots read
+// and write directly; an octomap::OcTree mirrors them and is brought up to date lazily, when
+// octree() or save() is called (only the voxels changed since the last sync are written).
+// BENCHMARKS.md ("Space carving") measures this against OcTree::insertPointCloud.
+//
+// Voxel states. Inside the ROI a voxel is UNKNOWN until a ray has updated it once; it is then
+// KNOWN, and OCCUPIED when its log-odds is > 0 (probability > 0.5, OctoMap's default occupancy
+// threshold), FREE otherwise. Updates use OctoMap's defaults: a hit adds log(0.7/0.3) ≈ +0.847,
+// a miss adds log(0.4/0.6) ≈ −0.405, clamped to [log(0.12/0.88), log(0.97/0.03)] ≈ [−1.99, 3.48].
+//
+// Occupied is final (default; setOccupiedIsFinal(false) restores plain log-odds). The virtual
+// sensor is exact up to its quantisation, so a hit means the voxel holds surface, while a ray
+// crossing the free part of a voxel that holds surface elsewhere (grazing a face from another
+// view) is no evidence against it. Plain log-odds let two or three such grazing rays clear
+// face voxels seen once (measured: 6-view box coverage 0.66 instead of 1.0). So in carve() a hit
+// first raises a negative log-odds to 0 and then adds kHit, and a miss leaves an OCCUPIED voxel
+// alone: a voxel ever hit is OCCUPIED, whatever the order of the views. With a noisy sensor this
+// keeps spurious hits too (they lie within about a depth-noise of the surface).
+//
+// Outside the ROI the environment is known: voxels whose centre is below z = 0 are the ground
+// (OCCUPIED), everything else FREE (as GridSnapshot).
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "humanoid_nbv/core/camera_intrinsics.h"
+#include "humanoid_nbv/core/pose.h"
+#include "humanoid_nbv/grid/landmark.h"
+#include "humanoid_nbv/grid/snapshot.h"
+#include "humanoid_nbv/scene/scene.h"
+#include "humanoid_nbv/sensor/stereo.h"
+
+namespace octomap {
+class OcTree;
+}
+
+namespace hnbv {
+
+/// Voxels whose state changed in one carve() (each voxel counted once per call).
+struct CarveStats {
+  std::int64_t newlyFree = 0;      ///< became FREE (from UNKNOWN or OCCUPIED)
+  std::int64_t newlyOccupied = 0;  ///< became OCCUPIED (from UNKNOWN or FREE)
+  std::int64_t revealed = 0;       ///< were UNKNOWN and are now known
+  std::int64_t freeUpdates = 0;    ///< distinct ROI voxels updated as free (miss)
+  std::int64_t occupiedUpdates = 0;  ///< distinct ROI voxels updated as occupied (hit)
+  std::int64_t rays = 0;           ///< rays cast (hits + free rays)
+};
+
+class OccupancyGrid {
+ public:
+  /// Log-odds of OctoMap's defaults (see the file comment).
+  static constexpr float kHit = 0.84729786f, kMiss = -0.40546511f;
+  static constexpr float kClampMin = -1.99243016f, kClampMax = 3.47609869f;
+
+  /// `regionOfInterest` (world, m) is grown to whole voxels of the lattice (min down, max up),
+  /// and its z range always starts at 0. Throws std::invalid_argument on a non-positive or
+  /// non-finite resolution, a non-finite or empty ROI, an ROI entirely below z = 0, or more
+  /// than 2^26 voxels (about 0.3 GB) or outside OctoMap's key range.
+  explicit OccupancyGrid(const Eigen::AlignedBox3d& regionOfInterest, double resolution = 0.1);
+  ~OccupancyGrid();
+  OccupancyGrid(OccupancyGrid&&) noexcept;
+  OccupancyGrid& operator=(OccupancyGrid&&) noexcept;
+  OccupancyGrid(const OccupancyGrid& other);
+  OccupancyGrid& operator=(const OccupancyGrid& other);
+
+  /// The scene object's bounds grown by `margin` (m, ≥ 0) on every side (z from 0).
+  static Eigen::AlignedBox3d regionAround(const Scene& scene, double margin = 0.5);
+
+  double resolution() const { return resolution_; }
+  /// The aligned ROI (world, m) and its voxel counts (nx, ny, nz); voxel (i, j, k) spans
+  /// origin + r·[i, i+1) × … as in GridSnapshot.
+  const Eigen::AlignedBox3d& region() const { return region_; }
+  const Eigen::Vector3d& origin() const { return origin_; }
+  const Eigen::Vector3i& dims() const { return dims_; }
+  std::int64_t numVoxels() const { return static_cast<std::int64_t>(logOdds_.size()); }
+  /// Throws std::invalid_argument unless `box` (e.g. the object's bounds) lies inside the ROI.
+  void requireContains(const Eigen::AlignedBox3d& box, const char* what = "object") const;
+
+  /// Space carving of one view: every ray from `sensorOrigin` to a point of the cloud makes the
+  /// ROI voxels it crosses free and the voxel holding the point occupied (the point is nudged
+  /// 1 µm along the ray so that a surface on a voxel boundary marks the voxel behind it); every
+  /// free ray (cloud.freeRayEnds) makes the voxels up to its end free. Within one call a voxel
+  /// is updated once, and occupied wins over free (as OctoMap's insertPointCloud), so carving
+  /// the same view twice changes no state. Points or rays outside the ROI update nothing
+  /// outside it. Throws on a non-finite origin or point.
+  CarveStats carve(const PointCloud& cloud, const Eigen::Vector3d& sensorOrigin);
+  CarveStats carve(const PointCloud& cloud) { return carve(cloud, cloud.origin); }
+
+  /// The baseline: the same update through octomap::OcTree::insertPointCloud on the octree
+  /// (points with maxrange −1, then the free ray ends truncated at just under maxRange; no
+  /// bounding-box limit, which would drop every ray ending outside it), then the ROI copied back
+  /// into the dense array. Same states as carve() up to ray-traversal differences; kept for the
+  /// benchmark and as a test oracle.
+  CarveStats carveWithOctomap(const PointCloud& cloud, const Eigen::Vector3d& sensorOrigin);
+
+  /// See the file comment (default true). carveWithOctomap() always uses plain log-odds.
+  void setOccupiedIsFinal(bool value) { occupiedIsFinal_ = value; }
+  bool occupiedIsFinal() const { return occupiedIsFinal_; }
+
+  /// State of the voxel holding a world point (m); outside the ROI the known environment.
+  VoxelState state(const Eigen::Vector3d& point) const;
+  /// State of ROI voxel (i, j, k) (outside: the known environment, as GridSnapshot::state).
+  VoxelState voxelState(int i, int j, int k) const;
+  /// Log-odds of ROI voxel (i, j, k); NaN when unknown. Throws outside the ROI.
+  float logOdds(int i, int j, int k) const;
+  /// Dense states over the ROI (same lattice: origin(), resolution(), dims()).
+  GridSnapshot snapshot() const;
+  /// Voxel counts (free, unknown, occupied) inside the ROI.
+  std::array<std::int64_t, 3> counts() const;
+
+  /// Landmarks (paper §II-C-1) picked among the ROI voxels that the object points of `lastView`
+  /// (triangle id ≥ 0) fall in and that are OCCUPIED now (call after carve()), excluding voxels
+  /// that already hold a landmark of this grid: `count` of them at random (std::mt19937_64
+  /// seeded with `seed`; fewer if fewer candidates). Each gets id firstId, firstId + 1, …, the
+  /// mean of its points' normals (outward: the source triangle's normal turned to the camera),
+  /// and pmin = max(1, pminFraction · (fx·r/Z)·(fy·r/Z)), the fraction of the voxel's face area
+  /// in pixels seen at depth Z (its centre's distance along the optical axis of `viewPose`).
+  /// The landmarks are also appended to landmarks().
+  std::vector<Landmark> pickLandmarks(const PointCloud& lastView, const CameraPose& viewPose,
+                                      const CameraIntrinsics& intrinsics, int count,
+                                      std::uint64_t seed, int viewIndex, int firstId,
+                                      double pminFraction = 0.5);
+  /// Every landmark picked by this grid, in order (persists across views; not saved in files).
+  const std::vector<Landmark>& landmarks() const { return landmarks_; }
+
+  /// Writes the octree: ".bt" OctoMap binary (max-likelihood free/occupied, viewable in
+  /// octovis) or ".ot" (full log-odds). Other extensions → std::invalid_argument; a file that
+  /// cannot be written → std::runtime_error. Only the ROI's voxels are in the tree.
+  void save(const std::string& path) const;
+  /// Reads a .bt or .ot file written by save() (or any OctoMap OcTree file) into a grid over
+  /// `regionOfInterest` at the file's resolution; the voxels of the ROI absent from the tree are
+  /// unknown. A missing/unreadable file → std::runtime_error; a file that is not a valid OcTree
+  /// (corrupt, truncated, another tree type) → std::invalid_argument.
+  static OccupancyGrid load(const std::string& path, const Eigen::AlignedBox3d& regionOfInterest);
+  /// As above with the ROI = the bounds of the tree's leaves (z from 0).
+  static OccupancyGrid load(const std::string& path);
+
+  /// The OctoMap octree holding the same log-odds (synced on each call; for castRay users).
+  const octomap::OcTree& octree() const;
+
+  std::int64_t index(int i, int j, int k) const {
+    return (static_cast<std::int64_t>(i) * dims_.y() + j) * dims_.z() + k;
+  }
+
+ private:
+  void syncOctree() const;
+  void fromOctree(const octomap::OcTree& tree);
+  void touch(std::int64_t idx) const;
+
+  double resolution_ = 0.1;
+  Eigen::AlignedBox3d region_;
+  Eigen::Vector3d origin_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3i dims_ = Eigen::Vector3i::Zero();
+  Eigen::Vector3i originKey_ = Eigen::Vector3i::Zero();  // lattice index of voxel (0, 0, 0)
+  std::vector<float> logOdds_;                           // NaN = unknown, C-order like snapshots
+  std::vector<std::uint32_t> stamp_;                     // per-carve dedup (2·scan, 2·scan + 1)
+  std::uint32_t scan_ = 0;
+  bool occupiedIsFinal_ = true;
+  mutable std::vector<std::int64_t> dirty_;              // voxels changed since the last sync
+  mutable std::vector<std::uint8_t> dirtyFlag_;
+  mutable std::unique_ptr<octomap::OcTree> tree_;
+  std::vector<Landmark> landmarks_;
+};
+
+}  // namespace hnbv

@@ -1,0 +1,240 @@
+#include <gtest/gtest.h>
+#include <octomap/OcTree.h>
+
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+
+#include "humanoid_nbv/grid/ground_truth.h"
+#include "humanoid_nbv/grid/occupancy_grid.h"
+#include "humanoid_nbv/sensor/stereo.h"
+
+using namespace hnbv;
+
+namespace {
+
+const Eigen::Vector3d kBoxMin(-0.43, -0.33, 0.53), kBoxMax(0.37, 0.27, 1.33);
+
+Scene boxScene() {
+  Scene s;
+  s.name = "box";
+  s.object = TriangleMesh::box(Eigen::AlignedBox3d(kBoxMin, kBoxMax));
+  return s;
+}
+
+StereoCamera smallCamera() {
+  StereoCamera cam = StereoCamera::hrp2Default();
+  cam.intrinsics = cam.intrinsics.scaled(160, 120);
+  return cam;
+}
+
+/// Camera 3 m from the box centre along ±axis, looking at it.
+CameraPose axisView(int axis, int sign) {
+  const Eigen::Vector3d c = 0.5 * (kBoxMin + kBoxMax);
+  Eigen::Vector3d p = c;
+  p[axis] += 3.0 * sign;
+  Eigen::Vector3d angles = Eigen::Vector3d::Zero();
+  if (axis == 0) angles.z() = sign > 0 ? M_PI : 0.0;
+  if (axis == 1) angles.z() = sign > 0 ? -M_PI / 2 : M_PI / 2;
+  if (axis == 2) angles.y() = sign > 0 ? M_PI / 2 : -M_PI / 2;  // pitch down / up
+  return CameraPose(p, angles);
+}
+
+struct Fixture {
+  Scene scene = boxScene();
+  StereoSensor sensor{scene, smallCamera()};
+  OccupancyGrid grid{OccupancyGrid::regionAround(scene, 0.5), 0.1};
+};
+
+}  // namespace
+
+TEST(OccupancyGrid, LatticeAndInitialState) {
+  OccupancyGrid g(Eigen::AlignedBox3d(Eigen::Vector3d(-1.04, -0.5, 0.3), Eigen::Vector3d(1.01, 0.5, 2.0)), 0.1);
+  EXPECT_NEAR(g.origin().x(), -1.1, 1e-12);
+  EXPECT_NEAR(g.origin().z(), 0.0, 1e-12);
+  EXPECT_NEAR(g.region().max().x(), 1.1, 1e-12);
+  EXPECT_EQ(g.dims(), Eigen::Vector3i(22, 10, 20));
+  EXPECT_EQ(g.counts()[1], g.numVoxels());
+  EXPECT_EQ(g.state(Eigen::Vector3d(0, 0, 1)), VoxelState::Unknown);
+  EXPECT_EQ(g.state(Eigen::Vector3d(5, 0, 1)), VoxelState::Free);
+  EXPECT_EQ(g.state(Eigen::Vector3d(0, 0, -0.05)), VoxelState::Occupied);
+  const GridSnapshot s = g.snapshot();
+  EXPECT_EQ(s.dims(), g.dims());
+  EXPECT_EQ(s.counts()[1], g.numVoxels());
+  EXPECT_THROW(OccupancyGrid(Eigen::AlignedBox3d(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 1, 1)), 0.0),
+               std::invalid_argument);
+  EXPECT_THROW(OccupancyGrid(Eigen::AlignedBox3d(Eigen::Vector3d(0, 0, -2), Eigen::Vector3d(1, 1, -1)), 0.1),
+               std::invalid_argument);
+}
+
+TEST(OccupancyGrid, SixAxisViewsCoverTheBox) {
+  Fixture f;
+  const SurfaceGroundTruth truth(f.scene.object, f.grid);
+  ASSERT_GT(truth.size(), 200);
+  for (int axis = 0; axis < 3; ++axis)
+    for (int sign : {-1, 1}) f.grid.carve(f.sensor.capture(axisView(axis, sign)));
+  const GridSnapshot snap = f.grid.snapshot();
+  EXPECT_GE(truth.coverage(snap), 0.95);
+  // No occupied voxel farther than one voxel from the true surface (noise off).
+  const auto& hit = truth.intersectedMask();
+  const Eigen::Vector3i n = f.grid.dims();
+  int occupied = 0;
+  for (int i = 0; i < n.x(); ++i)
+    for (int j = 0; j < n.y(); ++j)
+      for (int k = 0; k < n.z(); ++k) {
+        if (snap.state(i, j, k) != VoxelState::Occupied) continue;
+        ++occupied;
+        bool near = false;
+        for (int a = -1; a <= 1 && !near; ++a)
+          for (int b = -1; b <= 1 && !near; ++b)
+            for (int c = -1; c <= 1 && !near; ++c)
+              if (snap.contains(i + a, j + b, k + c)) near = hit[snap.index(i + a, j + b, k + c)];
+        EXPECT_TRUE(near) << "occupied voxel " << i << " " << j << " " << k << " off the surface";
+      }
+  EXPECT_GT(occupied, 200);
+  // Voxels inside the solid (neither intersected nor exterior) stay unknown.
+  const auto& ext = truth.exteriorMask();
+  int interior = 0;
+  for (std::size_t q = 0; q < hit.size(); ++q)
+    if (!hit[q] && !ext[q]) {
+      ++interior;
+      EXPECT_EQ(snap.states()[q], VoxelState::Unknown);
+    }
+  EXPECT_GT(interior, 50);
+}
+
+TEST(OccupancyGrid, VoxelsBehindTheSurfaceStayUnknown) {
+  Fixture f;
+  f.grid.carve(f.sensor.capture(axisView(0, +1)));  // from +x
+  // In the box's shadow, behind it (x < box min), on the axis: unknown.
+  EXPECT_EQ(f.grid.state(Eigen::Vector3d(-0.65, -0.03, 0.93)), VoxelState::Unknown);
+  EXPECT_EQ(f.grid.state(Eigen::Vector3d(0.0, -0.03, 0.93)), VoxelState::Unknown);
+  // In front of it: free; on the face: occupied.
+  EXPECT_EQ(f.grid.state(Eigen::Vector3d(0.7, -0.03, 0.93)), VoxelState::Free);
+  EXPECT_EQ(f.grid.state(Eigen::Vector3d(0.35, -0.03, 0.93)), VoxelState::Occupied);
+  // Beside it, seen: free.
+  EXPECT_EQ(f.grid.state(Eigen::Vector3d(0.7, 0.4, 0.93)), VoxelState::Free);
+}
+
+TEST(OccupancyGrid, CarvingTheSameViewTwiceChangesNothing) {
+  Fixture f;
+  const PointCloud pc = f.sensor.capture(axisView(1, -1));
+  const CarveStats first = f.grid.carve(pc);
+  EXPECT_GT(first.revealed, 0);
+  EXPECT_GT(first.newlyOccupied, 0);
+  EXPECT_EQ(first.revealed, first.newlyFree + first.newlyOccupied);
+  const GridSnapshot before = f.grid.snapshot();
+  const CarveStats second = f.grid.carve(pc);
+  EXPECT_EQ(second.newlyFree, 0);
+  EXPECT_EQ(second.newlyOccupied, 0);
+  EXPECT_EQ(second.revealed, 0);
+  EXPECT_EQ(f.grid.snapshot().states(), before.states());
+}
+
+TEST(OccupancyGrid, AgreesWithOctomapInsertPointCloud) {
+  Fixture f;
+  OccupancyGrid other = f.grid;
+  const PointCloud pc = f.sensor.capture(axisView(0, -1));
+  f.grid.carve(pc);
+  other.carveWithOctomap(pc, pc.origin);
+  const auto a = f.grid.snapshot().states(), b = other.snapshot().states();
+  int differ = 0, known = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    differ += a[i] != b[i];
+    known += a[i] != VoxelState::Unknown;
+  }
+  EXPECT_GT(known, 1000);
+  EXPECT_LT(differ, 0.03 * known) << differ << " of " << known;
+}
+
+TEST(OccupancyGrid, OctreeMirrorsTheDenseStates) {
+  Fixture f;
+  f.grid.carve(f.sensor.capture(axisView(2, +1)));
+  const octomap::OcTree& tree = f.grid.octree();
+  const GridSnapshot s = f.grid.snapshot();
+  int checked = 0;
+  for (int i = 0; i < s.dims().x(); i += 2)
+    for (int j = 0; j < s.dims().y(); j += 2)
+      for (int k = 0; k < s.dims().z(); ++k) {
+        const Eigen::Vector3d c = s.center(i, j, k);
+        const octomap::OcTreeNode* node = tree.search(c.x(), c.y(), c.z());
+        const VoxelState st = s.state(i, j, k);
+        if (st == VoxelState::Unknown) {
+          EXPECT_EQ(node, nullptr);
+        } else {
+          ASSERT_NE(node, nullptr);
+          EXPECT_EQ(tree.isNodeOccupied(node), st == VoxelState::Occupied);
+          ++checked;
+        }
+      }
+  EXPECT_GT(checked, 100);
+}
+
+TEST(OccupancyGrid, SaveAndLoadBothFormats) {
+  Fixture f;
+  f.grid.carve(f.sensor.capture(axisView(0, +1)));
+  f.grid.carve(f.sensor.capture(axisView(1, +1)));
+  for (const char* ext : {".bt", ".ot"}) {
+    const std::string path = testing::TempDir() + "grid_roundtrip" + ext;
+    f.grid.save(path);
+    const OccupancyGrid back = OccupancyGrid::load(path, f.grid.region());
+    EXPECT_EQ(back.dims(), f.grid.dims());
+    EXPECT_EQ(back.snapshot().states(), f.grid.snapshot().states()) << ext;
+    const OccupancyGrid inferred = OccupancyGrid::load(path);
+    EXPECT_GT(inferred.counts()[2], 0);
+    std::remove(path.c_str());
+  }
+  EXPECT_THROW(f.grid.save(testing::TempDir() + "grid.txt"), std::invalid_argument);
+  EXPECT_THROW(OccupancyGrid::load("/nonexistent/grid.bt"), std::runtime_error);
+  const std::string bad = testing::TempDir() + "corrupt.bt";
+  {
+    std::ofstream out(bad);
+    out << "# Octomap OcTree binary file\nid OcTree\nsize 99999\nres 0.1\ndata\n\x01\x02";
+  }
+  EXPECT_THROW(OccupancyGrid::load(bad), std::invalid_argument);
+  {
+    std::ofstream out(bad);
+    out << "hello";
+  }
+  EXPECT_THROW(OccupancyGrid::load(bad), std::invalid_argument);
+  std::remove(bad.c_str());
+}
+
+TEST(OccupancyGrid, LandmarksAreSeenOccupiedVoxelsWithOutwardNormals) {
+  Fixture f;
+  const CameraPose pose = axisView(0, +1);
+  const PointCloud pc = f.sensor.capture(pose);
+  f.grid.carve(pc);
+  const auto k = f.sensor.camera().intrinsics;
+  const auto a = f.grid.pickLandmarks(pc, pose, k, 10, 42, 0, 0);
+  ASSERT_EQ(a.size(), 10u);
+  for (std::size_t n = 0; n < a.size(); ++n) {
+    EXPECT_EQ(a[n].id, int(n));
+    EXPECT_EQ(f.grid.voxelState(a[n].voxel.x(), a[n].voxel.y(), a[n].voxel.z()), VoxelState::Occupied);
+    EXPECT_NEAR(a[n].normal.x(), 1.0, 1e-9);  // the +x face
+    // Voxel face 0.1 m at Z ≈ 3 m with f = fx: (f·0.1/3)² px, half of it.
+    const double side = k.fx * 0.1 / (pose.position().x() - a[n].position.x());
+    EXPECT_NEAR(a[n].minPixels, 0.5 * side * side, 1e-6);
+    EXPECT_EQ(a[n].viewIndex, 0);
+  }
+  // Seeded; excludes voxels already taken.
+  Fixture g;
+  g.grid.carve(pc);
+  const auto same = g.grid.pickLandmarks(pc, pose, k, 10, 42, 0, 0);
+  for (std::size_t n = 0; n < a.size(); ++n) EXPECT_EQ(same[n].voxel, a[n].voxel);
+  const auto more = f.grid.pickLandmarks(pc, pose, k, 1000, 1, 1, 10);
+  EXPECT_EQ(f.grid.landmarks().size(), 10u + more.size());
+  for (const auto& m : more)
+    for (const auto& l : a) EXPECT_NE(m.voxel, l.voxel);
+}
+
+TEST(SurfaceGroundTruth, BoxSurfaceCountAndErrors) {
+  // The box [−0.43, 0.37] × [−0.33, 0.27] × [0.53, 1.33] overlaps voxels −5..3, −4..2, 5..13
+  // of the 0.1 m lattice: its surface voxels are the shell of that 9 × 7 × 9 block.
+  Fixture f;
+  const SurfaceGroundTruth t(f.scene.object, f.grid);
+  EXPECT_EQ(t.size(), 9 * 7 * 9 - 7 * 5 * 7);
+  EXPECT_EQ(t.coverage(f.grid), 0.0);
+  OccupancyGrid tiny(Eigen::AlignedBox3d(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0.3, 0.3, 0.3)), 0.1);
+  EXPECT_THROW(SurfaceGroundTruth(f.scene.object, tiny), std::invalid_argument);
+}
