@@ -2,6 +2,8 @@
 #include <pybind11/eigen.h>
 #include <pybind11/pybind11.h>
 
+#include "humanoid_nbv/core/camera_intrinsics.h"
+#include "humanoid_nbv/core/obstacle.h"
 #include "humanoid_nbv/core/pose.h"
 #include "numpy_convert.h"
 
@@ -80,6 +82,74 @@ world is R = Rz(θz)·Ry(θy)·Rx(θx): θx is the roll, θy the pitch (positive
 
   m.def("pose_l1_distance", &poseL1Distance, py::arg("a"), py::arg("b"),
         "Σ|a − b| over the 6 pose components, angles wrapped (m + rad): D_fp of eq. 12.");
+
+  // Shared contracts of the sensor and the renderer (bound here, in core, so that every later
+  // stage can use them without registering them twice).
+  py::class_<CameraIntrinsics>(m, "CameraIntrinsics", R"doc(
+Pinhole intrinsics (pixels). Image convention: pixel (u, v) with u to the right and v down,
+(0, 0) the top-left pixel, pixel centres at (u + 0.5, v + 0.5). In the head frame (x optical
+axis, y left, z up) the ray through image point (u, v) is (1, −(u − cx)/fx, −(v − cy)/fy).
+)doc")
+      .def(py::init([](int width, int height, double fx, double fy, double cx, double cy) {
+             CameraIntrinsics k;
+             k.width = width;
+             k.height = height;
+             k.fx = fx;
+             k.fy = fy;
+             k.cx = cx;
+             k.cy = cy;
+             k.validate();
+             return k;
+           }),
+           py::arg("width"), py::arg("height"), py::arg("fx"), py::arg("fy"), py::arg("cx"),
+           py::arg("cy"), "Explicit intrinsics (pixels); raises ValueError on bad values.")
+      .def_static("from_horizontal_fov", &CameraIntrinsics::fromHorizontalFov,
+                  py::arg("horizontal_fov_deg"), py::arg("width"), py::arg("height"),
+                  "Square pixels, principal point at the centre, horizontal FOV in degrees.")
+      .def_readwrite("width", &CameraIntrinsics::width, "Pixels.")
+      .def_readwrite("height", &CameraIntrinsics::height, "Pixels.")
+      .def_readwrite("fx", &CameraIntrinsics::fx, "Focal length, pixels.")
+      .def_readwrite("fy", &CameraIntrinsics::fy, "Focal length, pixels.")
+      .def_readwrite("cx", &CameraIntrinsics::cx, "Principal point, pixels.")
+      .def_readwrite("cy", &CameraIntrinsics::cy, "Principal point, pixels.")
+      .def_property_readonly("horizontal_fov_deg", &CameraIntrinsics::horizontalFovDeg, "Degrees.")
+      .def_property_readonly("vertical_fov_deg", &CameraIntrinsics::verticalFovDeg, "Degrees.")
+      .def("scaled", &CameraIntrinsics::scaled, py::arg("width"), py::arg("height"),
+           "The same camera at another resolution.")
+      .def("ray_direction", &CameraIntrinsics::rayDirection, py::arg("u"), py::arg("v"),
+           "Head-frame ray (3,) with x = 1 through image point (u, v).")
+      .def(
+          "project",
+          [](const CameraIntrinsics& k, const ArrayLike& p) {
+            return k.project(toFixed<3, 1>(p, "head-frame point"));
+          },
+          py::arg("point"), "Image point (2,) of a head-frame point (3,) with x > 0.")
+      .def("validate", &CameraIntrinsics::validate, "Raises ValueError naming a bad field.")
+      .def("__repr__", &CameraIntrinsics::toString);
+
+  py::class_<ObstacleBox>(m, "ObstacleBox",
+                          "Known obstacle: an axis-aligned box (world frame, m). occludes_view: "
+                          "seen by the sensor and the renderer (else it only blocks the robot).")
+      .def(py::init([](const ArrayLike& lo, const ArrayLike& hi, bool occludes, std::string name) {
+             const Eigen::Vector3d a = toFixed<3, 1>(lo, "min"), b = toFixed<3, 1>(hi, "max");
+             requireArg(a.allFinite() && b.allFinite() && (b - a).minCoeff() > 0.0,
+                        "obstacle box needs finite corners with max > min on every axis");
+             return ObstacleBox{Eigen::AlignedBox3d(a, b), occludes, std::move(name)};
+           }),
+           py::arg("min"), py::arg("max"), py::arg("occludes_view") = true, py::arg("name") = "")
+      .def_property_readonly(
+          "min", [](const ObstacleBox& o) -> Eigen::Vector3d { return o.box.min(); },
+          "Min corner (3,), m.")
+      .def_property_readonly(
+          "max", [](const ObstacleBox& o) -> Eigen::Vector3d { return o.box.max(); },
+          "Max corner (3,), m.")
+      .def_readwrite("occludes_view", &ObstacleBox::occludesView)
+      .def_readwrite("name", &ObstacleBox::name)
+      .def("__repr__", [](const ObstacleBox& o) {
+        return concat("ObstacleBox(name='", o.name, "', min=[", o.box.min().transpose(), "], max=[",
+                      o.box.max().transpose(),
+                      "], occludes_view=", o.occludesView ? "True" : "False", ")");
+      });
 }
 
 }  // namespace hnbv::python

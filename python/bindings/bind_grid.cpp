@@ -1,10 +1,13 @@
 // humanoid_nbv._core.grid: occupancy grid, planning snapshot, distance field.
+#include <octomap/OcTree.h>
 #include <pybind11/eigen.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
 #include "humanoid_nbv/grid/distance_field.h"
+#include "humanoid_nbv/grid/ground_truth.h"
+#include "humanoid_nbv/grid/occupancy_grid.h"
 #include "humanoid_nbv/grid/snapshot.h"
 #include "numpy_convert.h"
 
@@ -38,6 +41,33 @@ GridSnapshot snapshotFromArray(const ArrayLike& origin, double resolution,
   return {toFixed<3, 1>(origin, "origin"), resolution,
           Eigen::Vector3i(int(array.shape(0)), int(array.shape(1)), int(array.shape(2))),
           std::move(values)};
+}
+
+py::tuple boxTuple(const Eigen::AlignedBox3d& b) {
+  return py::make_tuple(Eigen::Vector3d(b.min()), Eigen::Vector3d(b.max()));
+}
+
+Eigen::AlignedBox3d boxFrom(const ArrayLike& lo, const ArrayLike& hi) {
+  return Eigen::AlignedBox3d(toFixed<3, 1>(lo, "roi_min"), toFixed<3, 1>(hi, "roi_max"));
+}
+
+py::dict statsDict(const CarveStats& c) {
+  py::dict d;
+  d["newly_free"] = c.newlyFree;
+  d["newly_occupied"] = c.newlyOccupied;
+  d["revealed"] = c.revealed;
+  d["free_updates"] = c.freeUpdates;
+  d["occupied_updates"] = c.occupiedUpdates;
+  d["rays"] = c.rays;
+  return d;
+}
+
+py::dict countsDict(const std::array<std::int64_t, 3>& c) {
+  py::dict d;
+  d["free"] = c[0];
+  d["unknown"] = c[1];
+  d["occupied"] = c[2];
+  return d;
 }
 
 }  // namespace
@@ -86,8 +116,7 @@ other voxel is free.
           },
           py::arg("point"), "State of the voxel holding a world point (3,), m.")
       .def(
-          "center",
-          [](const GridSnapshot& s, int i, int j, int k) { return s.center(i, j, k); },
+          "center", [](const GridSnapshot& s, int i, int j, int k) { return s.center(i, j, k); },
           py::arg("i"), py::arg("j"), py::arg("k"), "World centre (3,) of voxel (i, j, k), m.")
       .def(
           "border_voxels",
@@ -103,9 +132,9 @@ other voxel is free.
           "Voxel coordinates (N, 3) int of the voxels in `state` that touch free space.")
       .def("__repr__", [](const GridSnapshot& s) {
         auto c = s.counts();
-        return concat("GridSnapshot(dims=(", s.dims().x(), ", ", s.dims().y(), ", ",
-                      s.dims().z(), "), resolution=", s.resolution(), ", free=", c[0],
-                      ", unknown=", c[1], ", occupied=", c[2], ")");
+        return concat("GridSnapshot(dims=(", s.dims().x(), ", ", s.dims().y(), ", ", s.dims().z(),
+                      "), resolution=", s.resolution(), ", free=", c[0], ", unknown=", c[1],
+                      ", occupied=", c[2], ")");
       });
 
   py::class_<DistanceField> field(m, "DistanceField",
@@ -143,6 +172,247 @@ other voxel is free.
             return out;
           },
           py::arg("points"), "∂distance/∂p (N, 3) at world points (N, 3).");
+
+  py::class_<Landmark>(m, "Landmark", R"doc(
+A landmark (paper §II-C-1): a known occupied voxel seen in a view, with its outward unit normal
+N_i (world) and pmin_i, the pixels it needs to count as visible (eq. 7).
+)doc")
+      .def(py::init([](int id, const ArrayLike& voxel, const ArrayLike& position,
+                       const ArrayLike& normal, double minPixels, int viewIndex) {
+             Landmark l;
+             l.id = id;
+             l.voxel = toFixed<3, 1>(voxel, "voxel").cast<int>();
+             l.position = toFixed<3, 1>(position, "position");
+             l.normal = toFixed<3, 1>(normal, "normal");
+             requireArg(l.position.allFinite() && l.normal.allFinite() && l.normal.norm() > 0,
+                        "landmark position and normal must be finite, the normal non-zero");
+             l.normal.normalize();
+             requireArg(std::isfinite(minPixels) && minPixels > 0, "min_pixels must be positive");
+             l.minPixels = minPixels;
+             l.viewIndex = viewIndex;
+             return l;
+           }),
+           py::arg("id"), py::arg("voxel"), py::arg("position"), py::arg("normal"),
+           py::arg("min_pixels") = 1.0, py::arg("view_index") = 0)
+      .def_readwrite("id", &Landmark::id, "Index in the session's landmark list.")
+      .def_readwrite("voxel", &Landmark::voxel, "(3,) int voxel coordinates in the snapshot.")
+      .def_readwrite("position", &Landmark::position, "(3,) voxel centre, world, m.")
+      .def_readwrite("normal", &Landmark::normal, "(3,) outward unit normal, world.")
+      .def_readwrite("min_pixels", &Landmark::minPixels, "pmin_i, pixels.")
+      .def_readwrite("view_index", &Landmark::viewIndex, "View where it was picked.")
+      .def("__repr__", [](const Landmark& l) {
+        return concat("Landmark(id=", l.id, ", voxel=[", l.voxel.transpose(),
+                      "], min_pixels=", l.minPixels, ", view_index=", l.viewIndex, ")");
+      });
+
+  py::class_<OccupancyGrid>(m, "OccupancyGrid", R"doc(
+OctoMap-backed occupancy grid over a region of interest (ROI), world frame, m.
+
+The ROI is grown to whole voxels of OctoMap's lattice (boundaries at multiples of the
+resolution) and starts at z = 0. Inside it a voxel is UNKNOWN until a ray updates it, then
+OCCUPIED when its log-odds > 0 (p > 0.5), else FREE (OctoMap's default hit 0.7 / miss 0.4,
+clamping 0.12–0.97). By default a voxel ever hit stays OCCUPIED (occupied_is_final). Outside the
+ROI: z < 0 is the ground (OCCUPIED), the rest FREE. Dense log-odds over the ROI, mirrored into
+an octomap::OcTree on save().
+)doc")
+      .def(py::init([](const ArrayLike& lo, const ArrayLike& hi, double r) {
+             return OccupancyGrid(boxFrom(lo, hi), r);
+           }),
+           py::arg("roi_min"), py::arg("roi_max"), py::arg("resolution") = 0.1,
+           "ROI corners (3,), m; resolution (m) > 0.")
+      .def_static(
+          "region_around",
+          [](const Scene& s, double margin) {
+            return boxTuple(OccupancyGrid::regionAround(s, margin));
+          },
+          py::arg("scene"), py::arg("margin") = 0.5,
+          "(min (3,), max (3,)): the object's bounds grown by margin (m), z from 0.")
+      .def_static(
+          "for_scene",
+          [](const Scene& s, double r, double margin) {
+            return OccupancyGrid(OccupancyGrid::regionAround(s, margin), r);
+          },
+          py::arg("scene"), py::arg("resolution") = 0.1, py::arg("margin") = 0.5,
+          "A grid over region_around(scene, margin).")
+      .def_property_readonly("resolution", &OccupancyGrid::resolution, "Voxel edge, m.")
+      .def_property_readonly("origin", &OccupancyGrid::origin, "ROI min corner (3,), m.")
+      .def_property_readonly("dims", &OccupancyGrid::dims, "(nx, ny, nz).")
+      .def_property_readonly(
+          "region", [](const OccupancyGrid& g) { return boxTuple(g.region()); },
+          "(min (3,), max (3,)) of the aligned ROI, m.")
+      .def_property_readonly("num_voxels", &OccupancyGrid::numVoxels)
+      .def_property("occupied_is_final", &OccupancyGrid::occupiedIsFinal,
+                    &OccupancyGrid::setOccupiedIsFinal,
+                    "True (default): a voxel ever hit stays occupied; False: plain log-odds.")
+      .def(
+          "carve",
+          [](OccupancyGrid& g, const PointCloud& pc, const py::object& origin) {
+            const Eigen::Vector3d o =
+                origin.is_none() ? pc.origin : toFixed<3, 1>(origin, "sensor_origin");
+            CarveStats c;
+            {
+              py::gil_scoped_release release;
+              c = g.carve(pc, o);
+            }
+            return statsDict(c);
+          },
+          py::arg("cloud"), py::arg("sensor_origin") = py::none(),
+          "Space carving of one view (rays from sensor_origin, default cloud.origin). Returns "
+          "{'newly_free', 'newly_occupied', 'revealed', 'free_updates', 'occupied_updates', "
+          "'rays'}.")
+      .def(
+          "carve_with_octomap",
+          [](OccupancyGrid& g, const PointCloud& pc, const py::object& origin) {
+            const Eigen::Vector3d o =
+                origin.is_none() ? pc.origin : toFixed<3, 1>(origin, "sensor_origin");
+            CarveStats c;
+            {
+              py::gil_scoped_release release;
+              c = g.carveWithOctomap(pc, o);
+            }
+            return statsDict(c);
+          },
+          py::arg("cloud"), py::arg("sensor_origin") = py::none(),
+          "The same update through OctoMap's insertPointCloud (baseline, plain log-odds).")
+      .def(
+          "state",
+          [](const OccupancyGrid& g, const ArrayLike& points) {
+            auto rows = toRows(points, 3, "points");
+            py::array_t<std::uint8_t> out(rows.rows());
+            auto w = out.mutable_unchecked<1>();
+            for (Eigen::Index n = 0; n < rows.rows(); ++n)
+              w(n) = static_cast<std::uint8_t>(g.state(rows.row(n).transpose()));
+            return out;
+          },
+          py::arg("points"),
+          "States (N,) uint8 (0 free, 1 unknown, 2 occupied) of world points (N, 3), m.")
+      .def("snapshot", &OccupancyGrid::snapshot, "Dense GridSnapshot over the ROI (same lattice).")
+      .def(
+          "log_odds",
+          [](const OccupancyGrid& g) {
+            const Eigen::Vector3i n = g.dims();
+            py::array_t<float> out({n.x(), n.y(), n.z()});
+            float* w = out.mutable_data();
+            for (int i = 0; i < n.x(); ++i)
+              for (int j = 0; j < n.y(); ++j)
+                for (int k = 0; k < n.z(); ++k) *w++ = g.logOdds(i, j, k);
+            return out;
+          },
+          "(nx, ny, nz) float32 log-odds (NaN = unknown), a copy.")
+      .def(
+          "counts", [](const OccupancyGrid& g) { return countsDict(g.counts()); },
+          "{'free': n, 'unknown': n, 'occupied': n} inside the ROI.")
+      .def(
+          "pick_landmarks",
+          [](OccupancyGrid& g, const PointCloud& pc, const CameraPose& pose,
+             const CameraIntrinsics& k, int count, std::uint64_t seed, int viewIndex, int firstId,
+             double fraction) {
+            return g.pickLandmarks(pc, pose, k, count, seed, viewIndex, firstId, fraction);
+          },
+          py::arg("last_view"), py::arg("view_pose"), py::arg("intrinsics"), py::arg("count"),
+          py::arg("seed"), py::arg("view_index"), py::arg("first_id"),
+          py::arg("pmin_fraction") = 0.5, R"doc(
+`count` random OCCUPIED voxels (seeded) hit by the object points of last_view (call after carve),
+excluding this grid's earlier landmarks; normal = mean source-triangle normal facing the camera;
+pmin = max(1, pmin_fraction·(fx·r/Z)·(fy·r/Z)) with Z the voxel centre's depth in view_pose.
+Also appended to `landmarks`.)doc")
+      .def_property_readonly("landmarks", &OccupancyGrid::landmarks,
+                             "Every landmark picked by this grid (copies).")
+      .def("save", &OccupancyGrid::save, py::arg("path"),
+           "Write a .bt (binary, max-likelihood) or .ot (full log-odds) OctoMap file.")
+      .def_static(
+          "load",
+          [](const std::string& path, const py::object& lo, const py::object& hi) {
+            if (lo.is_none() != hi.is_none())
+              throw std::invalid_argument("give both roi_min and roi_max, or neither");
+            if (lo.is_none()) return OccupancyGrid::load(path);
+            return OccupancyGrid::load(path, boxFrom(ArrayLike{lo}, ArrayLike{hi}));
+          },
+          py::arg("path"), py::arg("roi_min") = py::none(), py::arg("roi_max") = py::none(),
+          "Read a .bt/.ot file over the given ROI (default: the tree's bounds). Missing file → "
+          "RuntimeError; corrupt or not an OcTree → ValueError.")
+      .def(
+          "octree_leaf_count", [](const OccupancyGrid& g) { return g.octree().getNumLeafNodes(); },
+          "Leaves of the synced OctoMap octree.")
+      .def(
+          "copy", [](const OccupancyGrid& g) { return OccupancyGrid(g); }, "A deep copy.")
+      .def("__repr__", [](const OccupancyGrid& g) {
+        const auto c = g.counts();
+        return concat("OccupancyGrid(dims=(", g.dims().x(), ", ", g.dims().y(), ", ", g.dims().z(),
+                      "), resolution=", g.resolution(), ", free=", c[0], ", unknown=", c[1],
+                      ", occupied=", c[2], ")");
+      });
+
+  py::class_<SurfaceGroundTruth>(m, "SurfaceGroundTruth", R"doc(
+The object's surface voxelised on a grid's lattice: voxels a triangle (moved 1 µm inwards)
+overlaps and that touch the exterior (voxels connected to the ROI boundary without crossing the
+surface). coverage = the fraction of them OCCUPIED.
+)doc")
+      .def(py::init<const TriangleMesh&, const OccupancyGrid&>(), py::arg("object"),
+           py::arg("grid"), "Raises ValueError unless the object lies inside the grid's ROI.")
+      .def_property_readonly("size", &SurfaceGroundTruth::size, "Number of surface voxels.")
+      .def_property_readonly(
+          "voxels",
+          [](const SurfaceGroundTruth& t) {
+            const auto& v = t.voxels();
+            py::array_t<int> out({static_cast<py::ssize_t>(v.size()), py::ssize_t(3)});
+            auto w = out.mutable_unchecked<2>();
+            for (std::size_t n = 0; n < v.size(); ++n)
+              for (int a = 0; a < 3; ++a) w(n, a) = v[n][a];
+            return out;
+          },
+          "(N, 3) int surface voxel coordinates.")
+      .def(
+          "surface_mask",
+          [](const SurfaceGroundTruth& t) {
+            const Eigen::Vector3i n = t.dims();
+            py::array_t<bool> out({n.x(), n.y(), n.z()});
+            std::copy(t.surfaceMask().begin(), t.surfaceMask().end(), out.mutable_data());
+            return out;
+          },
+          "(nx, ny, nz) bool.")
+      .def(
+          "intersected_mask",
+          [](const SurfaceGroundTruth& t) {
+            const Eigen::Vector3i n = t.dims();
+            py::array_t<bool> out({n.x(), n.y(), n.z()});
+            std::copy(t.intersectedMask().begin(), t.intersectedMask().end(), out.mutable_data());
+            return out;
+          },
+          "(nx, ny, nz) bool: every voxel a triangle overlaps (buried ones included).")
+      .def(
+          "exterior_mask",
+          [](const SurfaceGroundTruth& t) {
+            const Eigen::Vector3i n = t.dims();
+            py::array_t<bool> out({n.x(), n.y(), n.z()});
+            std::copy(t.exteriorMask().begin(), t.exteriorMask().end(), out.mutable_data());
+            return out;
+          },
+          "(nx, ny, nz) bool: space reachable from the ROI boundary.")
+      .def(
+          "coverage",
+          [](const SurfaceGroundTruth& t, const py::object& g) {
+            if (py::isinstance<OccupancyGrid>(g)) return t.coverage(g.cast<const OccupancyGrid&>());
+            return t.coverage(g.cast<const GridSnapshot&>());
+          },
+          py::arg("grid"),
+          "Fraction of surface voxels OCCUPIED in an OccupancyGrid or GridSnapshot.")
+      .def(
+          "exterior_unknown",
+          [](const SurfaceGroundTruth& t, const py::object& g) {
+            if (py::isinstance<OccupancyGrid>(g))
+              return t.exteriorUnknown(g.cast<const OccupancyGrid&>().snapshot());
+            return t.exteriorUnknown(g.cast<const GridSnapshot&>());
+          },
+          py::arg("grid"), "UNKNOWN voxels of the exterior (space still to clear).");
+
+  m.def(
+      "coverage",
+      [](const TriangleMesh& object, const OccupancyGrid& g) {
+        return SurfaceGroundTruth(object, g).coverage(g);
+      },
+      py::arg("object"), py::arg("grid"),
+      "Surface coverage of `object` in `grid` (builds a SurfaceGroundTruth each call).");
 }
 
 }  // namespace hnbv::python

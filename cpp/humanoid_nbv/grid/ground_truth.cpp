@@ -108,7 +108,8 @@ SurfaceGroundTruth::SurfaceGroundTruth(const TriangleMesh& mesh, const Eigen::Ve
   // Surface: intersected voxels next to the exterior (or to free space outside the ROI).
   surfaceMask_.assign(n, 0);
   auto open = [&](int i, int j, int k) {
-    if (k < 0) return origin.z() + resolution * (k + 0.5) >= 0.0;  // below: ground unless ROI starts above
+    if (k < 0)
+      return origin.z() + resolution * (k + 0.5) >= 0.0;  // below: ground unless ROI starts above
     if (i < 0 || j < 0 || i >= nx || j >= ny || k >= nz) return true;
     return exterior_[idx(i, j, k)] != 0;
   };

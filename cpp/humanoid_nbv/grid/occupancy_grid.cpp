@@ -17,7 +17,8 @@ namespace hnbv {
 namespace {
 constexpr std::int64_t kMaxVoxels = std::int64_t(1) << 26;
 constexpr int kKeyOffset = 32768;  // octomap's tree_max_val for 16 levels
-constexpr double kNudge = 1e-6;    // m along the ray: a hit on a voxel boundary marks the voxel behind
+constexpr double kNudge =
+    1e-6;  // m along the ray: a hit on a voxel boundary marks the voxel behind
 
 inline VoxelState stateOf(float l) {
   if (std::isnan(l)) return VoxelState::Unknown;
@@ -38,7 +39,8 @@ std::string extensionOf(const std::string& path) {
   const auto dot = path.find_last_of('.');
   if (dot == std::string::npos) return "";
   std::string ext = path.substr(dot);
-  std::transform(ext.begin(), ext.end(), ext.begin(), [](unsigned char c) { return std::tolower(c); });
+  std::transform(ext.begin(), ext.end(), ext.begin(),
+                 [](unsigned char c) { return std::tolower(c); });
   return ext;
 }
 }  // namespace
@@ -52,13 +54,14 @@ OccupancyGrid::OccupancyGrid(const Eigen::AlignedBox3d& roi, double resolution)
   requireArg(!roi.isEmpty() && (roi.max() - roi.min()).minCoeff() > 0.0,
              "region of interest is empty: min (", roi.min().transpose(), ") max (",
              roi.max().transpose(), ")");
-  requireArg(roi.max().z() > 0.0, "region of interest lies below the ground (max z = ",
-             roi.max().z(), " m)");
+  requireArg(roi.max().z() > 0.0,
+             "region of interest lies below the ground (max z = ", roi.max().z(), " m)");
   Eigen::Vector3d lo = roi.min(), hi = roi.max();
   lo.z() = 0.0;
   Eigen::Vector3i kmin, kmax;
   for (int a = 0; a < 3; ++a) {
-    const double l = std::floor(lo[a] / resolution + 1e-9), h = std::ceil(hi[a] / resolution - 1e-9);
+    const double l = std::floor(lo[a] / resolution + 1e-9),
+                 h = std::ceil(hi[a] / resolution - 1e-9);
     requireArg(l > -kKeyOffset + 1 && h < kKeyOffset - 1, "region of interest exceeds OctoMap's ",
                "key range of ±", (kKeyOffset - 1) * resolution, " m at resolution ", resolution);
     kmin[a] = int(l);
@@ -68,7 +71,8 @@ OccupancyGrid::OccupancyGrid(const Eigen::AlignedBox3d& roi, double resolution)
   dims_ = kmax - kmin;
   const std::int64_t n = std::int64_t(dims_.x()) * dims_.y() * dims_.z();
   requireArg(n <= kMaxVoxels, "region of interest holds ", n, " voxels at ", resolution,
-             " m, more than the limit of ", kMaxVoxels, ": use a coarser resolution or a smaller region");
+             " m, more than the limit of ", kMaxVoxels,
+             ": use a coarser resolution or a smaller region");
   origin_ = kmin.cast<double>() * resolution;
   region_ = Eigen::AlignedBox3d(origin_, kmax.cast<double>() * resolution);
   logOdds_.assign(std::size_t(n), std::numeric_limits<float>::quiet_NaN());
@@ -392,7 +396,8 @@ std::vector<Landmark> OccupancyGrid::pickLandmarks(const PointCloud& view, const
     l.voxel = Eigen::Vector3i(vi, vj, vk);
     l.position = origin_ + resolution_ * (Eigen::Vector3d(vi, vj, vk).array() + 0.5).matrix();
     Eigen::Vector3d nrm = normalSum[c];
-    l.normal = nrm.norm() > 0 ? nrm.normalized() : Eigen::Vector3d(-(l.position - view.origin).normalized());
+    l.normal = nrm.norm() > 0 ? nrm.normalized()
+                              : Eigen::Vector3d(-(l.position - view.origin).normalized());
     const double z = (Rt * (l.position - pose.position())).x();
     const double side = z > 1e-9 ? resolution_ / z : 0.0;
     l.minPixels = std::max(1.0, pminFraction * (k.fx * side) * (k.fy * side));
@@ -473,21 +478,24 @@ std::unique_ptr<octomap::OcTree> readTree(const std::string& path) {
     auto tree = std::make_unique<octomap::OcTree>(0.1);
     std::ifstream s(path, std::ios::binary);
     if (!tree->readBinary(s) || s.bad())
-      throw std::invalid_argument(concat("'", path, "' is not a valid OctoMap .bt file (corrupt or truncated)"));
+      throw std::invalid_argument(
+          concat("'", path, "' is not a valid OctoMap .bt file (corrupt or truncated)"));
     return tree;
   }
   if (first.rfind("# Octomap OcTree file", 0) == 0) {
     std::unique_ptr<octomap::AbstractOcTree> abstract(octomap::AbstractOcTree::read(path));
     if (!abstract)
-      throw std::invalid_argument(concat("'", path, "' is not a valid OctoMap .ot file (corrupt or truncated)"));
+      throw std::invalid_argument(
+          concat("'", path, "' is not a valid OctoMap .ot file (corrupt or truncated)"));
     auto* tree = dynamic_cast<octomap::OcTree*>(abstract.get());
     if (!tree)
-      throw std::invalid_argument(concat("'", path, "' holds an OctoMap ", abstract->getTreeType(),
-                                         ", not an OcTree"));
+      throw std::invalid_argument(
+          concat("'", path, "' holds an OctoMap ", abstract->getTreeType(), ", not an OcTree"));
     abstract.release();
     return std::unique_ptr<octomap::OcTree>(tree);
   }
-  throw std::invalid_argument(concat("'", path, "' is not an OctoMap .bt/.ot file (no OctoMap header)"));
+  throw std::invalid_argument(
+      concat("'", path, "' is not an OctoMap .bt/.ot file (no OctoMap header)"));
 }
 }  // namespace
 
@@ -503,7 +511,8 @@ OccupancyGrid OccupancyGrid::load(const std::string& path, const Eigen::AlignedB
 
 OccupancyGrid OccupancyGrid::load(const std::string& path) {
   auto tree = readTree(path);
-  requireArg(tree->getNumLeafNodes() > 0, "'", path, "' holds an empty tree: pass the region of interest");
+  requireArg(tree->getNumLeafNodes() > 0, "'", path,
+             "' holds an empty tree: pass the region of interest");
   double x0, y0, z0, x1, y1, z1;
   tree->getMetricMin(x0, y0, z0);
   tree->getMetricMax(x1, y1, z1);

@@ -46,12 +46,12 @@ namespace hnbv {
 
 /// Voxels whose state changed in one carve() (each voxel counted once per call).
 struct CarveStats {
-  std::int64_t newlyFree = 0;      ///< became FREE (from UNKNOWN or OCCUPIED)
-  std::int64_t newlyOccupied = 0;  ///< became OCCUPIED (from UNKNOWN or FREE)
-  std::int64_t revealed = 0;       ///< were UNKNOWN and are now known
-  std::int64_t freeUpdates = 0;    ///< distinct ROI voxels updated as free (miss)
+  std::int64_t newlyFree = 0;        ///< became FREE (from UNKNOWN or OCCUPIED)
+  std::int64_t newlyOccupied = 0;    ///< became OCCUPIED (from UNKNOWN or FREE)
+  std::int64_t revealed = 0;         ///< were UNKNOWN and are now known
+  std::int64_t freeUpdates = 0;      ///< distinct ROI voxels updated as free (miss)
   std::int64_t occupiedUpdates = 0;  ///< distinct ROI voxels updated as occupied (hit)
-  std::int64_t rays = 0;           ///< rays cast (hits + free rays)
+  std::int64_t rays = 0;             ///< rays cast (hits + free rays)
 };
 
 class OccupancyGrid {
@@ -164,7 +164,7 @@ class OccupancyGrid {
   std::vector<std::uint32_t> stamp_;                     // per-carve dedup (2·scan, 2·scan + 1)
   std::uint32_t scan_ = 0;
   bool occupiedIsFinal_ = true;
-  mutable std::vector<std::int64_t> dirty_;              // voxels changed since the last sync
+  mutable std::vector<std::int64_t> dirty_;  // voxels changed since the last sync
   mutable std::vector<std::uint8_t> dirtyFlag_;
   mutable std::unique_ptr<octomap::OcTree> tree_;
   std::vector<Landmark> landmarks_;

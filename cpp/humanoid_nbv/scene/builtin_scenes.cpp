@@ -12,15 +12,15 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 
 TriangleMesh box(double x0, double y0, double z0, double x1, double y1, double z1) {
-  return TriangleMesh::box(Eigen::AlignedBox3d(Eigen::Vector3d(x0, y0, z0),
-                                               Eigen::Vector3d(x1, y1, z1)));
+  return TriangleMesh::box(
+      Eigen::AlignedBox3d(Eigen::Vector3d(x0, y0, z0), Eigen::Vector3d(x1, y1, z1)));
 }
 
 /// Hexahedron from 8 corners indexed like TriangleMesh::box (bit 0, 1, 2 = the three local
 /// axes, which must form a right-handed frame), so the faces keep outward normals.
 TriangleMesh hexahedron(const Eigen::Vector3d (&c)[8]) {
-  TriangleMesh m = TriangleMesh::box(
-      Eigen::AlignedBox3d(Eigen::Vector3d::Zero(), Eigen::Vector3d::Ones()));
+  TriangleMesh m =
+      TriangleMesh::box(Eigen::AlignedBox3d(Eigen::Vector3d::Zero(), Eigen::Vector3d::Ones()));
   for (int i = 0; i < 8; ++i) m.vertices.row(i) = c[i].transpose();
   return m;
 }
@@ -59,8 +59,8 @@ TriangleMesh roof(double x0, double x1, double y0, double y1, double z0, double 
   m.vertices.resize(6, 3);
   m.vertices << x0, y0, z0, x0, y1, z0, x0, ym, z1, x1, y0, z0, x1, y1, z0, x1, ym, z1;
   m.faces.resize(8, 3);
-  m.faces << 0, 2, 1,  // x−
-      3, 4, 5,         // x+
+  m.faces << 0, 2, 1,    // x−
+      3, 4, 5,           // x+
       0, 1, 4, 0, 4, 3,  // underside (ceiling)
       0, 3, 5, 0, 5, 2,  // front slope
       1, 2, 5, 1, 5, 4;  // back slope
@@ -166,7 +166,8 @@ Scene builtinScene(const std::string& name) {
   } else {
     std::string names;
     for (const auto& n : builtinSceneNames()) names += (names.empty() ? "" : ", ") + n;
-    throw std::invalid_argument(concat("unknown built-in scene '", name, "'; valid names: ", names));
+    throw std::invalid_argument(
+        concat("unknown built-in scene '", name, "'; valid names: ", names));
   }
   s.validate();
   return s;

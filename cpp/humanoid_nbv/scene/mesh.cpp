@@ -25,10 +25,10 @@ void TriangleMesh::validate() const {
     for (int c = 0; c < 3; ++c)
       requireArg(faces(f, c) >= 0 && faces(f, c) < n, "mesh face ", f, " has vertex index ",
                  faces(f, c), " outside [0, ", n, ")");
-    requireArg(faces(f, 0) != faces(f, 1) && faces(f, 1) != faces(f, 2) &&
-                   faces(f, 0) != faces(f, 2),
-               "mesh face ", f, " is degenerate: repeated vertex index (", faces(f, 0), ", ",
-               faces(f, 1), ", ", faces(f, 2), ")");
+    requireArg(
+        faces(f, 0) != faces(f, 1) && faces(f, 1) != faces(f, 2) && faces(f, 0) != faces(f, 2),
+        "mesh face ", f, " is degenerate: repeated vertex index (", faces(f, 0), ", ", faces(f, 1),
+        ", ", faces(f, 2), ")");
     const Eigen::Vector3d a = corner(int(f), 0), b = corner(int(f), 1), c = corner(int(f), 2);
     const double area = 0.5 * (b - a).cross(c - a).norm();
     requireArg(area > minArea, "mesh face ", f, " is degenerate: area ", area,
@@ -154,8 +154,8 @@ TriangleMesh TriangleMesh::sphere(const Eigen::Vector3d& center, double radius, 
 
 TriangleMesh TriangleMesh::cylinder(const Eigen::Vector3d& base, double radius, double height,
                                     int segments) {
-  requireArg(base.allFinite() && std::isfinite(radius) && radius > 0.0 &&
-                 std::isfinite(height) && height > 0.0,
+  requireArg(base.allFinite() && std::isfinite(radius) && radius > 0.0 && std::isfinite(height) &&
+                 height > 0.0,
              "cylinder needs a finite base, positive radius and height");
   requireArg(segments >= 3, "cylinder needs at least 3 segments, got ", segments);
   TriangleMesh m;

@@ -22,8 +22,8 @@ void StereoCamera::validate() const {
              "disparity step must be ≥ 0 px (0 = no quantisation), got ", disparityStep);
   requireArg(std::isfinite(noiseSigma) && noiseSigma >= 0.0,
              "disparity noise sigma must be ≥ 0 px, got ", noiseSigma);
-  requireArg(std::isfinite(minRange) && minRange > 0.0, "minRange must be positive, got ",
-             minRange, " m");
+  requireArg(std::isfinite(minRange) && minRange > 0.0, "minRange must be positive, got ", minRange,
+             " m");
   requireArg(std::isfinite(maxRange) && maxRange > minRange,
              "maxRange must be finite and greater than minRange, got ", maxRange, " m");
 }

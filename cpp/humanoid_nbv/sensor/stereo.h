@@ -13,12 +13,12 @@
 namespace hnbv {
 
 struct StereoCamera {
-  CameraIntrinsics intrinsics;  ///< left (reference) camera; its pose is the CameraPose
-  double baseline = 0.12;       ///< m, between the two optical centres
+  CameraIntrinsics intrinsics;        ///< left (reference) camera; its pose is the CameraPose
+  double baseline = 0.12;             ///< m, between the two optical centres
   double disparityStep = 1.0 / 16.0;  ///< px: disparities are rounded to multiples of this
-  double noiseSigma = 0.0;      ///< px, Gaussian noise on the disparity before rounding; 0 = off
-  double minRange = 0.3;        ///< m along the optical axis: closer surfaces give no match
-  double maxRange = 10.0;       ///< m along the optical axis: farther surfaces are not seen
+  double noiseSigma = 0.0;  ///< px, Gaussian noise on the disparity before rounding; 0 = off
+  double minRange = 0.3;    ///< m along the optical axis: closer surfaces give no match
+  double maxRange = 10.0;   ///< m along the optical axis: farther surfaces are not seen
 
   /// HRP-2-like head: 25° horizontal field of view at 320×240 (fx = fy ≈ 721.7 px, square pixels,
   /// principal point at the centre), 0.12 m baseline, 1/16 px disparity step (a semi-global
@@ -51,16 +51,17 @@ struct DisparityMap {
 /// Z < minRange → NaN, else d = f·b/Z, plus N(0, noiseSigma²) noise (std::mt19937_64 seeded with
 /// `seed`, one draw per valid pixel in row-major order), rounded to disparityStep; a noisy value
 /// outside the valid range becomes NaN. The depth image must match the camera's resolution.
-DisparityMap toDisparity(const DepthImage& depth, const StereoCamera& camera, std::uint64_t seed = 0);
+DisparityMap toDisparity(const DepthImage& depth, const StereoCamera& camera,
+                         std::uint64_t seed = 0);
 
 /// World-frame point cloud of one view.
 struct PointCloud {
   using Points = Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor>;
   Eigen::Vector3d origin = Eigen::Vector3d::Zero();  ///< camera centre C (world, m)
-  Points points;                      ///< N×3 surface points, world, m (Z = f·b/d along each ray)
-  std::vector<int> triangleIds;       ///< N: object face id (≥ 0), kObstacleHit or kGroundHit
-  Points normals;                     ///< N×3 unit normals of the source surface, turned to
-                                      ///< face the camera (zero rows never occur)
+  Points points;                 ///< N×3 surface points, world, m (Z = f·b/d along each ray)
+  std::vector<int> triangleIds;  ///< N: object face id (≥ 0), kObstacleHit or kGroundHit
+  Points normals;                ///< N×3 unit normals of the source surface, turned to
+                                 ///< face the camera (zero rows never occur)
   Eigen::Matrix<int, Eigen::Dynamic, 2, Eigen::RowMajor> pixels;  ///< N×2 (u, v)
   /// M×3 ends of the rays that saw nothing within maxRange: the point at Z = maxRange along the
   /// pixel's ray (world, m). Carving clears space from the origin to each of them.

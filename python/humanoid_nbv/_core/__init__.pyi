@@ -3,7 +3,9 @@ humanoid_nbv compiled engine (one submodule per pipeline stage)
 """
 from __future__ import annotations
 from . import core
+from . import scene
+from . import sensor
 from . import grid
-__all__: list[str] = ['core', 'grid']
+__all__: list[str] = ['core', 'grid', 'scene', 'sensor']
 __pybind11_version__: tuple[int, int, int]
 __version__: str = '0.1.0'

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['CameraPose', 'euler_from_rotation', 'pose_l1_distance', 'rotation_from_euler', 'wrap_angle']
+__all__: list[str] = ['CameraIntrinsics', 'CameraPose', 'ObstacleBox', 'euler_from_rotation', 'pose_l1_distance', 'rotation_from_euler', 'wrap_angle']
 class CameraPose:
     """
     Camera pose: position C (world frame, metres) and angles Θ = (θx, θy, θz) (radians).
@@ -86,6 +86,117 @@ class CameraPose:
     def yaw(self) -> float:
         """
         θz, rad.
+        """
+class CameraIntrinsics:
+    """
+    Pinhole intrinsics (pixels). Image convention: pixel (u, v) with u to the right and v down,
+    (0, 0) the top-left pixel, pixel centres at (u + 0.5, v + 0.5). In the head frame (x optical
+    axis, y left, z up) the ray through image point (u, v) is (1, −(u − cx)/fx, −(v − cy)/fy).
+    """
+    @staticmethod
+    def from_horizontal_fov(horizontal_fov_deg: float, width: int, height: int) -> CameraIntrinsics:
+        """
+        Square pixels, principal point at the centre, horizontal FOV in degrees.
+        """
+    def __init__(self, width: int, height: int, fx: float, fy: float, cx: float, cy: float) -> None:
+        """
+        Explicit intrinsics (pixels); raises ValueError on bad values.
+        """
+    def __repr__(self) -> str:
+        ...
+    def project(self, point: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        Image point (2,) of a head-frame point (3,) with x > 0.
+        """
+    def ray_direction(self, u: float, v: float) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        Head-frame ray (3,) with x = 1 through image point (u, v).
+        """
+    def scaled(self, width: int, height: int) -> CameraIntrinsics:
+        """
+        The same camera at another resolution.
+        """
+    def validate(self) -> None:
+        """
+        Raises ValueError naming a bad field.
+        """
+    @property
+    def cx(self) -> float:
+        """
+        Principal point, pixels.
+        """
+    @cx.setter
+    def cx(self, arg0: float) -> None:
+        ...
+    @property
+    def cy(self) -> float:
+        """
+        Principal point, pixels.
+        """
+    @cy.setter
+    def cy(self, arg0: float) -> None:
+        ...
+    @property
+    def fx(self) -> float:
+        """
+        Focal length, pixels.
+        """
+    @fx.setter
+    def fx(self, arg0: float) -> None:
+        ...
+    @property
+    def fy(self) -> float:
+        """
+        Focal length, pixels.
+        """
+    @fy.setter
+    def fy(self, arg0: float) -> None:
+        ...
+    @property
+    def height(self) -> int:
+        """
+        Pixels.
+        """
+    @height.setter
+    def height(self, arg0: int) -> None:
+        ...
+    @property
+    def horizontal_fov_deg(self) -> float:
+        """
+        Degrees.
+        """
+    @property
+    def vertical_fov_deg(self) -> float:
+        """
+        Degrees.
+        """
+    @property
+    def width(self) -> int:
+        """
+        Pixels.
+        """
+    @width.setter
+    def width(self, arg0: int) -> None:
+        ...
+class ObstacleBox:
+    """
+    Known obstacle: an axis-aligned box (world frame, m). occludes_view: seen by the sensor and the renderer (else it only blocks the robot).
+    """
+    name: str
+    occludes_view: bool
+    def __init__(self, min: numpy.typing.ArrayLike, max: numpy.typing.ArrayLike, occludes_view: bool = True, name: str = '') -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    @property
+    def max(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        Max corner (3,), m.
+        """
+    @property
+    def min(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        Min corner (3,), m.
         """
 def euler_from_rotation(rotation: numpy.typing.ArrayLike, tolerance: float = 1e-06) -> numpy.typing.NDArray[numpy.float64]:
     """

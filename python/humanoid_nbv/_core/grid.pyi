@@ -2,10 +2,13 @@
 Occupancy grid over the region of interest, planning snapshots, distance field.
 """
 from __future__ import annotations
+import humanoid_nbv._core.core
+import humanoid_nbv._core.scene
+import humanoid_nbv._core.sensor
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['DistanceField', 'GridSnapshot', 'VoxelState']
+__all__: list[str] = ['DistanceField', 'GridSnapshot', 'Landmark', 'OccupancyGrid', 'SurfaceGroundTruth', 'VoxelState', 'coverage']
 class VoxelState:
     """
     Voxel state (uint8 values in snapshot arrays).
@@ -156,3 +159,215 @@ class DistanceField:
         """
         ∂distance/∂p (N, 3) at world points (N, 3).
         """
+class Landmark:
+    """
+    A landmark (paper §II-C-1): a known occupied voxel seen in a view, with its outward unit normal
+    N_i (world) and pmin_i, the pixels it needs to count as visible (eq. 7).
+    """
+    def __init__(self, id: int, voxel: numpy.typing.ArrayLike, position: numpy.typing.ArrayLike, normal: numpy.typing.ArrayLike, min_pixels: float = 1.0, view_index: int = 0) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    @property
+    def id(self) -> int:
+        """
+        Index in the session's landmark list.
+        """
+    @id.setter
+    def id(self, arg0: int) -> None:
+        ...
+    @property
+    def min_pixels(self) -> float:
+        """
+        pmin_i, pixels.
+        """
+    @min_pixels.setter
+    def min_pixels(self, arg0: float) -> None:
+        ...
+    @property
+    def normal(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (3,) outward unit normal, world.
+        """
+    @normal.setter
+    def normal(self, arg0: numpy.typing.NDArray[numpy.float64]) -> None:
+        ...
+    @property
+    def position(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (3,) voxel centre, world, m.
+        """
+    @position.setter
+    def position(self, arg0: numpy.typing.NDArray[numpy.float64]) -> None:
+        ...
+    @property
+    def view_index(self) -> int:
+        """
+        View where it was picked.
+        """
+    @view_index.setter
+    def view_index(self, arg0: int) -> None:
+        ...
+    @property
+    def voxel(self) -> numpy.typing.NDArray[numpy.int32]:
+        """
+        (3,) int voxel coordinates in the snapshot.
+        """
+    @voxel.setter
+    def voxel(self, arg0: numpy.typing.NDArray[numpy.int32]) -> None:
+        ...
+class OccupancyGrid:
+    """
+    OctoMap-backed occupancy grid over a region of interest (ROI), world frame, m.
+    
+    The ROI is grown to whole voxels of OctoMap's lattice (boundaries at multiples of the
+    resolution) and starts at z = 0. Inside it a voxel is UNKNOWN until a ray updates it, then
+    OCCUPIED when its log-odds > 0 (p > 0.5), else FREE (OctoMap's default hit 0.7 / miss 0.4,
+    clamping 0.12–0.97). By default a voxel ever hit stays OCCUPIED (occupied_is_final). Outside the
+    ROI: z < 0 is the ground (OCCUPIED), the rest FREE. Dense log-odds over the ROI, mirrored into
+    an octomap::OcTree on save().
+    """
+    @staticmethod
+    def for_scene(scene: humanoid_nbv._core.scene.Scene, resolution: float = 0.1, margin: float = 0.5) -> OccupancyGrid:
+        """
+        A grid over region_around(scene, margin).
+        """
+    @staticmethod
+    def load(path: str, roi_min: typing.Any = None, roi_max: typing.Any = None) -> OccupancyGrid:
+        """
+        Read a .bt/.ot file over the given ROI (default: the tree's bounds). Missing file → RuntimeError; corrupt or not an OcTree → ValueError.
+        """
+    @staticmethod
+    def region_around(scene: humanoid_nbv._core.scene.Scene, margin: float = 0.5) -> tuple:
+        """
+        (min (3,), max (3,)): the object's bounds grown by margin (m), z from 0.
+        """
+    def __init__(self, roi_min: numpy.typing.ArrayLike, roi_max: numpy.typing.ArrayLike, resolution: float = 0.1) -> None:
+        """
+        ROI corners (3,), m; resolution (m) > 0.
+        """
+    def __repr__(self) -> str:
+        ...
+    def carve(self, cloud: humanoid_nbv._core.sensor.PointCloud, sensor_origin: typing.Any = None) -> dict:
+        """
+        Space carving of one view (rays from sensor_origin, default cloud.origin). Returns {'newly_free', 'newly_occupied', 'revealed', 'free_updates', 'occupied_updates', 'rays'}.
+        """
+    def carve_with_octomap(self, cloud: humanoid_nbv._core.sensor.PointCloud, sensor_origin: typing.Any = None) -> dict:
+        """
+        The same update through OctoMap's insertPointCloud (baseline, plain log-odds).
+        """
+    def copy(self) -> OccupancyGrid:
+        """
+        A deep copy.
+        """
+    def counts(self) -> dict:
+        """
+        {'free': n, 'unknown': n, 'occupied': n} inside the ROI.
+        """
+    def log_odds(self) -> numpy.typing.NDArray[numpy.float32]:
+        """
+        (nx, ny, nz) float32 log-odds (NaN = unknown), a copy.
+        """
+    def octree_leaf_count(self) -> int:
+        """
+        Leaves of the synced OctoMap octree.
+        """
+    def pick_landmarks(self, last_view: humanoid_nbv._core.sensor.PointCloud, view_pose: humanoid_nbv._core.core.CameraPose, intrinsics: humanoid_nbv._core.core.CameraIntrinsics, count: int, seed: int, view_index: int, first_id: int, pmin_fraction: float = 0.5) -> list[Landmark]:
+        """
+        `count` random OCCUPIED voxels (seeded) hit by the object points of last_view (call after carve),
+        excluding this grid's earlier landmarks; normal = mean source-triangle normal facing the camera;
+        pmin = max(1, pmin_fraction·(fx·r/Z)·(fy·r/Z)) with Z the voxel centre's depth in view_pose.
+        Also appended to `landmarks`.
+        """
+    def save(self, path: str) -> None:
+        """
+        Write a .bt (binary, max-likelihood) or .ot (full log-odds) OctoMap file.
+        """
+    def snapshot(self) -> GridSnapshot:
+        """
+        Dense GridSnapshot over the ROI (same lattice).
+        """
+    def state(self, points: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.uint8]:
+        """
+        States (N,) uint8 (0 free, 1 unknown, 2 occupied) of world points (N, 3), m.
+        """
+    @property
+    def dims(self) -> numpy.typing.NDArray[numpy.int32]:
+        """
+        (nx, ny, nz).
+        """
+    @property
+    def landmarks(self) -> list[Landmark]:
+        """
+        Every landmark picked by this grid (copies).
+        """
+    @property
+    def num_voxels(self) -> int:
+        ...
+    @property
+    def occupied_is_final(self) -> bool:
+        """
+        True (default): a voxel ever hit stays occupied; False: plain log-odds.
+        """
+    @occupied_is_final.setter
+    def occupied_is_final(self, arg1: bool) -> None:
+        ...
+    @property
+    def origin(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        ROI min corner (3,), m.
+        """
+    @property
+    def region(self) -> tuple:
+        """
+        (min (3,), max (3,)) of the aligned ROI, m.
+        """
+    @property
+    def resolution(self) -> float:
+        """
+        Voxel edge, m.
+        """
+class SurfaceGroundTruth:
+    """
+    The object's surface voxelised on a grid's lattice: voxels a triangle (moved 1 µm inwards)
+    overlaps and that touch the exterior (voxels connected to the ROI boundary without crossing the
+    surface). coverage = the fraction of them OCCUPIED.
+    """
+    def __init__(self, object: humanoid_nbv._core.scene.TriangleMesh, grid: OccupancyGrid) -> None:
+        """
+        Raises ValueError unless the object lies inside the grid's ROI.
+        """
+    def coverage(self, grid: typing.Any) -> float:
+        """
+        Fraction of surface voxels OCCUPIED in an OccupancyGrid or GridSnapshot.
+        """
+    def exterior_mask(self) -> numpy.ndarray[bool]:
+        """
+        (nx, ny, nz) bool: space reachable from the ROI boundary.
+        """
+    def exterior_unknown(self, grid: typing.Any) -> int:
+        """
+        UNKNOWN voxels of the exterior (space still to clear).
+        """
+    def intersected_mask(self) -> numpy.ndarray[bool]:
+        """
+        (nx, ny, nz) bool: every voxel a triangle overlaps (buried ones included).
+        """
+    def surface_mask(self) -> numpy.ndarray[bool]:
+        """
+        (nx, ny, nz) bool.
+        """
+    @property
+    def size(self) -> int:
+        """
+        Number of surface voxels.
+        """
+    @property
+    def voxels(self) -> numpy.typing.NDArray[numpy.int32]:
+        """
+        (N, 3) int surface voxel coordinates.
+        """
+def coverage(object: humanoid_nbv._core.scene.TriangleMesh, grid: OccupancyGrid) -> float:
+    """
+    Surface coverage of `object` in `grid` (builds a SurfaceGroundTruth each call).
+    """

@@ -49,7 +49,8 @@ struct Fixture {
 }  // namespace
 
 TEST(OccupancyGrid, LatticeAndInitialState) {
-  OccupancyGrid g(Eigen::AlignedBox3d(Eigen::Vector3d(-1.04, -0.5, 0.3), Eigen::Vector3d(1.01, 0.5, 2.0)), 0.1);
+  OccupancyGrid g(
+      Eigen::AlignedBox3d(Eigen::Vector3d(-1.04, -0.5, 0.3), Eigen::Vector3d(1.01, 0.5, 2.0)), 0.1);
   EXPECT_NEAR(g.origin().x(), -1.1, 1e-12);
   EXPECT_NEAR(g.origin().z(), 0.0, 1e-12);
   EXPECT_NEAR(g.region().max().x(), 1.1, 1e-12);
@@ -61,10 +62,12 @@ TEST(OccupancyGrid, LatticeAndInitialState) {
   const GridSnapshot s = g.snapshot();
   EXPECT_EQ(s.dims(), g.dims());
   EXPECT_EQ(s.counts()[1], g.numVoxels());
-  EXPECT_THROW(OccupancyGrid(Eigen::AlignedBox3d(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 1, 1)), 0.0),
-               std::invalid_argument);
-  EXPECT_THROW(OccupancyGrid(Eigen::AlignedBox3d(Eigen::Vector3d(0, 0, -2), Eigen::Vector3d(1, 1, -1)), 0.1),
-               std::invalid_argument);
+  EXPECT_THROW(
+      OccupancyGrid(Eigen::AlignedBox3d(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 1, 1)), 0.0),
+      std::invalid_argument);
+  EXPECT_THROW(
+      OccupancyGrid(Eigen::AlignedBox3d(Eigen::Vector3d(0, 0, -2), Eigen::Vector3d(1, 1, -1)), 0.1),
+      std::invalid_argument);
 }
 
 TEST(OccupancyGrid, SixAxisViewsCoverTheBox) {
@@ -210,7 +213,8 @@ TEST(OccupancyGrid, LandmarksAreSeenOccupiedVoxelsWithOutwardNormals) {
   ASSERT_EQ(a.size(), 10u);
   for (std::size_t n = 0; n < a.size(); ++n) {
     EXPECT_EQ(a[n].id, int(n));
-    EXPECT_EQ(f.grid.voxelState(a[n].voxel.x(), a[n].voxel.y(), a[n].voxel.z()), VoxelState::Occupied);
+    EXPECT_EQ(f.grid.voxelState(a[n].voxel.x(), a[n].voxel.y(), a[n].voxel.z()),
+              VoxelState::Occupied);
     EXPECT_NEAR(a[n].normal.x(), 1.0, 1e-9);  // the +x face
     // Voxel face 0.1 m at Z ≈ 3 m with f = fx: (f·0.1/3)² px, half of it.
     const double side = k.fx * 0.1 / (pose.position().x() - a[n].position.x());
@@ -235,6 +239,7 @@ TEST(SurfaceGroundTruth, BoxSurfaceCountAndErrors) {
   const SurfaceGroundTruth t(f.scene.object, f.grid);
   EXPECT_EQ(t.size(), 9 * 7 * 9 - 7 * 5 * 7);
   EXPECT_EQ(t.coverage(f.grid), 0.0);
-  OccupancyGrid tiny(Eigen::AlignedBox3d(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0.3, 0.3, 0.3)), 0.1);
+  OccupancyGrid tiny(Eigen::AlignedBox3d(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(0.3, 0.3, 0.3)),
+                     0.1);
   EXPECT_THROW(SurfaceGroundTruth(f.scene.object, tiny), std::invalid_argument);
 }

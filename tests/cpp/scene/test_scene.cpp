@@ -19,7 +19,8 @@ double signedVolume(const TriangleMesh& m) {
 }  // namespace
 
 TEST(TriangleMesh, PrimitivesAreClosedAndOutward) {
-  const auto box = TriangleMesh::box(Eigen::AlignedBox3d(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 2, 3)));
+  const auto box =
+      TriangleMesh::box(Eigen::AlignedBox3d(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 2, 3)));
   EXPECT_NEAR(signedVolume(box), 6.0, 1e-12);
   EXPECT_NEAR(box.area(), 2 * (2 + 3 + 6), 1e-12);
   const auto n = box.faceNormals();
@@ -34,7 +35,8 @@ TEST(TriangleMesh, PrimitivesAreClosedAndOutward) {
 }
 
 TEST(TriangleMesh, ValidationNamesTheProblem) {
-  TriangleMesh m = TriangleMesh::box(Eigen::AlignedBox3d(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 1, 1)));
+  TriangleMesh m =
+      TriangleMesh::box(Eigen::AlignedBox3d(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 1, 1)));
   auto nan = m;
   nan.vertices(3, 1) = std::numeric_limits<double>::quiet_NaN();
   EXPECT_THROW(nan.validate(), std::invalid_argument);
@@ -57,7 +59,8 @@ TEST(TriangleMesh, ValidationNamesTheProblem) {
 }
 
 TEST(TriangleMesh, MergeAndTransform) {
-  const auto a = TriangleMesh::box(Eigen::AlignedBox3d(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 1, 1)));
+  const auto a =
+      TriangleMesh::box(Eigen::AlignedBox3d(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 1, 1)));
   const auto b = a.translated(Eigen::Vector3d(2, 0, 0));
   const auto m = TriangleMesh::merge({a, b});
   EXPECT_EQ(m.numFaces(), 24);

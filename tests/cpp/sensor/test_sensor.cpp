@@ -17,7 +17,8 @@ Scene boxScene() {
 }
 
 /// Brute-force first hit over every triangle (no BVH), the caster's oracle.
-double bruteForce(const TriangleMesh& m, const Eigen::Vector3d& o, const Eigen::Vector3d& d, int* id) {
+double bruteForce(const TriangleMesh& m, const Eigen::Vector3d& o, const Eigen::Vector3d& d,
+                  int* id) {
   double best = std::numeric_limits<double>::infinity();
   *id = -1;
   for (int f = 0; f < m.numFaces(); ++f) {
@@ -82,7 +83,8 @@ TEST(RayCaster, DepthIsAlongTheOpticalAxis) {
 
 TEST(RayCaster, SeesTheGroundAndOccludingObstaclesOnly) {
   Scene s = boxScene();
-  ObstacleBox wall{Eigen::AlignedBox3d(Eigen::Vector3d(1.5, -2, 0), Eigen::Vector3d(1.7, 2, 3)), true, "w"};
+  ObstacleBox wall{Eigen::AlignedBox3d(Eigen::Vector3d(1.5, -2, 0), Eigen::Vector3d(1.7, 2, 3)),
+                   true, "w"};
   s.obstacles.push_back(wall);
   const RayCaster occluded(s);
   const Eigen::Vector3d o(3.37, -0.03, 0.93), d(-1, 0, 0);
@@ -145,7 +147,8 @@ TEST(Stereo, PointCloudLiesOnTheSurfaceWithCameraFacingNormals) {
   }
   EXPECT_EQ(pc.size() + pc.freeRayEnds.rows(), 80 * 60 - 0);
   for (Eigen::Index n = 0; n < pc.freeRayEnds.rows(); ++n) {
-    const Eigen::Vector3d head = pose.rotation().transpose() * (pc.freeRayEnds.row(n).transpose() - pose.position());
+    const Eigen::Vector3d head =
+        pose.rotation().transpose() * (pc.freeRayEnds.row(n).transpose() - pose.position());
     EXPECT_NEAR(head.x(), cam.maxRange, 1e-9);
   }
   EXPECT_THROW(toPointCloud(DisparityMap{}, pose, cam), std::invalid_argument);
