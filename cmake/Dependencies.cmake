@@ -25,6 +25,14 @@ hnbv_require_pkg(eigen eigen3 libeigen3-dev)
 hnbv_require_pkg(nlopt nlopt libnlopt-dev)
 hnbv_require_pkg(octomap octomap liboctomap-dev)
 hnbv_require_pkg(ipopt ipopt coinor-libipopt-dev)
+# Debian's ipopt.pc lists -llapack -lblas, whose unversioned .so links come only with
+# liblapack-dev / libblas-dev (not pulled in by coinor-libipopt-dev). libipopt.so already
+# depends on them itself, so the flags that did not resolve to a file are dropped.
+get_target_property(_ipopt_libs PkgConfig::HNBV_PC_ipopt INTERFACE_LINK_LIBRARIES)
+if(_ipopt_libs)
+  list(FILTER _ipopt_libs EXCLUDE REGEX "^(-l)?(lapack|blas)$")
+  set_target_properties(PkgConfig::HNBV_PC_ipopt PROPERTIES INTERFACE_LINK_LIBRARIES "${_ipopt_libs}")
+endif()
 hnbv_require_pkg(urdfdom urdfdom liburdfdom-dev)
 hnbv_require_pkg(osmesa osmesa libosmesa6-dev)
 # The GL API itself (glDrawElements, ...) comes from libOpenGL through glvnd for EGL and from

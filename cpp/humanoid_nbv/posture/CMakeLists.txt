@@ -1,0 +1,3 @@
+hnbv_add_stage(posture
+  SOURCES posture_problem.cpp posture_generator.cpp
+  DEPS hnbv::robot hnbv::grid hnbv::dep::ipopt)

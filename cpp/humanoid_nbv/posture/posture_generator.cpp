@@ -1,0 +1,513 @@
+#include "humanoid_nbv/posture/posture_generator.h"
+
+#include <IpIpoptApplication.hpp>
+#include <IpTNLP.hpp>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <limits>
+
+#include "humanoid_nbv/core/check.h"
+#include "humanoid_nbv/robot/geometry.h"
+
+namespace hnbv {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+constexpr double kIpoptInf = 1e20;
+
+double toIpopt(double v) { return std::isfinite(v) ? v : (v > 0 ? kIpoptInf : -kIpoptInf); }
+
+}  // namespace
+
+/// Adapter from PostureProblem to Ipopt's TNLP (API common to Ipopt 3.11 and 3.14).
+class PostureTnlp : public Ipopt::TNLP {
+ public:
+  PostureTnlp(const PostureProblem& problem, Eigen::VectorXd start, double timeLimit)
+      : problem_(problem),
+        start_(std::move(start)),
+        deadline_(Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                     std::chrono::duration<double>(timeLimit))) {
+    for (const auto& row : problem_.rowSupport()) nnz_ += static_cast<int>(row.size());
+    x_ = start_;
+  }
+
+  bool get_nlp_info(Ipopt::Index& n, Ipopt::Index& m, Ipopt::Index& nnzJac, Ipopt::Index& nnzHess,
+                    IndexStyleEnum& style) override {
+    n = problem_.numVariables();
+    m = problem_.numConstraints();
+    nnzJac = nnz_;
+    nnzHess = useObjectiveHessian_ ? n : 0;
+    style = C_STYLE;
+    return true;
+  }
+
+  bool get_bounds_info(Ipopt::Index n, Ipopt::Number* xl, Ipopt::Number* xu, Ipopt::Index m,
+                       Ipopt::Number* gl, Ipopt::Number* gu) override {
+    for (int i = 0; i < n; ++i) {
+      xl[i] = toIpopt(problem_.variableLower()[i]);
+      xu[i] = toIpopt(problem_.variableUpper()[i]);
+    }
+    for (int i = 0; i < m; ++i) {
+      gl[i] = toIpopt(problem_.constraintLower()[i]);
+      gu[i] = toIpopt(problem_.constraintUpper()[i]);
+    }
+    return true;
+  }
+
+  bool get_starting_point(Ipopt::Index n, bool initX, Ipopt::Number* x, bool initZ,
+                          Ipopt::Number*, Ipopt::Number*, Ipopt::Index, bool initLambda,
+                          Ipopt::Number*) override {
+    if (initZ || initLambda) return false;
+    // Start inside the variable bounds (Ipopt pushes it further in anyway).
+    for (int i = 0; i < n; ++i)
+      x[i] = std::clamp(start_[i], problem_.variableLower()[i], problem_.variableUpper()[i]);
+    return initX;
+  }
+
+  bool eval_f(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Number& f) override {
+    f = problem_.objective(Eigen::Map<const Eigen::VectorXd>(x, n));
+    return std::isfinite(f);
+  }
+
+  bool eval_grad_f(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Number* grad) override {
+    Eigen::Map<Eigen::VectorXd>(grad, n) =
+        problem_.objectiveGradient(Eigen::Map<const Eigen::VectorXd>(x, n));
+    return true;
+  }
+
+  bool eval_g(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Index m,
+              Ipopt::Number* g) override {
+    if (!update(n, x)) return false;
+    Eigen::Map<Eigen::VectorXd>(g, m) = g_;
+    return true;
+  }
+
+  bool eval_jac_g(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Index, Ipopt::Index,
+                  Ipopt::Index* rows, Ipopt::Index* cols, Ipopt::Number* values) override {
+    const auto& support = problem_.rowSupport();
+    if (values == nullptr) {
+      int k = 0;
+      for (std::size_t r = 0; r < support.size(); ++r)
+        for (int c : support[r]) rows[k] = static_cast<int>(r), cols[k] = c, ++k;
+      return true;
+    }
+    if (!update(n, x)) return false;
+    int k = 0;
+    for (std::size_t r = 0; r < support.size(); ++r)
+      for (int c : support[r]) values[k++] = jac_(static_cast<Eigen::Index>(r), c);
+    return true;
+  }
+
+  bool intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index iter, Ipopt::Number,
+                             Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number,
+                             Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Index,
+                             const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+    iterations_ = iter;
+    if (Clock::now() > deadline_) {
+      wallTimeout_ = true;
+      return false;
+    }
+    return true;
+  }
+
+  void finalize_solution(Ipopt::SolverReturn, Ipopt::Index n, const Ipopt::Number* x,
+                         const Ipopt::Number*, const Ipopt::Number*, Ipopt::Index,
+                         const Ipopt::Number*, const Ipopt::Number*, Ipopt::Number obj,
+                         const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+    Eigen::Map<const Eigen::VectorXd> xs(x, n);
+    if (xs.allFinite()) x_ = xs;
+    objective_ = obj;
+  }
+
+  /// Diagonal Hessian of the objective alone (constraint curvature ignored), with a small
+  /// regularisation on the variables the objective does not touch.
+  bool eval_h(Ipopt::Index n, const Ipopt::Number*, bool, Ipopt::Number objFactor, Ipopt::Index,
+              const Ipopt::Number*, bool, Ipopt::Index, Ipopt::Index* rows, Ipopt::Index* cols,
+              Ipopt::Number* values) override {
+    if (!useObjectiveHessian_) return false;
+    if (values == nullptr) {
+      for (int i = 0; i < n; ++i) rows[i] = cols[i] = i;
+      return true;
+    }
+    const int nq = problem_.model().nq();
+    for (int i = 0; i < n; ++i) {
+      double h = i >= 6 && i < nq ? 1.0 : (i == 3 || i == 4 ? problem_.options().tiltWeight : 0.0);
+      values[i] = objFactor * h + hessianRegularisation_;
+    }
+    return true;
+  }
+  bool useObjectiveHessian_ = false;
+  double hessianRegularisation_ = 1e-2;
+
+  const Eigen::VectorXd& solution() const { return x_; }
+  int iterations() const { return iterations_; }
+  bool wallTimeout() const { return wallTimeout_; }
+  double objectiveValue() const { return objective_; }
+
+ private:
+  bool update(int n, const Ipopt::Number* x) {
+    Eigen::Map<const Eigen::VectorXd> xv(x, n);
+    if (haveCache_ && cachedX_.size() == n && cachedX_ == xv) return cacheOk_;
+    cachedX_ = xv;
+    haveCache_ = true;
+    cacheOk_ = xv.allFinite();
+    if (cacheOk_) {
+      problem_.evaluate(cachedX_, g_, &jac_);
+      cacheOk_ = g_.allFinite() && jac_.allFinite();
+    }
+    return cacheOk_;
+  }
+
+  const PostureProblem& problem_;
+  Eigen::VectorXd start_, x_, cachedX_, g_;
+  Eigen::MatrixXd jac_;
+  bool haveCache_ = false, cacheOk_ = false, wallTimeout_ = false;
+  int nnz_ = 0, iterations_ = 0;
+  double objective_ = 0.0;
+  Clock::time_point deadline_;
+};
+
+namespace {
+
+/// Distance from a segment to a box: the point-to-box distance is convex along the segment, so
+/// a golden-section search finds its minimum (to ~1e-9 of the parameter).
+double segmentBoxDistance(const Eigen::AlignedBox3d& box, const Eigen::Vector3d& a,
+                          const Eigen::Vector3d& b) {
+  auto f = [&](double t) { return boxSignedDistance(box, a + t * (b - a)); };
+  double lo = 0.0, hi = 1.0;
+  const double phi = 0.5 * (std::sqrt(5.0) - 1.0);
+  double x1 = hi - phi * (hi - lo), x2 = lo + phi * (hi - lo), f1 = f(x1), f2 = f(x2);
+  for (int it = 0; it < 60; ++it) {
+    if (f1 < f2) {
+      hi = x2, x2 = x1, f2 = f1, x1 = hi - phi * (hi - lo), f1 = f(x1);
+    } else {
+      lo = x1, x1 = x2, f1 = f2, x2 = lo + phi * (hi - lo), f2 = f(x2);
+    }
+  }
+  return std::min({f(0.0), f(1.0), f1, f2});
+}
+
+/// Signed distance of a 2-D point inside the convex hull of `points` (positive inside).
+double insideHullDistance(std::vector<Eigen::Vector2d> pts, const Eigen::Vector2d& p) {
+  std::sort(pts.begin(), pts.end(), [](const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return a.x() < b.x() || (a.x() == b.x() && a.y() < b.y());
+  });
+  auto cross = [](const Eigen::Vector2d& o, const Eigen::Vector2d& a, const Eigen::Vector2d& b) {
+    return (a.x() - o.x()) * (b.y() - o.y()) - (a.y() - o.y()) * (b.x() - o.x());
+  };
+  std::vector<Eigen::Vector2d> hull(2 * pts.size());
+  std::size_t k = 0;
+  for (std::size_t i = 0; i < pts.size(); ++i) {  // Andrew's monotone chain, counter-clockwise
+    while (k >= 2 && cross(hull[k - 2], hull[k - 1], pts[i]) <= 0) --k;
+    hull[k++] = pts[i];
+  }
+  for (std::size_t i = pts.size() - 1, t = k + 1; i-- > 0;) {
+    while (k >= t && cross(hull[k - 2], hull[k - 1], pts[i]) <= 0) --k;
+    hull[k++] = pts[i];
+  }
+  hull.resize(k - 1);
+  double inside = std::numeric_limits<double>::infinity();
+  for (std::size_t i = 0; i < hull.size(); ++i) {
+    const Eigen::Vector2d a = hull[i], b = hull[(i + 1) % hull.size()];
+    const Eigen::Vector2d e = (b - a).normalized();
+    inside = std::min(inside, e.x() * (p.y() - a.y()) - e.y() * (p.x() - a.x()));
+  }
+  return inside;
+}
+
+std::string ipoptReason(Ipopt::ApplicationReturnStatus status) {
+  switch (status) {
+    case Ipopt::Solve_Succeeded:
+    case Ipopt::Solved_To_Acceptable_Level:
+    case Ipopt::Feasible_Point_Found:
+      return "converged";
+    case Ipopt::Infeasible_Problem_Detected:
+      return "infeasible";
+    case Ipopt::Maximum_Iterations_Exceeded:
+      return "iteration limit";
+    case Ipopt::Maximum_CpuTime_Exceeded:
+      return "time limit";
+    case Ipopt::Restoration_Failed:
+      return "restoration failed";
+    case Ipopt::Search_Direction_Becomes_Too_Small:
+      return "search direction too small";
+    case Ipopt::Diverging_Iterates:
+      return "diverging iterates";
+    default:
+      return concat("solver error: Ipopt status ", static_cast<int>(status));
+  }
+}
+
+}  // namespace
+
+std::string PostureResult::toString() const {
+  std::string worst;
+  double w = -1;
+  for (const auto& [k, v] : residuals)
+    if (v > w) w = v, worst = k;
+  return concat("PostureResult(success=", success ? "True" : "False", ", reason='", reason,
+                "', iterations=", iterations, ", seconds=", seconds,
+                ", camera=", achievedCamera.toString(),
+                worst.empty() ? "" : concat(", worst_residual=", worst, ":", w), ")");
+}
+
+PostureGenerator::PostureGenerator(const RobotModel& model, const PostureOptions& options)
+    : model_(model), options_(options) {
+  options_.validate();
+  requireArg(model_.nq() > 6, "PostureGenerator: the robot has no movable joint");
+  // Upper bound of the camera height over a sole on z = 0: sum of the offsets along the tree
+  // path sole → common ancestor → camera (the sole frame's own height included).
+  const RobotState ref = model_.state(model_.halfSitting());
+  auto chain = [&](int frame) {
+    std::vector<int> c;
+    for (int f = frame; f >= 0; f = model_.parentFrame(f)) c.push_back(f);
+    return c;
+  };
+  maxCameraHeight_ = std::numeric_limits<double>::infinity();
+  for (int sole : {model_.leftSoleFrame(), model_.rightSoleFrame()}) {
+    const auto a = chain(sole), b = chain(model_.cameraFrame());
+    double sum = 0.0;
+    auto add = [&](const std::vector<int>& c, const std::vector<int>& other) {
+      for (int f : c) {
+        if (std::find(other.begin(), other.end(), f) != other.end()) break;
+        const int p = model_.parentFrame(f);
+        if (p >= 0) sum += (ref.linkPoses[p].inverse() * ref.linkPoses[f]).translation().norm();
+      }
+    };
+    add(a, b);
+    add(b, a);
+    maxCameraHeight_ = std::min(maxCameraHeight_, sum);
+  }
+}
+
+void PostureGenerator::setObstacles(std::vector<ObstacleBox> obstacles) {
+  for (const ObstacleBox& o : obstacles)
+    requireArg(o.box.min().allFinite() && o.box.max().allFinite() &&
+                   (o.box.max().array() >= o.box.min().array()).all(),
+               "obstacle box '", o.name, "' is empty or not finite");
+  obstacles_ = std::move(obstacles);
+}
+
+void PostureGenerator::setDistanceField(std::shared_ptr<const DistanceField> field) {
+  field_ = std::move(field);
+}
+
+void PostureGenerator::setOptions(const PostureOptions& options) {
+  options.validate();
+  options_ = options;
+}
+
+PostureProblem PostureGenerator::problem(const CameraPose& target) const {
+  return PostureProblem(model_, options_, target, obstacles_, field_);
+}
+
+PostureResult PostureGenerator::solve(const CameraPose& target) const {
+  return run(target, nullptr);
+}
+
+PostureResult PostureGenerator::solve(const CameraPose& target,
+                                      const Eigen::VectorXd& start) const {
+  model_.checkConfiguration(start);
+  return run(target, &start);
+}
+
+void PostureGenerator::configure(Ipopt::IpoptApplication& app, PostureTnlp& tnlp,
+                                 double timeLimit) const {
+  auto opts = app.Options();
+  opts->SetIntegerValue("print_level", 0);
+  opts->SetStringValue("sb", "yes");
+  if (std::getenv("HNBV_OBJ_HESSIAN")) {
+    tnlp.useObjectiveHessian_ = true;
+    tnlp.hessianRegularisation_ = std::atof(std::getenv("HNBV_OBJ_HESSIAN"));
+    opts->SetStringValue("hessian_approximation", "exact");
+  } else {
+    opts->SetStringValue("hessian_approximation", "limited-memory");
+  }
+  opts->SetStringValue("mu_strategy", std::getenv("HNBV_MU") ? std::getenv("HNBV_MU") : "adaptive");
+  opts->SetIntegerValue("max_iter", options_.maxIterations);
+  opts->SetNumericValue("max_cpu_time", timeLimit);
+  opts->SetNumericValue("tol", options_.solverTolerance);
+  opts->SetNumericValue("constr_viol_tol", options_.constraintTolerance);
+  opts->SetNumericValue("acceptable_tol", 1e-2);
+  opts->SetNumericValue("acceptable_constr_viol_tol", 10 * options_.constraintTolerance);
+  opts->SetIntegerValue("acceptable_iter", 5);
+  if (const char* extra = std::getenv("HNBV_IPOPT_INT")) {  // "name=value" experiment hook
+    std::string e(extra);
+    opts->SetIntegerValue(e.substr(0, e.find('=')), std::stoi(e.substr(e.find('=') + 1)));
+  }
+  for (const char* var : {"HNBV_IPOPT_NUM", "HNBV_IPOPT_NUM2", "HNBV_IPOPT_NUM3"}) {
+    if (const char* extra = std::getenv(var)) {
+      std::string e(extra);
+      opts->SetNumericValue(e.substr(0, e.find('=')), std::stod(e.substr(e.find('=') + 1)));
+    }
+  }
+  if (const char* extra = std::getenv("HNBV_IPOPT_STR")) {
+    std::string e(extra);
+    opts->SetStringValue(e.substr(0, e.find('=')), e.substr(e.find('=') + 1));
+  }
+  if (const char* debugFile = std::getenv("HNBV_IPOPT_OUTPUT_FILE")) {
+    // Debugging aid: Ipopt's full log and timing statistics into a file (never stdout).
+    opts->SetStringValue("output_file", debugFile);
+    opts->SetIntegerValue("file_print_level", 5);
+    opts->SetStringValue("print_timing_statistics", "yes");
+  }
+}
+
+PostureResult PostureGenerator::run(const CameraPose& target, const Eigen::VectorXd* start) const {
+  const auto t0 = Clock::now();
+  requireArg(target.vector().allFinite(), "target camera pose must be finite");
+  PostureResult result;
+  const PostureProblem first(model_, options_, target, obstacles_, field_, {});
+  Eigen::VectorXd x0 = start ? first.pointFromConfiguration(*start) : first.startPoint();
+  result.q = x0.head(model_.nq());
+  auto finish = [&](PostureResult& r) {
+    r.achievedCamera = CameraPose::fromMatrix(model_.framePose(r.q, model_.cameraFrame()).matrix());
+    r.residuals = residuals(target, r.q);
+    r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    return r;
+  };
+
+  // Pre-checks: targets that no posture can reach fail at once.
+  if (target.position().z() > maxCameraHeight_) {
+    result.reason = "out of reach";
+    return finish(result);
+  }
+  for (const ObstacleBox& o : obstacles_) {
+    if (boxSignedDistance(o.box, target.position()) < 0.0) {
+      result.reason = "camera inside an obstacle";
+      return finish(result);
+    }
+  }
+  if (field_ && !field_->empty() && field_->distance(target.position()) <= 0.0) {
+    result.reason = "camera inside an obstacle";
+    return finish(result);
+  }
+
+  // Active-set passes: collision rows for the items near the start (and near each earlier
+  // pass's solution); repeat while a converged pass violates an item left out.
+  std::vector<Eigen::VectorXd> activeAt{x0.head(model_.nq())};
+  std::string reason;
+  for (int pass = 0; pass < options_.maxActiveSetPasses; ++pass) {
+    const double left =
+        options_.timeLimit - std::chrono::duration<double>(Clock::now() - t0).count();
+    if (left <= 0) {
+      reason = "time limit";
+      break;
+    }
+    const PostureProblem problem(model_, options_, target, obstacles_, field_, activeAt);
+    if (pass > 0) {  // keep the support weights of the previous solution
+      const Eigen::VectorXd lambda = x0.tail<8>();
+      x0 = problem.pointFromConfiguration(result.q);
+      x0.tail<8>() = lambda;
+    }
+    Ipopt::SmartPtr<PostureTnlp> tnlp = new PostureTnlp(problem, x0, left);
+    // No console journal: nothing reaches stdout (not even the banner).
+    Ipopt::SmartPtr<Ipopt::IpoptApplication> app = new Ipopt::IpoptApplication(false);
+    configure(*app, *tnlp, left);
+    Ipopt::ApplicationReturnStatus status = app->Initialize();
+    if (status == Ipopt::Solve_Succeeded)
+      status = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(Ipopt::GetRawPtr(tnlp)));
+    result.iterations += tnlp->iterations();
+    result.objective = tnlp->objectiveValue();
+    result.q = tnlp->solution().head(model_.nq());
+    x0 = tnlp->solution();
+    reason = tnlp->wallTimeout() ? "time limit" : ipoptReason(status);
+    if (reason != "converged") break;
+    const auto r = residuals(target, result.q);
+    if (feasible(r)) break;
+    const bool collision = r.at("self_collision") > 1e-5 || r.at("ground") > 1e-5 ||
+                           r.at("obstacles") > 1e-5 || r.at("distance_field") > 1e-5;
+    if (!collision) break;
+    activeAt.push_back(result.q);
+  }
+  finish(result);
+  result.success = feasible(result.residuals);
+  if (reason == "converged" && !result.success) reason = "converged outside tolerance";
+  result.reason = reason;
+  if (result.success && reason != "converged") result.reason = concat("converged (", reason, ")");
+  return result;
+}
+
+std::map<std::string, double> PostureGenerator::residuals(const CameraPose& target,
+                                                          const Eigen::VectorXd& q) const {
+  const RobotModel& m = model_;
+  const RobotState s = m.state(q);
+  std::map<std::string, double> r;
+  const Eigen::Isometry3d& cam = s.linkPoses[m.cameraFrame()];
+  r["camera_position"] = (cam.translation() - target.position()).norm();
+  r["camera_orientation"] =
+      Eigen::AngleAxisd(target.rotation().transpose() * cam.linear()).angle();
+  const Eigen::Isometry3d& tl = s.linkPoses[m.leftSoleFrame()];
+  const Eigen::Isometry3d& tr = s.linkPoses[m.rightSoleFrame()];
+  r["sole_height"] = std::max(std::abs(tl.translation().z()), std::abs(tr.translation().z()));
+  auto tilt = [](const Eigen::Isometry3d& t) {
+    return std::acos(std::clamp(t.linear()(2, 2), -1.0, 1.0));
+  };
+  r["sole_tilt"] = std::max(tilt(tl), tilt(tr));
+  const Eigen::Vector3d d = tr.translation() - tl.translation();
+  const double sep = -tl.linear().col(1).dot(d), stride = tl.linear().col(0).dot(d);
+  r["feet_separation"] = std::max({0.0, options_.minFootSeparation - sep,
+                                   sep - options_.maxFootSeparation});
+  r["feet_stride"] = std::max(0.0, std::abs(stride) - options_.maxFootStride);
+  const double relYaw = std::acos(std::clamp(tl.linear().col(0).dot(tr.linear().col(0)), -1.0, 1.0));
+  r["feet_yaw"] = std::max(0.0, relYaw - options_.maxFootYaw);
+  {
+    std::vector<Eigen::Vector2d> corners;
+    for (const auto& c : m.soleCorners(s, 0.0)) corners.push_back(c.head<2>());
+    const double inside = insideHullDistance(corners, m.centerOfMass(s).head<2>());
+    r["support"] = std::max(0.0, options_.supportMargin - inside);
+  }
+  const auto& caps = m.capsules();
+  double self = 0.0;
+  for (const auto& [i, j] : m.selfCollisionPairs()) {
+    const auto [a0, a1] = m.capsuleSegment(s, i);
+    const auto [b0, b1] = m.capsuleSegment(s, j);
+    const double dist = segmentDistance(a0, a1, b0, b1);
+    self = std::max(self, caps[i].radius + caps[j].radius + options_.selfCollisionMargin - dist);
+  }
+  r["self_collision"] = self;
+  double limits = 0.0;
+  for (int i = 0; i < m.nq(); ++i)
+    limits = std::max({limits, m.lowerLimits()[i] - q[i], q[i] - m.upperLimits()[i]});
+  limits = std::max({limits, std::abs(q[3]) - options_.maxBaseTilt,
+                     std::abs(q[4]) - options_.maxBaseTilt});
+  r["joint_limits"] = limits;
+  double ground = 0.0, obstacles = 0.0, fieldViolation = 0.0;
+  const auto lsup = m.frameSupport(m.leftSoleFrame()), rsup = m.frameSupport(m.rightSoleFrame());
+  for (int c = 0; c < static_cast<int>(caps.size()); ++c) {
+    const auto [a, b] = m.capsuleSegment(s, c);
+    const auto& sup = m.frameSupport(caps[c].linkIndex);
+    const bool sole = sup == lsup || sup == rsup;
+    if (!sole) ground = std::max(ground, caps[c].radius - std::min(a.z(), b.z()));
+    // The solver keeps sample spheres environmentMargin away; the check asks for no
+    // penetration of the capsule itself.
+    for (const ObstacleBox& o : obstacles_)
+      obstacles = std::max(obstacles, caps[c].radius - segmentBoxDistance(o.box, a, b));
+    if (field_ && !field_->empty() && !sole) {
+      for (int k = 0; k <= 20; ++k)
+        fieldViolation =
+            std::max(fieldViolation, caps[c].radius - field_->distance(a + (k / 20.0) * (b - a)));
+    }
+  }
+  r["ground"] = ground;
+  r["obstacles"] = obstacles;
+  r["distance_field"] = fieldViolation;
+  return r;
+}
+
+bool PostureGenerator::feasible(const std::map<std::string, double>& r) const {
+  for (const auto& [name, v] : r) {
+    double tol = 1e-5;  // m or rad for the inequality blocks
+    if (name == "camera_position") tol = options_.positionTolerance;
+    if (name == "camera_orientation") tol = options_.orientationTolerance;
+    if (name == "sole_height") tol = 1e-4;
+    if (name == "sole_tilt") tol = 1e-3;
+    if (!(v <= tol)) return false;
+  }
+  return true;
+}
+
+}  // namespace hnbv

@@ -1,0 +1,186 @@
+#pragma once
+// A humanoid (any URDF tree) with a floating base: forward kinematics, frame and centre-of-mass
+// Jacobians, joint limits, collision capsules (design.md §5).
+//
+// Configuration q (nq = 6 + number of movable joints):
+//   q[0..2] = base (root link) position in the world frame, m;
+//   q[3..5] = base orientation (roll, pitch, yaw), rad, R = Rz(yaw)·Ry(pitch)·Rx(roll) — the
+//             same Euler convention as CameraPose (core/pose.h); singular at |pitch| = π/2, which
+//             a standing humanoid never reaches (the posture generator bounds it);
+//   q[6..]  = the revolute (rad), continuous (rad) and prismatic (m) joints, in the order of
+//             jointNames(). Fixed joints are folded in (their child links are frames).
+// Jacobians are with respect to these coordinates (not a body velocity): a 6 × nq matrix J with
+// rows 0-2 = ∂p/∂q (world frame, m per unit of q) and rows 3-5 = the world-frame angular
+// velocity ω per unit of q̇ (dR/dt = [ω]×·R). For the base angles, column k of the angular part
+// is the world axis of that Euler rotation.
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace hnbv {
+
+/// A capsule: the points within `radius` of the segment [a, b], a and b in the frame of `link`.
+struct Capsule {
+  std::string link;
+  Eigen::Vector3d a = Eigen::Vector3d::Zero();  ///< m, link frame
+  Eigen::Vector3d b = Eigen::Vector3d::Zero();  ///< m, link frame
+  double radius = 0.0;                          ///< m
+  int linkIndex = -1;                           ///< filled in by RobotModel
+};
+
+/// Names and choices that a URDF does not carry.
+struct RobotFrames {
+  /// Head camera frame: x along the optical axis, y left, z up (CameraPose convention).
+  std::string camera = "camera";
+  /// Sole frames: origin at the centre of the sole rectangle on its contact plane, z normal to
+  /// the sole (pointing up when standing), x forward.
+  std::string leftSole = "l_sole";
+  std::string rightSole = "r_sole";
+  /// Sole rectangle, m (x extent × y extent), centred on the sole frame.
+  double soleLength = 0.2172;
+  double soleWidth = 0.138;
+  /// Explicit collision capsules; when empty they come from the URDF's collision geometry
+  /// (cylinder → capsule of the same axis and radius, box → capsule along its longest edge
+  /// enclosing it, sphere → capsule of zero length; meshes are skipped).
+  std::vector<Capsule> capsules;
+  /// Link pairs never checked for self-collision (besides the automatic exclusions: links
+  /// joined by one joint, links rigidly attached, and pairs closer than
+  /// pairExclusionSlack in the reference posture).
+  std::vector<std::pair<std::string, std::string>> excludedPairs;
+  double pairExclusionSlack = 0.02;  ///< m
+  /// Reference (half-sitting) posture: joint name → value (rad or m); the other joints are 0
+  /// clamped into their limits. The base is placed upright with both soles at z ≥ 0 touching 0.
+  std::map<std::string, double> referencePosture;
+
+  /// The frames, sole size and half-sitting posture of the shipped HRP-2-like URDF.
+  static RobotFrames hrp2();
+};
+
+/// Forward kinematics of every link for one q, reused by Jacobian queries.
+struct RobotState {
+  Eigen::VectorXd q;
+  std::vector<Eigen::Isometry3d> linkPoses;      ///< link → world
+  std::vector<Eigen::Vector3d> jointAxes;        ///< world-frame axis of each movable joint
+  std::vector<Eigen::Vector3d> jointOrigins;     ///< world-frame origin of each movable joint
+  Eigen::Matrix3d baseAngularColumns;            ///< ω per unit (roll, pitch, yaw) rate
+};
+
+class RobotModel {
+ public:
+  enum class JointType { Revolute, Continuous, Prismatic };
+
+  RobotModel() = default;
+  /// Throws std::runtime_error if the file cannot be read, std::invalid_argument (naming the
+  /// file and the problem) if it is not a valid URDF, a frame is missing or the robot has no
+  /// mass.
+  static RobotModel fromUrdfFile(const std::string& path, const RobotFrames& frames = {});
+  /// `sourceName` names the text in error messages.
+  static RobotModel fromUrdfString(const std::string& xml, const RobotFrames& frames = {},
+                                   const std::string& sourceName = "<URDF string>");
+  /// The shipped HRP-2-like humanoid (embedded copy of python/humanoid_nbv/data/hrp2_like.urdf)
+  /// with RobotFrames::hrp2().
+  static RobotModel hrp2Default();
+  /// Path of the shipped URDF inside a source tree (tests pass HNBV_SOURCE_DIR).
+  static std::string hrp2UrdfPath(const std::string& sourceDir);
+
+  const std::string& name() const { return name_; }
+  int nq() const { return 6 + static_cast<int>(joints_.size()); }
+  int numJoints() const { return static_cast<int>(joints_.size()); }
+  const std::vector<std::string>& jointNames() const { return jointNames_; }
+  /// Index in q of a joint (6 + its rank); throws std::invalid_argument if unknown.
+  int jointIndex(const std::string& joint) const;
+  JointType jointType(int joint) const { return joints_[joint].type; }
+  /// Lower and upper bounds of q (nq,): ±infinity for the base and continuous joints.
+  const Eigen::VectorXd& lowerLimits() const { return lower_; }
+  const Eigen::VectorXd& upperLimits() const { return upper_; }
+  double totalMass() const { return totalMass_; }
+  const RobotFrames& frames() const { return frames_; }
+
+  /// Every link (frame) name, in topological order (index = frame index).
+  const std::vector<std::string>& linkNames() const { return linkNames_; }
+  bool hasFrame(const std::string& frame) const;
+  /// Throws std::invalid_argument naming the frame if it does not exist.
+  int frameIndex(const std::string& frame) const;
+  int cameraFrame() const { return cameraFrame_; }
+  int leftSoleFrame() const { return leftSoleFrame_; }
+  int rightSoleFrame() const { return rightSoleFrame_; }
+  /// Parent frame index (-1 for the root).
+  int parentFrame(int frame) const { return links_[frame].parent; }
+
+  /// Half-sitting reference posture (nq,), base at x = y = 0, yaw 0, soles on z = 0.
+  const Eigen::VectorXd& halfSitting() const { return reference_; }
+  /// Throws std::invalid_argument unless q has nq finite entries.
+  void checkConfiguration(const Eigen::VectorXd& q) const;
+
+  void computeState(const Eigen::VectorXd& q, RobotState& state) const;
+  RobotState state(const Eigen::VectorXd& q) const;
+
+  Eigen::Isometry3d framePose(const Eigen::VectorXd& q, const std::string& frame) const;
+  Eigen::Isometry3d framePose(const Eigen::VectorXd& q, int frame) const;
+  /// 6 × nq Jacobian of the frame's origin and orientation (see the file comment).
+  Eigen::Matrix<double, 6, Eigen::Dynamic> frameJacobian(const Eigen::VectorXd& q,
+                                                         const std::string& frame) const;
+  Eigen::Matrix<double, 6, Eigen::Dynamic> frameJacobian(const Eigen::VectorXd& q,
+                                                         int frame) const;
+  /// 6 × nq Jacobian of a world point `point` rigidly attached to `frame` (rows 0-2: ∂point/∂q,
+  /// rows 3-5: ω of the frame).
+  Eigen::Matrix<double, 6, Eigen::Dynamic> pointJacobian(const RobotState& state, int frame,
+                                                         const Eigen::Vector3d& point) const;
+  /// Indices of q that move `frame` (the base's 6 and the joints on its chain), increasing.
+  const std::vector<int>& frameSupport(int frame) const { return support_[frame]; }
+
+  /// Centre of mass (world, m) and its 3 × nq Jacobian.
+  Eigen::Vector3d centerOfMass(const Eigen::VectorXd& q) const;
+  Eigen::Vector3d centerOfMass(const RobotState& state) const;
+  Eigen::Matrix3Xd centerOfMassJacobian(const Eigen::VectorXd& q) const;
+  Eigen::Matrix3Xd centerOfMassJacobian(const RobotState& state) const;
+
+  /// Collision capsules (link frames) and the capsule index pairs checked for self-collision.
+  const std::vector<Capsule>& capsules() const { return capsules_; }
+  const std::vector<std::pair<int, int>>& selfCollisionPairs() const { return pairs_; }
+  /// Capsule endpoints in the world frame for one state.
+  std::pair<Eigen::Vector3d, Eigen::Vector3d> capsuleSegment(const RobotState& state,
+                                                             int capsule) const;
+
+  /// Sole rectangle corners (world, m) for one state: 4 for the left sole then 4 for the right,
+  /// each inset by `inset` (m) on every side.
+  std::vector<Eigen::Vector3d> soleCorners(const RobotState& state, double inset = 0.0) const;
+
+ private:
+  struct Link {
+    std::string name;
+    int parent = -1;
+    int joint = -1;  // movable joint between parent and this link, -1 when fixed (or root)
+    Eigen::Isometry3d origin = Eigen::Isometry3d::Identity();  // joint frame in parent frame
+    double mass = 0.0;
+    Eigen::Vector3d com = Eigen::Vector3d::Zero();  // link frame
+    Eigen::Matrix3d inertia = Eigen::Matrix3d::Zero();
+  };
+  struct Joint {
+    std::string name;
+    JointType type = JointType::Revolute;
+    Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();  // unit, in the child link frame
+    int link = -1;
+  };
+
+  void finish(const std::string& sourceName);
+
+  std::string name_;
+  RobotFrames frames_;
+  std::vector<Link> links_;
+  std::vector<std::string> linkNames_;
+  std::map<std::string, int> linkIndex_;
+  std::vector<Joint> joints_;
+  std::vector<std::string> jointNames_;
+  std::vector<std::vector<int>> support_;
+  Eigen::VectorXd lower_, upper_, reference_;
+  double totalMass_ = 0.0;
+  int cameraFrame_ = -1, leftSoleFrame_ = -1, rightSoleFrame_ = -1;
+  std::vector<Capsule> capsules_;
+  std::vector<std::pair<int, int>> pairs_;
+};
+
+}  // namespace hnbv
