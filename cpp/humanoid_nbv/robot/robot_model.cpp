@@ -415,6 +415,10 @@ RobotState RobotModel::state(const Eigen::VectorXd& q) const {
   return s;
 }
 
+CameraPose RobotModel::cameraPose(const Eigen::VectorXd& q) const {
+  return CameraPose::fromMatrix(framePose(q, cameraFrame_).matrix());
+}
+
 Eigen::Isometry3d RobotModel::framePose(const Eigen::VectorXd& q, const std::string& frame) const {
   return framePose(q, frameIndex(frame));
 }

@@ -20,6 +20,8 @@
 #include <utility>
 #include <vector>
 
+#include "humanoid_nbv/core/pose.h"
+
 namespace hnbv {
 
 /// A capsule: the points within `radius` of the segment [a, b], a and b in the frame of `link`.
@@ -117,6 +119,9 @@ class RobotModel {
 
   void computeState(const Eigen::VectorXd& q, RobotState& state) const;
   RobotState state(const Eigen::VectorXd& q) const;
+
+  /// The achieved camera pose: CameraPose::fromMatrix(framePose(q, cameraFrame())).
+  CameraPose cameraPose(const Eigen::VectorXd& q) const;
 
   Eigen::Isometry3d framePose(const Eigen::VectorXd& q, const std::string& frame) const;
   Eigen::Isometry3d framePose(const Eigen::VectorXd& q, int frame) const;

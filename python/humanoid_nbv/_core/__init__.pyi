@@ -4,6 +4,8 @@ humanoid_nbv compiled engine (one submodule per pipeline stage)
 from __future__ import annotations
 from . import core
 from . import grid
-__all__: list[str] = ['core', 'grid']
+from . import robot
+from . import posture
+__all__: list[str] = ['core', 'grid', 'posture', 'robot']
 __pybind11_version__: tuple[int, int, int]
 __version__: str = '0.1.0'

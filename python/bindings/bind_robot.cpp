@@ -1,0 +1,184 @@
+// humanoid_nbv._core.robot: humanoid model from URDF (floating base, kinematics, capsules).
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <variant>
+
+#include "humanoid_nbv/robot/robot_model.h"
+#include "numpy_convert.h"
+
+namespace hnbv::python {
+
+namespace {
+
+/// Array-like of shape (n,) → Eigen vector (ValueError naming `what` otherwise).
+Eigen::VectorXd toVector(const py::handle& object, Eigen::Index n, const char* what) {
+  DoubleArray array = asDoubleArray(object, what);
+  requireArg(array.ndim() == 1 && array.shape(0) == n, what, " must have shape (", n,
+             ",), got ", shapeString(array));
+  return Eigen::Map<const Eigen::VectorXd>(array.data(), n);
+}
+
+using FrameRef = std::variant<int, std::string>;
+
+int frameOf(const RobotModel& m, const FrameRef& frame) {
+  if (const auto* name = std::get_if<std::string>(&frame)) return m.frameIndex(*name);
+  const int i = std::get<int>(frame);
+  requireArg(i >= 0 && i < static_cast<int>(m.linkNames().size()), "frame index ", i,
+             " out of range [0, ", m.linkNames().size(), ")");
+  return i;
+}
+
+}  // namespace
+
+void bind_robot(py::module_ m) {
+  m.doc() = R"doc(Humanoid robot model from URDF: floating base, forward kinematics, Jacobians,
+centre of mass, collision capsules.
+
+Configuration q (nq,) = (base x, y, z in m; base roll, pitch, yaw in rad with
+R = Rz(yaw)·Ry(pitch)·Rx(roll); then the movable joints in the order of joint_names).
+Jacobians (6, nq) are with respect to q: rows 0-2 the world-frame ∂position/∂q, rows 3-5 the
+world-frame angular velocity per unit q̇.)doc";
+
+  py::class_<Capsule>(m, "Capsule", "Points within `radius` (m) of segment [a, b] (link frame, m).")
+      .def(py::init([](std::string link, const ArrayLike& a, const ArrayLike& b, double radius) {
+             Capsule c;
+             c.link = std::move(link);
+             c.a = toFixed<3, 1>(a, "a");
+             c.b = toFixed<3, 1>(b, "b");
+             c.radius = radius;
+             return c;
+           }),
+           py::arg("link"), py::arg("a"), py::arg("b"), py::arg("radius"))
+      .def_readwrite("link", &Capsule::link)
+      .def_property(
+          "a", [](const Capsule& c) { return c.a; },
+          [](Capsule& c, const ArrayLike& v) { c.a = toFixed<3, 1>(v, "a"); }, "(3,), m, link frame")
+      .def_property(
+          "b", [](const Capsule& c) { return c.b; },
+          [](Capsule& c, const ArrayLike& v) { c.b = toFixed<3, 1>(v, "b"); }, "(3,), m, link frame")
+      .def_readwrite("radius", &Capsule::radius, "m")
+      .def_readonly("link_index", &Capsule::linkIndex, "frame index (set by RobotModel)")
+      .def("__repr__", [](const Capsule& c) {
+        return concat("Capsule(link='", c.link, "', a=[", c.a.x(), ", ", c.a.y(), ", ", c.a.z(),
+                      "], b=[", c.b.x(), ", ", c.b.y(), ", ", c.b.z(), "], radius=", c.radius,
+                      ")");
+      });
+
+  py::class_<RobotFrames>(m, "RobotFrames", R"doc(
+What a URDF does not say: the camera frame (x optical axis, y left, z up), the two sole frames
+(origin at the sole rectangle's centre on its contact plane, z up), the sole size (m), explicit
+capsules (empty: from the URDF's collision geometry), excluded self-collision link pairs and the
+reference (half-sitting) joint values (rad or m).)doc")
+      .def(py::init<>())
+      .def_static("hrp2", &RobotFrames::hrp2, "The settings of the shipped HRP-2-like URDF.")
+      .def_readwrite("camera", &RobotFrames::camera)
+      .def_readwrite("left_sole", &RobotFrames::leftSole)
+      .def_readwrite("right_sole", &RobotFrames::rightSole)
+      .def_readwrite("sole_length", &RobotFrames::soleLength, "m, along the sole's x")
+      .def_readwrite("sole_width", &RobotFrames::soleWidth, "m, along the sole's y")
+      .def_readwrite("capsules", &RobotFrames::capsules)
+      .def_readwrite("excluded_pairs", &RobotFrames::excludedPairs)
+      .def_readwrite("pair_exclusion_slack", &RobotFrames::pairExclusionSlack, "m")
+      .def_readwrite("reference_posture", &RobotFrames::referencePosture, "joint name → value");
+
+  py::class_<RobotModel>(m, "RobotModel", R"doc(
+A humanoid loaded from URDF with a floating base (see the module docstring for q and the
+Jacobian convention). Frames are links, named or by index.)doc")
+      .def_static(
+          "from_urdf_file", &RobotModel::fromUrdfFile, py::arg("path"),
+          py::arg("frames") = RobotFrames(),
+          "Load a URDF file. ValueError (naming the file and the problem) if it is invalid, a "
+          "frame is missing or the robot has no mass; RuntimeError if it cannot be read.")
+      .def_static("from_urdf_string", &RobotModel::fromUrdfString, py::arg("xml"),
+                  py::arg("frames") = RobotFrames(), py::arg("source_name") = "<URDF string>")
+      .def_static("hrp2_default", &RobotModel::hrp2Default,
+                  "The shipped HRP-2-like humanoid (30 joints) with RobotFrames.hrp2().")
+      .def_property_readonly("name", &RobotModel::name)
+      .def_property_readonly("nq", &RobotModel::nq, "6 + number of movable joints")
+      .def_property_readonly("num_joints", &RobotModel::numJoints)
+      .def_property_readonly("joint_names", &RobotModel::jointNames, "q[6:] order")
+      .def("joint_index", &RobotModel::jointIndex, py::arg("joint"), "Index of a joint in q.")
+      .def_property_readonly("lower_limits", &RobotModel::lowerLimits, "(nq,), -inf for free")
+      .def_property_readonly("upper_limits", &RobotModel::upperLimits, "(nq,), inf for free")
+      .def_property_readonly("total_mass", &RobotModel::totalMass, "kg")
+      .def_property_readonly("frames", &RobotModel::frames)
+      .def_property_readonly("link_names", &RobotModel::linkNames, "frame names, index order")
+      .def("has_frame", &RobotModel::hasFrame, py::arg("frame"))
+      .def("frame_index", &RobotModel::frameIndex, py::arg("frame"))
+      .def_property_readonly("camera_frame", &RobotModel::cameraFrame)
+      .def_property_readonly("left_sole_frame", &RobotModel::leftSoleFrame)
+      .def_property_readonly("right_sole_frame", &RobotModel::rightSoleFrame)
+      .def("parent_frame", &RobotModel::parentFrame, py::arg("frame"), "-1 for the root")
+      .def("half_sitting", &RobotModel::halfSitting,
+           "Reference posture (nq,): base at x = y = 0, yaw 0, soles on z = 0.")
+      .def(
+          "frame_pose",
+          [](const RobotModel& r, const ArrayLike& q, const FrameRef& frame) {
+            return Eigen::Matrix4d(
+                r.framePose(toVector(q, r.nq(), "q"), frameOf(r, frame)).matrix());
+          },
+          py::arg("q"), py::arg("frame"), "Frame-to-world transform (4, 4) at q (nq,).")
+      .def(
+          "frame_jacobian",
+          [](const RobotModel& r, const ArrayLike& q, const FrameRef& frame) {
+            return Eigen::MatrixXd(r.frameJacobian(toVector(q, r.nq(), "q"), frameOf(r, frame)));
+          },
+          py::arg("q"), py::arg("frame"),
+          "(6, nq): rows 0-2 ∂origin/∂q (world), rows 3-5 world angular velocity per q̇.")
+      .def(
+          "camera_pose",
+          [](const RobotModel& r, const ArrayLike& q) {
+            return r.cameraPose(toVector(q, r.nq(), "q"));
+          },
+          py::arg("q"), "Achieved CameraPose of the camera frame at q.")
+      .def(
+          "center_of_mass",
+          [](const RobotModel& r, const ArrayLike& q) {
+            return r.centerOfMass(Eigen::VectorXd(toVector(q, r.nq(), "q")));
+          },
+          py::arg("q"), "Centre of mass (3,), world, m.")
+      .def(
+          "center_of_mass_jacobian",
+          [](const RobotModel& r, const ArrayLike& q) {
+            return Eigen::MatrixXd(
+                r.centerOfMassJacobian(Eigen::VectorXd(toVector(q, r.nq(), "q"))));
+          },
+          py::arg("q"), "(3, nq) Jacobian of the centre of mass.")
+      .def_property_readonly("capsules", &RobotModel::capsules)
+      .def_property_readonly("self_collision_pairs", &RobotModel::selfCollisionPairs,
+                             "capsule index pairs checked for self-collision")
+      .def(
+          "capsule_segments",
+          [](const RobotModel& r, const ArrayLike& q) {
+            const RobotState s = r.state(toVector(q, r.nq(), "q"));
+            const auto n = static_cast<py::ssize_t>(r.capsules().size());
+            py::array_t<double> out({n, py::ssize_t(2), py::ssize_t(3)});
+            auto w = out.mutable_unchecked<3>();
+            for (py::ssize_t c = 0; c < n; ++c) {
+              const auto [a, b] = r.capsuleSegment(s, static_cast<int>(c));
+              for (int k = 0; k < 3; ++k) w(c, 0, k) = a[k], w(c, 1, k) = b[k];
+            }
+            return out;
+          },
+          py::arg("q"), "World endpoints (N, 2, 3), m, of every capsule at q.")
+      .def(
+          "sole_corners",
+          [](const RobotModel& r, const ArrayLike& q, double inset) {
+            const auto corners = r.soleCorners(r.state(toVector(q, r.nq(), "q")), inset);
+            Eigen::Matrix<double, Eigen::Dynamic, 3, Eigen::RowMajor> out(corners.size(), 3);
+            for (std::size_t i = 0; i < corners.size(); ++i) out.row(i) = corners[i].transpose();
+            return out;
+          },
+          py::arg("q"), py::arg("inset") = 0.0,
+          "World corners (8, 3) of the left then right sole rectangles, inset by `inset` m.")
+      .def("__repr__", [](const RobotModel& r) {
+        return concat("RobotModel(name='", r.name(), "', nq=", r.nq(), ", mass=", r.totalMass(),
+                      ", capsules=", r.capsules().size(), ", self_collision_pairs=",
+                      r.selfCollisionPairs().size(), ")");
+      });
+}
+
+}  // namespace hnbv::python

@@ -1,0 +1,224 @@
+"""
+Humanoid robot model from URDF: floating base, forward kinematics, Jacobians,
+centre of mass, collision capsules.
+
+Configuration q (nq,) = (base x, y, z in m; base roll, pitch, yaw in rad with
+R = Rz(yaw)·Ry(pitch)·Rx(roll); then the movable joints in the order of joint_names).
+Jacobians (6, nq) are with respect to q: rows 0-2 the world-frame ∂position/∂q, rows 3-5 the
+world-frame angular velocity per unit q̇.
+"""
+from __future__ import annotations
+import humanoid_nbv._core.core
+import numpy
+import numpy.typing
+import typing
+__all__: list[str] = ['Capsule', 'RobotFrames', 'RobotModel']
+class Capsule:
+    """
+    Points within `radius` (m) of segment [a, b] (link frame, m).
+    """
+    link: str
+    def __init__(self, link: str, a: numpy.typing.ArrayLike, b: numpy.typing.ArrayLike, radius: float) -> None:
+        ...
+    def __repr__(self) -> str:
+        ...
+    @property
+    def a(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (3,), m, link frame
+        """
+    @a.setter
+    def a(self, arg1: numpy.typing.ArrayLike) -> None:
+        ...
+    @property
+    def b(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (3,), m, link frame
+        """
+    @b.setter
+    def b(self, arg1: numpy.typing.ArrayLike) -> None:
+        ...
+    @property
+    def link_index(self) -> int:
+        """
+        frame index (set by RobotModel)
+        """
+    @property
+    def radius(self) -> float:
+        """
+        m
+        """
+    @radius.setter
+    def radius(self, arg0: float) -> None:
+        ...
+class RobotFrames:
+    """
+    What a URDF does not say: the camera frame (x optical axis, y left, z up), the two sole frames
+    (origin at the sole rectangle's centre on its contact plane, z up), the sole size (m), explicit
+    capsules (empty: from the URDF's collision geometry), excluded self-collision link pairs and the
+    reference (half-sitting) joint values (rad or m).
+    """
+    camera: str
+    capsules: list[Capsule]
+    excluded_pairs: list[tuple[str, str]]
+    left_sole: str
+    right_sole: str
+    @staticmethod
+    def hrp2() -> RobotFrames:
+        """
+        The settings of the shipped HRP-2-like URDF.
+        """
+    def __init__(self) -> None:
+        ...
+    @property
+    def pair_exclusion_slack(self) -> float:
+        """
+        m
+        """
+    @pair_exclusion_slack.setter
+    def pair_exclusion_slack(self, arg0: float) -> None:
+        ...
+    @property
+    def reference_posture(self) -> dict[str, float]:
+        """
+        joint name → value
+        """
+    @reference_posture.setter
+    def reference_posture(self, arg0: dict[str, float]) -> None:
+        ...
+    @property
+    def sole_length(self) -> float:
+        """
+        m, along the sole's x
+        """
+    @sole_length.setter
+    def sole_length(self, arg0: float) -> None:
+        ...
+    @property
+    def sole_width(self) -> float:
+        """
+        m, along the sole's y
+        """
+    @sole_width.setter
+    def sole_width(self, arg0: float) -> None:
+        ...
+class RobotModel:
+    """
+    A humanoid loaded from URDF with a floating base (see the module docstring for q and the
+    Jacobian convention). Frames are links, named or by index.
+    """
+    @staticmethod
+    def from_urdf_file(path: str, frames: RobotFrames = ...) -> RobotModel:
+        """
+        Load a URDF file. ValueError (naming the file and the problem) if it is invalid, a frame is missing or the robot has no mass; RuntimeError if it cannot be read.
+        """
+    @staticmethod
+    def from_urdf_string(xml: str, frames: RobotFrames = ..., source_name: str = '<URDF string>') -> RobotModel:
+        ...
+    @staticmethod
+    def hrp2_default() -> RobotModel:
+        """
+        The shipped HRP-2-like humanoid (30 joints) with RobotFrames.hrp2().
+        """
+    def __repr__(self) -> str:
+        ...
+    def camera_pose(self, q: numpy.typing.ArrayLike) -> humanoid_nbv._core.core.CameraPose:
+        """
+        Achieved CameraPose of the camera frame at q.
+        """
+    def capsule_segments(self, q: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        World endpoints (N, 2, 3), m, of every capsule at q.
+        """
+    def center_of_mass(self, q: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        Centre of mass (3,), world, m.
+        """
+    def center_of_mass_jacobian(self, q: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (3, nq) Jacobian of the centre of mass.
+        """
+    def frame_index(self, frame: str) -> int:
+        ...
+    def frame_jacobian(self, q: numpy.typing.ArrayLike, frame: int | str) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (6, nq): rows 0-2 ∂origin/∂q (world), rows 3-5 world angular velocity per q̇.
+        """
+    def frame_pose(self, q: numpy.typing.ArrayLike, frame: int | str) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        Frame-to-world transform (4, 4) at q (nq,).
+        """
+    def half_sitting(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        Reference posture (nq,): base at x = y = 0, yaw 0, soles on z = 0.
+        """
+    def has_frame(self, frame: str) -> bool:
+        ...
+    def joint_index(self, joint: str) -> int:
+        """
+        Index of a joint in q.
+        """
+    def parent_frame(self, frame: int) -> int:
+        """
+        -1 for the root
+        """
+    def sole_corners(self, q: numpy.typing.ArrayLike, inset: float = 0.0) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        World corners (8, 3) of the left then right sole rectangles, inset by `inset` m.
+        """
+    @property
+    def camera_frame(self) -> int:
+        ...
+    @property
+    def capsules(self) -> list[Capsule]:
+        ...
+    @property
+    def frames(self) -> RobotFrames:
+        ...
+    @property
+    def joint_names(self) -> list[str]:
+        """
+        q[6:] order
+        """
+    @property
+    def left_sole_frame(self) -> int:
+        ...
+    @property
+    def link_names(self) -> list[str]:
+        """
+        frame names, index order
+        """
+    @property
+    def lower_limits(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (nq,), -inf for free
+        """
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def nq(self) -> int:
+        """
+        6 + number of movable joints
+        """
+    @property
+    def num_joints(self) -> int:
+        ...
+    @property
+    def right_sole_frame(self) -> int:
+        ...
+    @property
+    def self_collision_pairs(self) -> list[tuple[int, int]]:
+        """
+        capsule index pairs checked for self-collision
+        """
+    @property
+    def total_mass(self) -> float:
+        """
+        kg
+        """
+    @property
+    def upper_limits(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (nq,), inf for free
+        """
