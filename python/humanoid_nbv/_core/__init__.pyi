@@ -6,6 +6,8 @@ from . import core
 from . import scene
 from . import sensor
 from . import grid
-__all__: list[str] = ['core', 'grid', 'scene', 'sensor']
+from . import robot
+from . import posture
+__all__: list[str] = ['core', 'grid', 'posture', 'robot', 'scene', 'sensor']
 __pybind11_version__: tuple[int, int, int]
 __version__: str = '0.1.0'
