@@ -1,0 +1,226 @@
+#include "humanoid_nbv/nbv/landscape.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <mutex>
+#include <thread>
+
+#include "humanoid_nbv/core/check.h"
+
+namespace hnbv {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+void checkAxes(const std::vector<double>& xs, const std::vector<double>& ys, double height) {
+  requireArg(!xs.empty() && !ys.empty(), "landscape axes must not be empty (got ", xs.size(),
+             " xs and ", ys.size(), " ys)");
+  for (double x : xs) requireArg(std::isfinite(x), "landscape xs hold NaN or infinity");
+  for (double y : ys) requireArg(std::isfinite(y), "landscape ys hold NaN or infinity");
+  requireArg(std::isfinite(height), "landscape height must be finite, got ", height);
+}
+
+std::vector<double>* arrays(Landscape& l, int k) {
+  std::vector<double>* all[] = {&l.fE,
+                                &l.kCz,
+                                &l.kThetaX,
+                                &l.kThetaY,
+                                &l.kD,
+                                &l.kL,
+                                &l.kF,
+                                &l.weightedL,
+                                &l.weightedD,
+                                &l.weightedF,
+                                &l.unknownVoxels,
+                                &l.unknownPixels,
+                                &l.landmarkVisibility,
+                                &l.distance,
+                                &l.roll,
+                                &l.pitch,
+                                &l.yaw};
+  return k < int(sizeof(all) / sizeof(all[0])) ? all[k] : nullptr;
+}
+
+void store(Landscape& l, std::size_t i, const TermBreakdown& b, std::int64_t evaluations) {
+  l.fE[i] = b.fE;
+  l.kCz[i] = b.kCz;
+  l.kThetaX[i] = b.kThetaX;
+  l.kThetaY[i] = b.kThetaY;
+  l.kD[i] = b.kD;
+  l.kL[i] = b.kL;
+  l.kF[i] = b.kF;
+  l.weightedL[i] = b.weightedL;
+  l.weightedD[i] = b.weightedD;
+  l.weightedF[i] = b.weightedF;
+  l.unknownVoxels[i] = static_cast<double>(b.unknownVoxels);
+  l.unknownPixels[i] = static_cast<double>(b.unknownPixels);
+  l.landmarkVisibility[i] = b.landmarkVisibility;
+  l.distance[i] = b.distance;
+  const CameraPose w = b.pose.wrapped();
+  l.roll[i] = w.roll();
+  l.pitch[i] = w.pitch();
+  l.yaw[i] = w.yaw();
+  l.evaluations[i] = evaluations;
+}
+
+/// Best orientation at one position: iterative NEWUOA over (θx, θy, θz) from each yaw start.
+TermBreakdown bestOrientation(EvaluationFunction& f, const Eigen::Vector3d& position,
+                              const NbvParameters& p, const LandscapeOptions& o) {
+  const Eigen::Vector3d toTarget = o.lookAt - position;
+  const double yaw0 = std::atan2(toTarget.y(), toTarget.x());
+  const double horizontal = std::hypot(toTarget.x(), toTarget.y());
+  const double pitch0 = std::clamp(std::atan2(-toTarget.z(), horizontal), p.pitchMin, p.pitchMax);
+  double bestValue = std::numeric_limits<double>::infinity();
+  CameraPose best(position, {0.0, pitch0, yaw0});
+  for (int s = 0; s < o.yawStarts; ++s) {
+    CameraPose from(position, {0.0, pitch0, yaw0 + 2.0 * kPi * s / o.yawStarts});
+    CameraPose startBest = from;
+    double startValue = std::numeric_limits<double>::infinity();
+    for (int run = 0; run <= p.maxRestarts; ++run) {
+      const LocalRunResult r = runLocalSearch(f, from, p, {false, false, false, true, true, true});
+      if (r.value <= startValue) {
+        startValue = r.value;
+        startBest = r.best;
+      }
+      const bool agree = run > 0 && posesAgree(r.best, from, p);
+      from = r.best;
+      if (agree) break;
+    }
+    if (startValue < bestValue) {
+      bestValue = startValue;
+      best = startBest;
+    }
+  }
+  return f.evaluate(best.wrapped());
+}
+
+}  // namespace
+
+void LandscapeOptions::validate() const {
+  requireArg(lookAt.allFinite(), "landscape look_at holds NaN or infinity");
+  requireArg(yawStarts >= 1, "landscape yaw_starts must be ≥ 1, got ", yawStarts);
+}
+
+void Landscape::allocate(std::vector<double> x, std::vector<double> y, double z) {
+  xs = std::move(x);
+  ys = std::move(y);
+  height = z;
+  const std::size_t n = xs.size() * ys.size();
+  for (int k = 0; arrays(*this, k); ++k) arrays(*this, k)->assign(n, kNaN);
+  evaluations.assign(n, 0);
+  begin = end = 0;
+  totalEvaluations = 0;
+  seconds = 0.0;
+}
+
+Landscape computeLandscape(EvaluationFunction& f, const std::vector<double>& xs,
+                           const std::vector<double>& ys, double height,
+                           const NbvParameters& parameters, const LandscapeOptions& options,
+                           std::int64_t begin, std::int64_t end) {
+  checkAxes(xs, ys, height);
+  parameters.validate();
+  options.validate();
+  requireArg(parameters.method != NbvMethod::RandomSampling,
+             "landscapes need a local method (newuoa, bobyqa, ...), not random_sampling");
+  const std::int64_t n = static_cast<std::int64_t>(xs.size() * ys.size());
+  if (end < 0) end = n;
+  requireArg(begin >= 0 && begin <= end && end <= n, "landscape range [", begin, ", ", end,
+             ") is not inside [0, ", n, ")");
+  const auto t0 = std::chrono::steady_clock::now();
+  Landscape l;
+  l.allocate(xs, ys, height);
+  l.begin = begin;
+  l.end = end;
+  const std::int64_t e0 = f.evaluations();
+  for (std::int64_t i = begin; i < end; ++i) {
+    const std::size_t ix = static_cast<std::size_t>(i) % xs.size();
+    const std::size_t iy = static_cast<std::size_t>(i) / xs.size();
+    const std::int64_t before = f.evaluations();
+    const TermBreakdown b =
+        bestOrientation(f, Eigen::Vector3d(xs[ix], ys[iy], height), parameters, options);
+    store(l, static_cast<std::size_t>(i), b, f.evaluations() - before);
+  }
+  l.totalEvaluations = f.evaluations() - e0;
+  l.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return l;
+}
+
+void mergeLandscape(Landscape& into, const Landscape& part) {
+  if (into.fE.empty()) {
+    into.allocate(part.xs, part.ys, part.height);
+    into.begin = part.begin;
+    into.end = part.begin;
+  }
+  requireArg(into.xs == part.xs && into.ys == part.ys && into.height == part.height,
+             "mergeLandscape: the parts have different axes or heights");
+  for (std::int64_t i = part.begin; i < part.end; ++i) {
+    const std::size_t k = static_cast<std::size_t>(i);
+    for (int a = 0; arrays(into, a); ++a)
+      (*arrays(into, a))[k] = (*arrays(const_cast<Landscape&>(part), a))[k];
+    into.evaluations[k] = part.evaluations[k];
+  }
+  into.begin = std::min(into.begin, part.begin);
+  into.end = std::max(into.end, part.end);
+  into.totalEvaluations += part.totalEvaluations;
+  into.seconds = std::max(into.seconds, part.seconds);
+}
+
+Landscape computeLandscapeThreads(const CounterFactory& factory, const DistanceField& distanceField,
+                                  const std::vector<Landmark>& landmarks,
+                                  const std::vector<CameraPose>& forbidden,
+                                  const NbvParameters& parameters, const std::vector<double>& xs,
+                                  const std::vector<double>& ys, double height,
+                                  const LandscapeOptions& options, int threads) {
+  checkAxes(xs, ys, height);
+  parameters.validate();
+  options.validate();
+  requireArg(threads >= 1, "landscape threads must be ≥ 1, got ", threads);
+  requireArg(static_cast<bool>(factory), "landscape counter factory is empty");
+  const auto t0 = std::chrono::steady_clock::now();
+  std::vector<std::unique_ptr<VisibilityCounter>> counters;
+  std::vector<std::unique_ptr<EvaluationFunction>> functions;
+  for (int t = 0; t < threads; ++t) {
+    counters.push_back(factory());
+    requireArg(counters.back() != nullptr, "landscape counter factory returned no counter");
+    functions.push_back(std::make_unique<EvaluationFunction>(*counters.back(), distanceField,
+                                                             landmarks, forbidden, parameters));
+  }
+  Landscape l;
+  l.allocate(xs, ys, height);
+  const int rows = static_cast<int>(ys.size());
+  std::atomic<int> next{0};
+  std::mutex mutex;
+  std::exception_ptr error;
+  auto work = [&](int t) {
+    try {
+      for (int row = next++; row < rows; row = next++) {
+        const std::int64_t b = std::int64_t(row) * std::int64_t(xs.size());
+        Landscape part = computeLandscape(*functions[t], xs, ys, height, parameters, options, b,
+                                          b + std::int64_t(xs.size()));
+        std::lock_guard<std::mutex> lock(mutex);
+        mergeLandscape(l, part);
+      }
+    } catch (...) {
+      std::lock_guard<std::mutex> lock(mutex);
+      if (!error) error = std::current_exception();
+      next = rows;
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(work, t);
+  work(0);
+  for (auto& th : pool) th.join();
+  if (error) std::rethrow_exception(error);
+  l.begin = 0;
+  l.end = static_cast<std::int64_t>(xs.size() * ys.size());
+  l.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return l;
+}
+
+}  // namespace hnbv

@@ -1,0 +1,123 @@
+#pragma once
+// Every parameter of the next-best-view step (paper §II-B to §II-E, design.md §3-§4): the
+// weights and shapes of the terms of f_e (eq. 13) and the settings of the NEWUOA search.
+//
+// Units: metres and radians throughout; "scaled units" are the optimiser's variables
+// u = (pose − start) / scale with scale = positionScale (m) for x, y, z and angleScale (rad) for
+// θx, θy, θz, so that one trust-region radius fits both kinds of variable.
+#include <Eigen/Core>
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "humanoid_nbv/core/pose.h"
+
+namespace hnbv {
+
+/// What "unknown visible" means in −λn·N_uv.
+enum class NbvCriterion {
+  UnknownVoxels,  ///< distinct unknown voxels visible (this paper, the default)
+  UnknownPixels,  ///< pixels showing an unknown voxel (the earlier surface criterion, [2])
+};
+
+/// The local method driving each run of the search (all through the same entry point).
+enum class NbvMethod {
+  NEWUOA,          ///< NLopt LN_NEWUOA, the paper's method (default)
+  BOBYQA,          ///< NLopt LN_BOBYQA (unbounded here: same trust-region family)
+  COBYLA,          ///< NLopt LN_COBYLA (linear models)
+  NelderMead,      ///< NLopt LN_NELDERMEAD
+  Sbplx,           ///< NLopt LN_SBPLX (Subplex)
+  RandomSampling,  ///< uniform seeded samples around the current pose, same evaluation budget
+};
+
+const char* toString(NbvCriterion criterion);
+const char* toString(NbvMethod method);
+/// Inverse of toString (case-insensitive); throws std::invalid_argument listing the choices.
+NbvCriterion criterionFromString(const std::string& name);
+NbvMethod methodFromString(const std::string& name);
+
+struct NbvParameters {
+  // --- weights of eq. 13 -------------------------------------------------------------------
+  // N_uv is a count (hundreds to thousands of voxels on the house at 0.1 m), the constraint
+  // terms are squared normalised violations of order 1: the penalty weights are set so that a
+  // violation of one normalising scale costs as much as 1000 unknown voxels.
+  double lambdaZ = 1000.0;  ///< λz: weight of K_Cz (height range, eq. 1)
+  double lambdaX = 1000.0;  ///< λx: weight of K_Θx (roll range, eq. 3)
+  double lambdaY = 1000.0;  ///< λy: weight of K_Θy (pitch range, eq. 4)
+  double lambdaD = 1000.0;  ///< λd: weight of K_d (minimum distance, eq. 2)
+  double lambdaL = 100.0;   ///< λl: weight of K_l (landmarks, eq. 10-11)
+  double lambdaF = 1000.0;  ///< λf: weight of K_f (forbidden poses, eq. 12)
+  double lambdaN = 1.0;     ///< λn: weight of N_uv (or of the unknown pixels)
+
+  // --- ranges of eq. 1, 3, 4 and their normalising scales -----------------------------------
+  // HRP-2 (about 1.54 m tall): the head camera reaches about 1.0 m (crouching) to 1.6 m;
+  // roll is kept small; pitch (positive looks down) from the neck and chest joints.
+  double zMin = 1.0;        ///< C_zmin, m
+  double zMax = 1.6;        ///< C_zmax, m
+  double zScale = 0.1;      ///< s_z: K_Cz = (violation / s_z)², m
+  double rollMin = -0.1;    ///< Θ_cxmin, rad
+  double rollMax = 0.1;     ///< Θ_cxmax, rad
+  double rollScale = 0.1;   ///< s_x, rad
+  double pitchMin = -0.4;   ///< Θ_cymin, rad (looking up)
+  double pitchMax = 0.8;    ///< Θ_cymax, rad (looking down)
+  double pitchScale = 0.1;  ///< s_y, rad
+
+  // --- minimum distance (eq. 2) --------------------------------------------------------------
+  double dMin = 0.7;  ///< d_min, m: closest a non-free voxel may be for stereo matching
+
+  // --- landmarks (eq. 7-11) -------------------------------------------------------------------
+  double beta = 10.0;   ///< β: slope of the normal sigmoid ln_i (eq. 8)
+  double phi = 0.3;     ///< φ: ln_i = ½ where C_view·N_i = −φ (≈ 73° off the normal)
+  double eta = 0.05;    ///< η: reward per landmark beyond Nlm_min (eq. 10)
+  double nlmMin = 3.0;  ///< Nlm_min (eq. 9, 11), > 0
+
+  // --- forbidden poses (eq. 12) ---------------------------------------------------------------
+  double delta = 5.0;  ///< δ: sensitivity, 1/(m + rad); exp(−δ·D_fp)
+
+  NbvCriterion criterion = NbvCriterion::UnknownVoxels;
+
+  // --- search (§II-E) -------------------------------------------------------------------------
+  NbvMethod method = NbvMethod::NEWUOA;
+  double positionScale = 1.0;       ///< m per scaled unit
+  double angleScale = 0.5;          ///< rad per scaled unit
+  double initialRadius = 0.5;       ///< initial trust radius / simplex step, scaled units
+  double finalRadius = 0.01;        ///< final radius (NLopt xtol_abs), scaled units (1 cm, 5 mrad)
+  double functionTolerance = 1e-6;  ///< NLopt ftol_abs on f_e (absolute; 0 disables)
+  int maxEvaluationsPerRun = 300;   ///< NLopt maxeval of one local run
+  int maxRestarts = 4;  ///< runs per start after the first, restarting from the last optimum
+  double positionAgreement = 0.02;  ///< two successive runs agree: every |Δx,y,z| ≤ this, m
+  double angleAgreement = 0.01;     ///< ... and every wrapped |Δθ| ≤ this, rad
+  /// Starting poses: offsets (dx, dy, dz, dθx, dθy, dθz) added to the current camera pose, the
+  /// position offset expressed in the current camera's yaw frame (dx along the horizontal view
+  /// direction, dy to its left, dz up). Default: the current pose, 1.5 m forward/back/left/right.
+  std::vector<Vector6d> startOffsets = defaultStartOffsets();
+  // Random sampling (method RandomSampling): uniform x, y within ± radius of the current
+  // position, z in [zMin, zMax], θx, θy in their ranges, θz in [−π, π).
+  int randomSamples = 2000;           ///< evaluation budget of random sampling
+  double randomPositionRadius = 3.0;  ///< m
+  std::uint64_t seed = 1;             ///< random sampling seed
+
+  /// The default pattern (5 starts): zero and ±1.5 m along the yaw frame's x and y.
+  static std::vector<Vector6d> defaultStartOffsets();
+
+  /// Throws std::invalid_argument naming the first bad field (non-finite, a range with
+  /// min > max, a non-positive scale or radius, Nlm_min ≤ 0, no starting pose, ...).
+  void validate() const;
+
+  /// Names of the scalar fields (snake_case, as in Python), in declaration order; the enums
+  /// are included as numbers (criterion: 0 voxels, 1 pixels; method: index in NbvMethod).
+  static const std::vector<std::string>& scalarNames();
+  /// Value of one scalar field by name; throws std::invalid_argument naming an unknown key.
+  double get(const std::string& name) const;
+  /// Sets one scalar field by name (integers must be integral); unknown key → invalid_argument.
+  void set(const std::string& name, double value);
+  /// Every scalar field by name (startOffsets excluded: it is not a scalar).
+  std::map<std::string, double> toMap() const;
+  /// Sets every key of `values` (others keep their value); does not validate.
+  void update(const std::map<std::string, double>& values);
+
+  std::string toString() const;
+};
+
+}  // namespace hnbv

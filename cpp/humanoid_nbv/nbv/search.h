@@ -1,0 +1,90 @@
+#pragma once
+// The next-best-view search of §II-E (design.md §4): a local derivative-free method (NLopt
+// LN_NEWUOA by default) on scaled pose variables, restarted from its own optimum until two
+// successive runs agree, from each pose of a pattern of starts around the current camera pose;
+// the best over all starts wins. Other NLopt local methods and random sampling go through the
+// same entry point for comparison.
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "humanoid_nbv/nbv/evaluation.h"
+
+namespace hnbv {
+
+/// One start of the multi-start search.
+struct StartResult {
+  CameraPose start;    ///< the starting pose (current pose + pattern offset)
+  CameraPose best;     ///< best pose of this start (angles wrapped)
+  double value = 0.0;  ///< guarded f_e at `best`
+  int runs = 0;        ///< local runs: 1 + restarts
+  std::int64_t evaluations = 0;
+  bool converged = false;  ///< two successive runs agreed (else max_restarts was reached)
+  std::string stopReason;  ///< NLopt's result of the last run ("xtol_reached", ...)
+  double seconds = 0.0;
+};
+
+/// Reported after every local run (and every 256 random samples).
+struct SearchProgress {
+  int start = 0;                 ///< index of the current start
+  int starts = 0;                ///< number of starts
+  int run = 0;                   ///< run index within the start (0 = first)
+  std::int64_t evaluations = 0;  ///< so far, whole search
+  double bestValue = 0.0;        ///< best guarded f_e so far, whole search
+  CameraPose best;               ///< pose of bestValue
+  double seconds = 0.0;          ///< since the search began
+};
+
+struct NbvSearchResult {
+  CameraPose best;          ///< the next best view (angles wrapped to [-π, π))
+  TermBreakdown breakdown;  ///< every term at `best`
+  std::vector<StartResult> starts;
+  std::int64_t evaluations = 0;  ///< f_e evaluations, whole search (the final breakdown included)
+  std::int64_t nonFiniteEvaluations = 0;  ///< of which non-finite f_e, replaced by kMaxValue
+  double seconds = 0.0;
+  std::string stopReason;  ///< why the winning start stopped, in words
+  /// Best guarded f_e so far after each evaluation made by the optimisers (the final breakdown
+  /// is not part of it): history[k] is the best after k + 1 evaluations; for tables of f_e
+  /// against evaluations.
+  std::vector<double> history;
+};
+
+using SearchProgressCallback = std::function<void(const SearchProgress&)>;
+
+/// The starting poses of the pattern: current pose + each offset, the position offset turned
+/// by the current yaw (see NbvParameters::startOffsets).
+std::vector<CameraPose> startingPoses(const CameraPose& current, const NbvParameters& parameters);
+
+/// Minimises f (its own term parameters) with the search settings of `parameters` (method,
+/// scales, radii, restarts, starts, budget, seed). Throws std::invalid_argument on invalid
+/// parameters; exceptions from the counter propagate (after NLopt has been stopped cleanly).
+NbvSearchResult searchNextBestView(EvaluationFunction& f, const CameraPose& current,
+                                   const NbvParameters& parameters,
+                                   const SearchProgressCallback& progress = {});
+/// The same with f.parameters() as search settings.
+NbvSearchResult searchNextBestView(EvaluationFunction& f, const CameraPose& current,
+                                   const SearchProgressCallback& progress = {});
+
+/// One local run of a NLopt method (not RandomSampling) from `start`, over the variables
+/// whose `freeVariables` flag is set (at least 2), scaled as in the search. The result is the
+/// best point the objective saw — so a run ending in NLopt's roundoff_limited (or maxeval,
+/// or any other stop) keeps its x and f.
+struct LocalRunResult {
+  CameraPose best;
+  double value = 0.0;  ///< guarded f_e at best
+  std::int64_t evaluations = 0;
+  int nloptResult = 0;     ///< nlopt_result code
+  std::string stopReason;  ///< its name ("roundoff_limited", ...)
+};
+LocalRunResult runLocalSearch(EvaluationFunction& f, const CameraPose& start,
+                              const NbvParameters& parameters,
+                              const std::array<bool, 6>& freeVariables = {true, true, true, true,
+                                                                          true, true},
+                              std::vector<double>* history = nullptr);
+
+/// Whether two poses agree within the search's tolerances (positions per axis, wrapped angles).
+bool posesAgree(const CameraPose& a, const CameraPose& b, const NbvParameters& parameters);
+
+}  // namespace hnbv

@@ -1,0 +1,600 @@
+// humanoid_nbv._core.nbv: the evaluation function f_e (eq. 1-13), the NEWUOA next-best-view
+// search (§II-E) with its comparison methods, and landscapes (Fig. 2-3).
+#include <pybind11/eigen.h>
+#include <pybind11/functional.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <memory>
+
+#include "humanoid_nbv/nbv/evaluation.h"
+#include "humanoid_nbv/nbv/landscape.h"
+#include "humanoid_nbv/nbv/parameters.h"
+#include "humanoid_nbv/nbv/search.h"
+#include "numpy_convert.h"
+
+namespace hnbv::python {
+
+namespace {
+
+/// A visibility counter implemented by a Python callable pose → (unknown_voxels,
+/// unknown_pixels, landmark_pixels): for tests, prototypes and counters written in Python.
+class CallbackCounter : public VisibilityCounter {
+ public:
+  explicit CallbackCounter(py::function fn) : fn_(std::move(fn)) {}
+  ~CallbackCounter() override {
+    py::gil_scoped_acquire gil;
+    fn_ = py::function();
+  }
+  VisibilityCounts count(const CameraPose& pose) override {
+    py::gil_scoped_acquire gil;
+    py::object r = fn_(pose);
+    auto t = r.cast<py::tuple>();
+    requireArg(t.size() == 3,
+               "a callback counter must return (unknown_voxels, unknown_pixels, "
+               "landmark_pixels), got a tuple of ",
+               t.size());
+    VisibilityCounts c;
+    c.unknownVoxels = t[0].cast<std::int64_t>();
+    c.unknownPixels = t[1].cast<std::int64_t>();
+    c.landmarkPixels = t[2].cast<std::vector<std::int32_t>>();
+    return c;
+  }
+  const char* backendName() const override { return "python-callback"; }
+
+ private:
+  py::function fn_;
+};
+
+std::vector<Landmark> landmarksFrom(const py::handle& items) {
+  std::vector<Landmark> out;
+  if (items.is_none()) return out;
+  const bool registered = py::detail::get_type_info(typeid(Landmark)) != nullptr;
+  int index = 0;
+  for (py::handle item : py::iter(items)) {
+    if (registered) {
+      try {
+        out.push_back(item.cast<Landmark>());
+        ++index;
+        continue;
+      } catch (const py::cast_error&) {
+      }
+    }
+    // Duck typing: any object with position (3,), normal (3,) and min_pixels.
+    requireArg(py::hasattr(item, "position") && py::hasattr(item, "normal") &&
+                   py::hasattr(item, "min_pixels"),
+               "landmark ", index, " must have attributes position, normal and min_pixels");
+    Landmark l;
+    l.id = py::hasattr(item, "id") ? item.attr("id").cast<int>() : index;
+    l.position = toFixed<3, 1>(item.attr("position"), "landmark position");
+    l.normal = toFixed<3, 1>(item.attr("normal"), "landmark normal");
+    l.minPixels = item.attr("min_pixels").cast<double>();
+    if (py::hasattr(item, "voxel")) {
+      const Eigen::Vector3d v = toFixed<3, 1>(item.attr("voxel"), "landmark voxel");
+      l.voxel = v.cast<int>();
+    } else {
+      l.voxel.setZero();
+    }
+    out.push_back(l);
+    ++index;
+  }
+  return out;
+}
+
+std::vector<CameraPose> posesFrom(const py::handle& items) {
+  std::vector<CameraPose> out;
+  if (items.is_none()) return out;
+  for (py::handle item : py::iter(items)) {
+    try {
+      out.push_back(item.cast<CameraPose>());
+    } catch (const py::cast_error&) {
+      out.push_back(CameraPose::fromVector(toFixed<6, 1>(item, "forbidden pose")));
+    }
+  }
+  return out;
+}
+
+py::array offsetsArray(const std::vector<Vector6d>& offsets) {
+  py::array_t<double> out({static_cast<py::ssize_t>(offsets.size()), py::ssize_t(6)});
+  auto w = out.mutable_unchecked<2>();
+  for (std::size_t i = 0; i < offsets.size(); ++i)
+    for (int a = 0; a < 6; ++a) w(i, a) = offsets[i][a];
+  return out;
+}
+
+std::vector<Vector6d> offsetsFrom(const py::handle& value) {
+  const auto rows = toRows(value, 6, "start_offsets");
+  std::vector<Vector6d> out;
+  for (Eigen::Index i = 0; i < rows.rows(); ++i) out.push_back(rows.row(i).transpose());
+  return out;
+}
+
+py::dict parametersToDict(const NbvParameters& p) {
+  py::dict d;
+  for (const auto& [name, value] : p.toMap()) {
+    if (name == "criterion")
+      d[py::str(name)] = toString(p.criterion);
+    else if (name == "method")
+      d[py::str(name)] = toString(p.method);
+    else if (name == "max_evaluations_per_run" || name == "max_restarts" ||
+             name == "random_samples" || name == "seed")
+      d[py::str(name)] = static_cast<std::int64_t>(value);
+    else
+      d[py::str(name)] = value;
+  }
+  py::list offsets;
+  for (const Vector6d& o : p.startOffsets)
+    offsets.append(py::cast(std::vector<double>(o.data(), o.data() + 6)));
+  d["start_offsets"] = offsets;
+  return d;
+}
+
+void updateFromDict(NbvParameters& p, const py::dict& d) {
+  // Every key checked before anything changes; the error names the unknown key.
+  std::map<std::string, double> scalars;
+  for (auto [key, value] : d) {
+    const std::string name = py::str(key);
+    if (name == "start_offsets") continue;
+    if (name == "criterion" && py::isinstance<py::str>(value)) {
+      scalars[name] = static_cast<double>(criterionFromString(value.cast<std::string>()));
+    } else if (name == "criterion" && py::isinstance<NbvCriterion>(value)) {
+      scalars[name] = static_cast<double>(value.cast<NbvCriterion>());
+    } else if (name == "method" && py::isinstance<py::str>(value)) {
+      scalars[name] = static_cast<double>(methodFromString(value.cast<std::string>()));
+    } else if (name == "method" && py::isinstance<NbvMethod>(value)) {
+      scalars[name] = static_cast<double>(value.cast<NbvMethod>());
+    } else {
+      p.get(name);  // unknown key → ValueError naming it
+      try {
+        scalars[name] = value.cast<double>();
+      } catch (const py::cast_error&) {
+        throw std::invalid_argument(concat("NBV parameter ", name, " must be a number"));
+      }
+    }
+  }
+  std::vector<Vector6d> offsets = p.startOffsets;
+  if (d.contains("start_offsets")) offsets = offsetsFrom(d["start_offsets"]);
+  NbvParameters q = p;
+  q.update(scalars);
+  q.startOffsets = offsets;
+  p = q;
+}
+
+/// (ny, nx) float64 array copied from a flattened landscape array.
+py::array grid2d(const Landscape& l, const std::vector<double>& values) {
+  py::array_t<double> out({static_cast<py::ssize_t>(l.ny()), static_cast<py::ssize_t>(l.nx())});
+  std::copy(values.begin(), values.end(), out.mutable_data());
+  return out;
+}
+
+py::dict breakdownToDict(const TermBreakdown& b) {
+  py::dict d;
+  d["f_e"] = b.fE;
+  d["k_cz"] = b.kCz;
+  d["k_theta_x"] = b.kThetaX;
+  d["k_theta_y"] = b.kThetaY;
+  d["k_d"] = b.kD;
+  d["k_l"] = b.kL;
+  d["k_f"] = b.kF;
+  d["distance"] = b.distance;
+  d["landmark_sum"] = b.landmarkSum;
+  d["landmark_visibility"] = b.landmarkVisibility;
+  d["unknown_voxels"] = b.unknownVoxels;
+  d["unknown_pixels"] = b.unknownPixels;
+  d["unknown"] = b.unknown;
+  d["weighted_cz"] = b.weightedCz;
+  d["weighted_theta_x"] = b.weightedThetaX;
+  d["weighted_theta_y"] = b.weightedThetaY;
+  d["weighted_d"] = b.weightedD;
+  d["weighted_l"] = b.weightedL;
+  d["weighted_f"] = b.weightedF;
+  d["weighted_unknown"] = b.weightedUnknown;
+  return d;
+}
+
+SearchProgressCallback wrapProgress(const py::object& progress) {
+  if (progress.is_none()) return {};
+  auto fn = progress.cast<py::function>();
+  return [fn](const SearchProgress& s) {
+    py::gil_scoped_acquire gil;
+    fn(s);
+  };
+}
+
+}  // namespace
+
+void bind_nbv(py::module_ m) {
+  m.doc() =
+      "Next-best-view step: the evaluation function f_e (eq. 1-13), the NEWUOA multi-start "
+      "search (§II-E), comparison methods and landscapes (Fig. 2-3).";
+
+  // The counter interface belongs to the render stage; register it here only when no earlier
+  // stage did, so that EvaluationFunction accepts any counter either way.
+  if (!py::detail::get_type_info(typeid(VisibilityCounter))) {
+    py::class_<VisibilityCounter>(m, "VisibilityCounter",
+                                  "Interface of the visibility backends (render stage).")
+        .def_property_readonly("backend_name", &VisibilityCounter::backendName);
+  }
+  py::class_<CallbackCounter, VisibilityCounter>(m, "CallbackCounter", R"doc(
+Visibility counter implemented in Python: `fn(pose: CameraPose)` returns
+(unknown_voxels, unknown_pixels, landmark_pixels) with landmark_pixels a sequence of ints
+indexed like the landmarks. Slow (the GIL is taken per pose): for tests and prototypes.
+)doc")
+      .def(py::init<py::function>(), py::arg("fn"))
+      .def(
+          "count",
+          [](CallbackCounter& c, const CameraPose& pose) {
+            VisibilityCounts v = c.count(pose);
+            return py::make_tuple(v.unknownVoxels, v.unknownPixels, v.landmarkPixels);
+          },
+          py::arg("pose"), "Calls fn(pose) through the C++ interface (checks its result).");
+
+  py::enum_<NbvCriterion>(m, "Criterion", "What 'unknown visible' counts in −λn·N_uv.")
+      .value("UNKNOWN_VOXELS", NbvCriterion::UnknownVoxels)
+      .value("UNKNOWN_PIXELS", NbvCriterion::UnknownPixels);
+  py::enum_<NbvMethod>(m, "Method", "Local method of each search run (or random sampling).")
+      .value("NEWUOA", NbvMethod::NEWUOA)
+      .value("BOBYQA", NbvMethod::BOBYQA)
+      .value("COBYLA", NbvMethod::COBYLA)
+      .value("NELDER_MEAD", NbvMethod::NelderMead)
+      .value("SBPLX", NbvMethod::Sbplx)
+      .value("RANDOM_SAMPLING", NbvMethod::RandomSampling);
+
+  py::class_<NbvParameters> params(m, "NbvParameters", R"doc(
+Every parameter of the NBV step: weights λ and shapes of the terms of f_e (eq. 13), and the
+search settings (§II-E). Metres and radians; "scaled units" are (pose − start) / scale with
+position_scale (m) and angle_scale (rad). NbvParameters(**values) sets any field by name;
+to_dict() / from_dict() round-trip every field (unknown keys raise ValueError naming them).
+See cpp/humanoid_nbv/nbv/parameters.h for the meaning and default of each field.
+)doc");
+  params
+      .def(py::init([](const py::kwargs& kwargs) {
+             NbvParameters p;
+             updateFromDict(p, kwargs);
+             p.validate();
+             return p;
+           }),
+           "Defaults, with any field given by keyword (validated).")
+      .def_static(
+          "from_dict",
+          [](const py::dict& d) {
+            NbvParameters p;
+            updateFromDict(p, d);
+            p.validate();
+            return p;
+          },
+          py::arg("values"), "From a dict as written by to_dict() (missing keys: defaults).")
+      .def("to_dict", &parametersToDict,
+           "Every field: numbers, 'criterion' and 'method' as names, start_offsets as lists.")
+      .def("validate", &NbvParameters::validate, "Raises ValueError naming the first bad field.")
+      .def("copy", [](const NbvParameters& p) { return p; })
+      .def_static("names", &NbvParameters::scalarNames, "Names of the scalar fields.")
+      .def("__repr__", &NbvParameters::toString)
+      .def("__eq__",
+           [](const NbvParameters& a, const NbvParameters& b) {
+             if (a.toMap() != b.toMap() || a.startOffsets.size() != b.startOffsets.size())
+               return false;
+             for (std::size_t i = 0; i < a.startOffsets.size(); ++i)
+               if (a.startOffsets[i] != b.startOffsets[i]) return false;
+             return true;
+           })
+      .def(py::pickle([](const NbvParameters& p) { return parametersToDict(p); },
+                      [](const py::dict& d) {
+                        NbvParameters p;
+                        updateFromDict(p, d);
+                        return p;
+                      }));
+#define HNBV_FIELD(py_name, member, doc) params.def_readwrite(py_name, &NbvParameters::member, doc)
+  HNBV_FIELD("lambda_z", lambdaZ, "λz, weight of K_Cz (eq. 1).");
+  HNBV_FIELD("lambda_x", lambdaX, "λx, weight of K_Θx (eq. 3).");
+  HNBV_FIELD("lambda_y", lambdaY, "λy, weight of K_Θy (eq. 4).");
+  HNBV_FIELD("lambda_d", lambdaD, "λd, weight of K_d (eq. 2).");
+  HNBV_FIELD("lambda_l", lambdaL, "λl, weight of K_l (eq. 10-11).");
+  HNBV_FIELD("lambda_f", lambdaF, "λf, weight of K_f (eq. 12).");
+  HNBV_FIELD("lambda_n", lambdaN, "λn, weight of N_uv (or of the unknown pixels).");
+  HNBV_FIELD("z_min", zMin, "Camera height range min, m (eq. 1).");
+  HNBV_FIELD("z_max", zMax, "Camera height range max, m.");
+  HNBV_FIELD("z_scale", zScale, "Normalising scale s_z of K_Cz, m.");
+  HNBV_FIELD("roll_min", rollMin, "θx range min, rad (eq. 3).");
+  HNBV_FIELD("roll_max", rollMax, "θx range max, rad.");
+  HNBV_FIELD("roll_scale", rollScale, "Normalising scale of K_Θx, rad.");
+  HNBV_FIELD("pitch_min", pitchMin, "θy range min, rad (eq. 4; positive looks down).");
+  HNBV_FIELD("pitch_max", pitchMax, "θy range max, rad.");
+  HNBV_FIELD("pitch_scale", pitchScale, "Normalising scale of K_Θy, rad.");
+  HNBV_FIELD("d_min", dMin, "Minimum distance to any non-free voxel, m (eq. 2).");
+  HNBV_FIELD("beta", beta, "β, slope of the normal sigmoid (eq. 8).");
+  HNBV_FIELD("phi", phi, "φ, offset of the normal sigmoid (eq. 8).");
+  HNBV_FIELD("eta", eta, "η, reward per landmark beyond nlm_min (eq. 10).");
+  HNBV_FIELD("nlm_min", nlmMin, "Nlm_min, landmarks to keep visible (eq. 9, 11).");
+  HNBV_FIELD("delta", delta, "δ, sensitivity of K_f, 1/(m + rad) (eq. 12).");
+  HNBV_FIELD("criterion", criterion, "Criterion.UNKNOWN_VOXELS (default) or UNKNOWN_PIXELS.");
+  HNBV_FIELD("method", method, "Method.NEWUOA (default), BOBYQA, ... or RANDOM_SAMPLING.");
+  HNBV_FIELD("position_scale", positionScale, "m per scaled unit.");
+  HNBV_FIELD("angle_scale", angleScale, "rad per scaled unit.");
+  HNBV_FIELD("initial_radius", initialRadius, "Initial trust radius, scaled units.");
+  HNBV_FIELD("final_radius", finalRadius, "Final radius (NLopt xtol_abs), scaled units.");
+  HNBV_FIELD("function_tolerance", functionTolerance, "NLopt ftol_abs on f_e (0: off).");
+  HNBV_FIELD("max_evaluations_per_run", maxEvaluationsPerRun, "NLopt maxeval of one run.");
+  HNBV_FIELD("max_restarts", maxRestarts, "Restarts per start after its first run.");
+  HNBV_FIELD("position_agreement", positionAgreement, "Runs agree: |Δx|, |Δy|, |Δz| ≤ this, m.");
+  HNBV_FIELD("angle_agreement", angleAgreement, "... and wrapped |Δθ| ≤ this, rad.");
+  HNBV_FIELD("random_samples", randomSamples, "Budget of random sampling.");
+  HNBV_FIELD("random_position_radius", randomPositionRadius, "Random sampling x, y radius, m.");
+  HNBV_FIELD("seed", seed, "Random sampling seed.");
+#undef HNBV_FIELD
+  params.def_property(
+      "start_offsets", [](const NbvParameters& p) { return offsetsArray(p.startOffsets); },
+      [](NbvParameters& p, const ArrayLike& v) { p.startOffsets = offsetsFrom(v); },
+      "Starting-pose pattern (K, 6): (dx, dy, dz, dθx, dθy, dθz) added to the current pose, "
+      "dx/dy in the current yaw frame (dx along the view), m and rad.");
+
+  py::class_<TermBreakdown>(m, "TermBreakdown",
+                            "Every term of f_e (eq. 13) at one pose: raw K and weighted λ·K.")
+      .def_readonly("pose", &TermBreakdown::pose)
+      .def_readonly("f_e", &TermBreakdown::fE, "f_e as computed (may be inf far off).")
+      .def_readonly("k_cz", &TermBreakdown::kCz, "K_Cz (eq. 1).")
+      .def_readonly("k_theta_x", &TermBreakdown::kThetaX, "K_Θx (eq. 3).")
+      .def_readonly("k_theta_y", &TermBreakdown::kThetaY, "K_Θy (eq. 4).")
+      .def_readonly("k_d", &TermBreakdown::kD, "K_d (eq. 2).")
+      .def_readonly("k_l", &TermBreakdown::kL, "K_l (eq. 10-11).")
+      .def_readonly("k_f", &TermBreakdown::kF, "K_f (eq. 12).")
+      .def_readonly("distance", &TermBreakdown::distance, "d to the nearest non-free voxel, m.")
+      .def_readonly("landmark_sum", &TermBreakdown::landmarkSum, "Σ ls_i·ln_i (eq. 9).")
+      .def_readonly("landmark_visibility", &TermBreakdown::landmarkVisibility, "lv (eq. 9).")
+      .def_readonly("unknown_voxels", &TermBreakdown::unknownVoxels, "N_uv.")
+      .def_readonly("unknown_pixels", &TermBreakdown::unknownPixels, "Pixels of unknown voxels.")
+      .def_readonly("unknown", &TermBreakdown::unknown, "The count the criterion uses.")
+      .def_readonly("landmark_pixels", &TermBreakdown::landmarkPixels, "pv_i per landmark.")
+      .def_readonly("weighted_cz", &TermBreakdown::weightedCz, "λz·K_Cz.")
+      .def_readonly("weighted_theta_x", &TermBreakdown::weightedThetaX, "λx·K_Θx.")
+      .def_readonly("weighted_theta_y", &TermBreakdown::weightedThetaY, "λy·K_Θy.")
+      .def_readonly("weighted_d", &TermBreakdown::weightedD, "λd·K_d.")
+      .def_readonly("weighted_l", &TermBreakdown::weightedL, "λl·K_l.")
+      .def_readonly("weighted_f", &TermBreakdown::weightedF, "λf·K_f.")
+      .def_readonly("weighted_unknown", &TermBreakdown::weightedUnknown, "−λn·unknown.")
+      .def_property_readonly("finite", &TermBreakdown::finite)
+      .def("to_dict", &breakdownToDict, "Every scalar term by name.")
+      .def("__repr__", &TermBreakdown::toString);
+
+  py::class_<EvaluationFunction>(m, "EvaluationFunction", R"doc(
+f_e of eq. 13 over one planning snapshot: one counter call per pose gives N_uv and every pv_i.
+The counter and the distance field are kept alive by this object. The value given to optimisers
+(and by __call__) is finite: NaN/inf or anything above MAX_VALUE becomes MAX_VALUE.
+)doc")
+      .def(py::init([](VisibilityCounter& counter, const DistanceField& field,
+                       const py::object& landmarks, const py::object& forbidden,
+                       const NbvParameters& parameters) {
+             return std::make_unique<EvaluationFunction>(counter, field, landmarksFrom(landmarks),
+                                                         posesFrom(forbidden), parameters);
+           }),
+           py::arg("counter"), py::arg("distance_field"), py::arg("landmarks") = py::none(),
+           py::arg("forbidden") = py::none(), py::arg("parameters") = NbvParameters{},
+           py::keep_alive<1, 2>(), py::keep_alive<1, 3>(),
+           "landmarks: sequence of objects with position (3,), normal (3,), min_pixels; "
+           "forbidden: sequence of CameraPose or (6,) vectors.")
+      .def_readonly_static("MAX_VALUE", &EvaluationFunction::kMaxValue)
+      .def(
+          "evaluate",
+          [](EvaluationFunction& f, const CameraPose& pose) {
+            py::gil_scoped_release release;
+            return f.evaluate(pose);
+          },
+          py::arg("pose"), "Every term at `pose`.")
+      .def(
+          "__call__",
+          [](EvaluationFunction& f, const CameraPose& pose) {
+            py::gil_scoped_release release;
+            return f(pose);
+          },
+          py::arg("pose"), "Guarded f_e at `pose`.")
+      .def(
+          "evaluate_many",
+          [](EvaluationFunction& f, const ArrayLike& poses) {
+            const auto rows = toRows(poses, 6, "poses");
+            std::vector<TermBreakdown> out(static_cast<std::size_t>(rows.rows()));
+            {
+              py::gil_scoped_release release;
+              for (Eigen::Index i = 0; i < rows.rows(); ++i)
+                out[i] = f.evaluate(CameraPose::fromVector(rows.row(i).transpose()));
+            }
+            py::dict d;
+            if (out.empty()) return d;
+            for (auto item : breakdownToDict(out[0])) {
+              py::array_t<double> a(static_cast<py::ssize_t>(out.size()));
+              d[item.first] = a;
+            }
+            for (std::size_t i = 0; i < out.size(); ++i) {
+              py::dict one = breakdownToDict(out[i]);
+              for (auto item : one)
+                d[item.first].cast<py::array_t<double>>().mutable_at(i) =
+                    item.second.cast<double>();
+            }
+            return d;
+          },
+          py::arg("poses"), "Every term for poses (K, 6): dict of (K,) float64 arrays.")
+      .def_property_readonly("evaluations", &EvaluationFunction::evaluations)
+      .def_property_readonly("non_finite_evaluations", &EvaluationFunction::nonFiniteEvaluations)
+      .def_property("parameters", &EvaluationFunction::parameters,
+                    &EvaluationFunction::setParameters, "Term and search parameters (copy).")
+      .def_property(
+          "forbidden", &EvaluationFunction::forbidden,
+          [](EvaluationFunction& f, const py::object& poses) { f.setForbidden(posesFrom(poses)); },
+          "Forbidden poses of eq. 12 (list of CameraPose).")
+      .def("add_forbidden", &EvaluationFunction::addForbidden, py::arg("pose"))
+      .def_property_readonly("landmark_count",
+                             [](const EvaluationFunction& f) { return f.landmarks().size(); })
+      .def("reset_counters", &EvaluationFunction::resetCounters);
+
+  py::class_<StartResult>(m, "StartResult", "One start of the multi-start search.")
+      .def_readonly("start", &StartResult::start)
+      .def_readonly("best", &StartResult::best)
+      .def_readonly("value", &StartResult::value, "Guarded f_e at best.")
+      .def_readonly("runs", &StartResult::runs, "1 + restarts.")
+      .def_readonly("evaluations", &StartResult::evaluations)
+      .def_readonly("converged", &StartResult::converged, "Two successive runs agreed.")
+      .def_readonly("stop_reason", &StartResult::stopReason, "NLopt result of the last run.")
+      .def_readonly("seconds", &StartResult::seconds)
+      .def("__repr__", [](const StartResult& s) {
+        return concat("StartResult(value=", s.value, ", runs=", s.runs,
+                      ", evaluations=", s.evaluations,
+                      ", converged=", s.converged ? "True" : "False", ", stop_reason='",
+                      s.stopReason, "', best=", s.best.toString(), ")");
+      });
+
+  py::class_<SearchProgress>(m, "SearchProgress", "Given to the progress callback.")
+      .def_readonly("start", &SearchProgress::start)
+      .def_readonly("starts", &SearchProgress::starts)
+      .def_readonly("run", &SearchProgress::run)
+      .def_readonly("evaluations", &SearchProgress::evaluations)
+      .def_readonly("best_value", &SearchProgress::bestValue)
+      .def_readonly("best", &SearchProgress::best)
+      .def_readonly("seconds", &SearchProgress::seconds);
+
+  py::class_<NbvSearchResult>(m, "NbvSearchResult", "Result of search_next_best_view.")
+      .def_readonly("best", &NbvSearchResult::best, "The next best view (angles wrapped).")
+      .def_readonly("breakdown", &NbvSearchResult::breakdown)
+      .def_readonly("starts", &NbvSearchResult::starts)
+      .def_readonly("evaluations", &NbvSearchResult::evaluations)
+      .def_readonly("non_finite_evaluations", &NbvSearchResult::nonFiniteEvaluations)
+      .def_readonly("seconds", &NbvSearchResult::seconds)
+      .def_readonly("stop_reason", &NbvSearchResult::stopReason)
+      .def_property_readonly(
+          "history",
+          [](const NbvSearchResult& r) {
+            return py::array_t<double>(static_cast<py::ssize_t>(r.history.size()),
+                                       r.history.data());
+          },
+          "(E,) best guarded f_e after each optimiser evaluation.")
+      .def("__repr__", [](const NbvSearchResult& r) {
+        return concat("NbvSearchResult(best=", r.best.toString(), ", f_e=", r.breakdown.fE,
+                      ", unknown_voxels=", r.breakdown.unknownVoxels,
+                      ", evaluations=", r.evaluations, ", seconds=", r.seconds, ")");
+      });
+
+  m.def("starting_poses", &startingPoses, py::arg("current"), py::arg("parameters"),
+        "The multi-start pattern's poses around `current`.");
+  m.def(
+      "search_next_best_view",
+      [](EvaluationFunction& f, const CameraPose& current, const py::object& parameters,
+         const py::object& progress) {
+        const NbvParameters p =
+            parameters.is_none() ? f.parameters() : parameters.cast<NbvParameters>();
+        SearchProgressCallback cb = wrapProgress(progress);
+        py::gil_scoped_release release;
+        return searchNextBestView(f, current, p, cb);
+      },
+      py::arg("f"), py::arg("current"), py::arg("parameters") = py::none(),
+      py::arg("progress") = py::none(),
+      "Minimise f_e from the pattern of starts around `current` (§II-E). `parameters` gives "
+      "the search settings (default: f.parameters); progress(SearchProgress) is called after "
+      "every local run.");
+
+  py::class_<LandscapeOptions>(m, "LandscapeOptions", "Starts of each position's search.")
+      .def(py::init([](const ArrayLike& lookAt, int yawStarts) {
+             LandscapeOptions o;
+             o.lookAt = toFixed<3, 1>(lookAt, "look_at");
+             o.yawStarts = yawStarts;
+             o.validate();
+             return o;
+           }),
+           py::arg("look_at") = Eigen::Vector3d::Zero().eval(), py::arg("yaw_starts") = 1)
+      .def_readwrite("look_at", &LandscapeOptions::lookAt, "World point (3,) the start faces, m.")
+      .def_readwrite("yaw_starts", &LandscapeOptions::yawStarts, "Starts per position.");
+
+  py::class_<Landscape>(m, "Landscape", R"doc(
+f_e and its terms over xs × ys at one height, with the best orientation at each position.
+Every array has shape (ny, nx) (row iy, column ix); positions not computed hold NaN.
+)doc")
+      .def_property_readonly("xs", [](const Landscape& l) { return l.xs; })
+      .def_property_readonly("ys", [](const Landscape& l) { return l.ys; })
+      .def_readonly("height", &Landscape::height)
+      .def_readonly("begin", &Landscape::begin)
+      .def_readonly("end", &Landscape::end)
+      .def_readonly("total_evaluations", &Landscape::totalEvaluations)
+      .def_readonly("seconds", &Landscape::seconds)
+#define HNBV_GRID(py_name, member) \
+  .def_property_readonly(py_name, [](const Landscape& l) { return grid2d(l, l.member); })
+          HNBV_GRID("f_e", fE) HNBV_GRID("k_cz", kCz) HNBV_GRID("k_theta_x", kThetaX)
+              HNBV_GRID("k_theta_y", kThetaY) HNBV_GRID("k_d", kD) HNBV_GRID("k_l", kL)
+                  HNBV_GRID("k_f", kF) HNBV_GRID("weighted_l", weightedL)
+                      HNBV_GRID("weighted_d", weightedD) HNBV_GRID("weighted_f", weightedF)
+                          HNBV_GRID("unknown_voxels", unknownVoxels)
+                              HNBV_GRID("unknown_pixels", unknownPixels)
+                                  HNBV_GRID("landmark_visibility", landmarkVisibility)
+                                      HNBV_GRID("distance", distance) HNBV_GRID("roll", roll)
+                                          HNBV_GRID("pitch", pitch) HNBV_GRID("yaw", yaw)
+#undef HNBV_GRID
+      .def_property_readonly(
+          "evaluations",
+          [](const Landscape& l) {
+            py::array_t<std::int64_t> out(
+                {static_cast<py::ssize_t>(l.ny()), static_cast<py::ssize_t>(l.nx())});
+            std::copy(l.evaluations.begin(), l.evaluations.end(), out.mutable_data());
+            return out;
+          })
+      .def(
+          "merge", [](Landscape& l, const Landscape& part) { mergeLandscape(l, part); },
+          py::arg("part"), "Copy the computed range of `part` (same axes) into this one.")
+      .def(py::pickle(
+          [](const Landscape& l) {
+            py::list arrays;
+            for (const auto* v :
+                 {&l.fE, &l.kCz, &l.kThetaX, &l.kThetaY, &l.kD, &l.kL, &l.kF, &l.weightedL,
+                  &l.weightedD, &l.weightedF, &l.unknownVoxels, &l.unknownPixels,
+                  &l.landmarkVisibility, &l.distance, &l.roll, &l.pitch, &l.yaw})
+              arrays.append(py::cast(*v));
+            return py::make_tuple(l.xs, l.ys, l.height, l.begin, l.end, arrays, l.evaluations,
+                                  l.totalEvaluations, l.seconds);
+          },
+          [](const py::tuple& t) {
+            Landscape l;
+            l.allocate(t[0].cast<std::vector<double>>(), t[1].cast<std::vector<double>>(),
+                       t[2].cast<double>());
+            l.begin = t[3].cast<std::int64_t>();
+            l.end = t[4].cast<std::int64_t>();
+            auto arrays = t[5].cast<py::list>();
+            std::vector<double>* targets[] = {&l.fE,
+                                              &l.kCz,
+                                              &l.kThetaX,
+                                              &l.kThetaY,
+                                              &l.kD,
+                                              &l.kL,
+                                              &l.kF,
+                                              &l.weightedL,
+                                              &l.weightedD,
+                                              &l.weightedF,
+                                              &l.unknownVoxels,
+                                              &l.unknownPixels,
+                                              &l.landmarkVisibility,
+                                              &l.distance,
+                                              &l.roll,
+                                              &l.pitch,
+                                              &l.yaw};
+            for (std::size_t i = 0; i < arrays.size() && i < 17; ++i)
+              *targets[i] = arrays[i].cast<std::vector<double>>();
+            l.evaluations = t[6].cast<std::vector<std::int64_t>>();
+            l.totalEvaluations = t[7].cast<std::int64_t>();
+            l.seconds = t[8].cast<double>();
+            return l;
+          }));
+
+  m.def(
+      "compute_landscape",
+      [](EvaluationFunction& f, const std::vector<double>& xs, const std::vector<double>& ys,
+         double height, const py::object& parameters, const LandscapeOptions& options,
+         std::int64_t begin, std::int64_t end) {
+        const NbvParameters p =
+            parameters.is_none() ? f.parameters() : parameters.cast<NbvParameters>();
+        py::gil_scoped_release release;
+        return computeLandscape(f, xs, ys, height, p, options, begin, end);
+      },
+      py::arg("f"), py::arg("xs"), py::arg("ys"), py::arg("height"),
+      py::arg("parameters") = py::none(), py::arg("options") = LandscapeOptions{},
+      py::arg("begin") = 0, py::arg("end") = -1,
+      "Landscape over xs (nx,) × ys (ny,) at `height` (m), for flattened positions "
+      "[begin, end) (iy·nx + ix; end = -1: all): best orientation by NEWUOA over (θx, θy, θz) "
+      "at each. Split a landscape across processes with begin/end and Landscape.merge.");
+}
+
+}  // namespace hnbv::python

@@ -1,0 +1,848 @@
+"""
+Next-best-view step: the evaluation function f_e (eq. 1-13), the NEWUOA multi-start search (§II-E), comparison methods and landscapes (Fig. 2-3).
+"""
+from __future__ import annotations
+import humanoid_nbv._core.core
+import humanoid_nbv._core.grid
+import numpy
+import numpy.typing
+import typing
+__all__: list[str] = ['CallbackCounter', 'Criterion', 'EvaluationFunction', 'Landscape', 'LandscapeOptions', 'Method', 'NbvParameters', 'NbvSearchResult', 'SearchProgress', 'StartResult', 'TermBreakdown', 'VisibilityCounter', 'compute_landscape', 'search_next_best_view', 'starting_poses']
+class VisibilityCounter:
+    """
+    Interface of the visibility backends (render stage).
+    """
+    @property
+    def backend_name(self) -> str:
+        ...
+class CallbackCounter(VisibilityCounter):
+    """
+    Visibility counter implemented in Python: `fn(pose: CameraPose)` returns
+    (unknown_voxels, unknown_pixels, landmark_pixels) with landmark_pixels a sequence of ints
+    indexed like the landmarks. Slow (the GIL is taken per pose): for tests and prototypes.
+    """
+    def __init__(self, fn: typing.Callable) -> None:
+        ...
+    def count(self, pose: humanoid_nbv._core.core.CameraPose) -> tuple:
+        """
+        Calls fn(pose) through the C++ interface (checks its result).
+        """
+class Criterion:
+    """
+    What 'unknown visible' counts in −λn·N_uv.
+    
+    Members:
+    
+      UNKNOWN_VOXELS
+    
+      UNKNOWN_PIXELS
+    """
+    UNKNOWN_PIXELS: typing.ClassVar[Criterion]
+    UNKNOWN_VOXELS: typing.ClassVar[Criterion]
+    __members__: typing.ClassVar[dict[str, Criterion]]
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    def __init__(self, value: int) -> None:
+        ...
+    def __int__(self) -> int:
+        ...
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: int) -> None:
+        ...
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
+class Method:
+    """
+    Local method of each search run (or random sampling).
+    
+    Members:
+    
+      NEWUOA
+    
+      BOBYQA
+    
+      COBYLA
+    
+      NELDER_MEAD
+    
+      SBPLX
+    
+      RANDOM_SAMPLING
+    """
+    BOBYQA: typing.ClassVar[Method]
+    COBYLA: typing.ClassVar[Method]
+    NELDER_MEAD: typing.ClassVar[Method]
+    NEWUOA: typing.ClassVar[Method]
+    RANDOM_SAMPLING: typing.ClassVar[Method]
+    SBPLX: typing.ClassVar[Method]
+    __members__: typing.ClassVar[dict[str, Method]]
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    def __init__(self, value: int) -> None:
+        ...
+    def __int__(self) -> int:
+        ...
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: int) -> None:
+        ...
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
+class NbvParameters:
+    """
+    Every parameter of the NBV step: weights λ and shapes of the terms of f_e (eq. 13), and the
+    search settings (§II-E). Metres and radians; "scaled units" are (pose − start) / scale with
+    position_scale (m) and angle_scale (rad). NbvParameters(**values) sets any field by name;
+    to_dict() / from_dict() round-trip every field (unknown keys raise ValueError naming them).
+    See cpp/humanoid_nbv/nbv/parameters.h for the meaning and default of each field.
+    """
+    __hash__: typing.ClassVar[None] = None
+    @staticmethod
+    def from_dict(values: dict) -> NbvParameters:
+        """
+        From a dict as written by to_dict() (missing keys: defaults).
+        """
+    @staticmethod
+    def names() -> list[str]:
+        """
+        Names of the scalar fields.
+        """
+    def __eq__(self, arg0: NbvParameters) -> bool:
+        ...
+    def __getstate__(self) -> dict:
+        ...
+    def __init__(self, **kwargs) -> None:
+        """
+        Defaults, with any field given by keyword (validated).
+        """
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: dict) -> None:
+        ...
+    def copy(self) -> NbvParameters:
+        ...
+    def to_dict(self) -> dict:
+        """
+        Every field: numbers, 'criterion' and 'method' as names, start_offsets as lists.
+        """
+    def validate(self) -> None:
+        """
+        Raises ValueError naming the first bad field.
+        """
+    @property
+    def angle_agreement(self) -> float:
+        """
+        ... and wrapped |Δθ| ≤ this, rad.
+        """
+    @angle_agreement.setter
+    def angle_agreement(self, arg0: float) -> None:
+        ...
+    @property
+    def angle_scale(self) -> float:
+        """
+        rad per scaled unit.
+        """
+    @angle_scale.setter
+    def angle_scale(self, arg0: float) -> None:
+        ...
+    @property
+    def beta(self) -> float:
+        """
+        β, slope of the normal sigmoid (eq. 8).
+        """
+    @beta.setter
+    def beta(self, arg0: float) -> None:
+        ...
+    @property
+    def criterion(self) -> Criterion:
+        """
+        Criterion.UNKNOWN_VOXELS (default) or UNKNOWN_PIXELS.
+        """
+    @criterion.setter
+    def criterion(self, arg0: Criterion) -> None:
+        ...
+    @property
+    def d_min(self) -> float:
+        """
+        Minimum distance to any non-free voxel, m (eq. 2).
+        """
+    @d_min.setter
+    def d_min(self, arg0: float) -> None:
+        ...
+    @property
+    def delta(self) -> float:
+        """
+        δ, sensitivity of K_f, 1/(m + rad) (eq. 12).
+        """
+    @delta.setter
+    def delta(self, arg0: float) -> None:
+        ...
+    @property
+    def eta(self) -> float:
+        """
+        η, reward per landmark beyond nlm_min (eq. 10).
+        """
+    @eta.setter
+    def eta(self, arg0: float) -> None:
+        ...
+    @property
+    def final_radius(self) -> float:
+        """
+        Final radius (NLopt xtol_abs), scaled units.
+        """
+    @final_radius.setter
+    def final_radius(self, arg0: float) -> None:
+        ...
+    @property
+    def function_tolerance(self) -> float:
+        """
+        NLopt ftol_abs on f_e (0: off).
+        """
+    @function_tolerance.setter
+    def function_tolerance(self, arg0: float) -> None:
+        ...
+    @property
+    def initial_radius(self) -> float:
+        """
+        Initial trust radius, scaled units.
+        """
+    @initial_radius.setter
+    def initial_radius(self, arg0: float) -> None:
+        ...
+    @property
+    def lambda_d(self) -> float:
+        """
+        λd, weight of K_d (eq. 2).
+        """
+    @lambda_d.setter
+    def lambda_d(self, arg0: float) -> None:
+        ...
+    @property
+    def lambda_f(self) -> float:
+        """
+        λf, weight of K_f (eq. 12).
+        """
+    @lambda_f.setter
+    def lambda_f(self, arg0: float) -> None:
+        ...
+    @property
+    def lambda_l(self) -> float:
+        """
+        λl, weight of K_l (eq. 10-11).
+        """
+    @lambda_l.setter
+    def lambda_l(self, arg0: float) -> None:
+        ...
+    @property
+    def lambda_n(self) -> float:
+        """
+        λn, weight of N_uv (or of the unknown pixels).
+        """
+    @lambda_n.setter
+    def lambda_n(self, arg0: float) -> None:
+        ...
+    @property
+    def lambda_x(self) -> float:
+        """
+        λx, weight of K_Θx (eq. 3).
+        """
+    @lambda_x.setter
+    def lambda_x(self, arg0: float) -> None:
+        ...
+    @property
+    def lambda_y(self) -> float:
+        """
+        λy, weight of K_Θy (eq. 4).
+        """
+    @lambda_y.setter
+    def lambda_y(self, arg0: float) -> None:
+        ...
+    @property
+    def lambda_z(self) -> float:
+        """
+        λz, weight of K_Cz (eq. 1).
+        """
+    @lambda_z.setter
+    def lambda_z(self, arg0: float) -> None:
+        ...
+    @property
+    def max_evaluations_per_run(self) -> int:
+        """
+        NLopt maxeval of one run.
+        """
+    @max_evaluations_per_run.setter
+    def max_evaluations_per_run(self, arg0: int) -> None:
+        ...
+    @property
+    def max_restarts(self) -> int:
+        """
+        Restarts per start after its first run.
+        """
+    @max_restarts.setter
+    def max_restarts(self, arg0: int) -> None:
+        ...
+    @property
+    def method(self) -> Method:
+        """
+        Method.NEWUOA (default), BOBYQA, ... or RANDOM_SAMPLING.
+        """
+    @method.setter
+    def method(self, arg0: Method) -> None:
+        ...
+    @property
+    def nlm_min(self) -> float:
+        """
+        Nlm_min, landmarks to keep visible (eq. 9, 11).
+        """
+    @nlm_min.setter
+    def nlm_min(self, arg0: float) -> None:
+        ...
+    @property
+    def phi(self) -> float:
+        """
+        φ, offset of the normal sigmoid (eq. 8).
+        """
+    @phi.setter
+    def phi(self, arg0: float) -> None:
+        ...
+    @property
+    def pitch_max(self) -> float:
+        """
+        θy range max, rad.
+        """
+    @pitch_max.setter
+    def pitch_max(self, arg0: float) -> None:
+        ...
+    @property
+    def pitch_min(self) -> float:
+        """
+        θy range min, rad (eq. 4; positive looks down).
+        """
+    @pitch_min.setter
+    def pitch_min(self, arg0: float) -> None:
+        ...
+    @property
+    def pitch_scale(self) -> float:
+        """
+        Normalising scale of K_Θy, rad.
+        """
+    @pitch_scale.setter
+    def pitch_scale(self, arg0: float) -> None:
+        ...
+    @property
+    def position_agreement(self) -> float:
+        """
+        Runs agree: |Δx|, |Δy|, |Δz| ≤ this, m.
+        """
+    @position_agreement.setter
+    def position_agreement(self, arg0: float) -> None:
+        ...
+    @property
+    def position_scale(self) -> float:
+        """
+        m per scaled unit.
+        """
+    @position_scale.setter
+    def position_scale(self, arg0: float) -> None:
+        ...
+    @property
+    def random_position_radius(self) -> float:
+        """
+        Random sampling x, y radius, m.
+        """
+    @random_position_radius.setter
+    def random_position_radius(self, arg0: float) -> None:
+        ...
+    @property
+    def random_samples(self) -> int:
+        """
+        Budget of random sampling.
+        """
+    @random_samples.setter
+    def random_samples(self, arg0: int) -> None:
+        ...
+    @property
+    def roll_max(self) -> float:
+        """
+        θx range max, rad.
+        """
+    @roll_max.setter
+    def roll_max(self, arg0: float) -> None:
+        ...
+    @property
+    def roll_min(self) -> float:
+        """
+        θx range min, rad (eq. 3).
+        """
+    @roll_min.setter
+    def roll_min(self, arg0: float) -> None:
+        ...
+    @property
+    def roll_scale(self) -> float:
+        """
+        Normalising scale of K_Θx, rad.
+        """
+    @roll_scale.setter
+    def roll_scale(self, arg0: float) -> None:
+        ...
+    @property
+    def seed(self) -> int:
+        """
+        Random sampling seed.
+        """
+    @seed.setter
+    def seed(self, arg0: int) -> None:
+        ...
+    @property
+    def start_offsets(self) -> numpy.ndarray:
+        """
+        Starting-pose pattern (K, 6): (dx, dy, dz, dθx, dθy, dθz) added to the current pose, dx/dy in the current yaw frame (dx along the view), m and rad.
+        """
+    @start_offsets.setter
+    def start_offsets(self, arg1: numpy.typing.ArrayLike) -> None:
+        ...
+    @property
+    def z_max(self) -> float:
+        """
+        Camera height range max, m.
+        """
+    @z_max.setter
+    def z_max(self, arg0: float) -> None:
+        ...
+    @property
+    def z_min(self) -> float:
+        """
+        Camera height range min, m (eq. 1).
+        """
+    @z_min.setter
+    def z_min(self, arg0: float) -> None:
+        ...
+    @property
+    def z_scale(self) -> float:
+        """
+        Normalising scale s_z of K_Cz, m.
+        """
+    @z_scale.setter
+    def z_scale(self, arg0: float) -> None:
+        ...
+class TermBreakdown:
+    """
+    Every term of f_e (eq. 13) at one pose: raw K and weighted λ·K.
+    """
+    def __repr__(self) -> str:
+        ...
+    def to_dict(self) -> dict:
+        """
+        Every scalar term by name.
+        """
+    @property
+    def distance(self) -> float:
+        """
+        d to the nearest non-free voxel, m.
+        """
+    @property
+    def f_e(self) -> float:
+        """
+        f_e as computed (may be inf far off).
+        """
+    @property
+    def finite(self) -> bool:
+        ...
+    @property
+    def k_cz(self) -> float:
+        """
+        K_Cz (eq. 1).
+        """
+    @property
+    def k_d(self) -> float:
+        """
+        K_d (eq. 2).
+        """
+    @property
+    def k_f(self) -> float:
+        """
+        K_f (eq. 12).
+        """
+    @property
+    def k_l(self) -> float:
+        """
+        K_l (eq. 10-11).
+        """
+    @property
+    def k_theta_x(self) -> float:
+        """
+        K_Θx (eq. 3).
+        """
+    @property
+    def k_theta_y(self) -> float:
+        """
+        K_Θy (eq. 4).
+        """
+    @property
+    def landmark_pixels(self) -> list[int]:
+        """
+        pv_i per landmark.
+        """
+    @property
+    def landmark_sum(self) -> float:
+        """
+        Σ ls_i·ln_i (eq. 9).
+        """
+    @property
+    def landmark_visibility(self) -> float:
+        """
+        lv (eq. 9).
+        """
+    @property
+    def pose(self) -> humanoid_nbv._core.core.CameraPose:
+        ...
+    @property
+    def unknown(self) -> float:
+        """
+        The count the criterion uses.
+        """
+    @property
+    def unknown_pixels(self) -> int:
+        """
+        Pixels of unknown voxels.
+        """
+    @property
+    def unknown_voxels(self) -> int:
+        """
+        N_uv.
+        """
+    @property
+    def weighted_cz(self) -> float:
+        """
+        λz·K_Cz.
+        """
+    @property
+    def weighted_d(self) -> float:
+        """
+        λd·K_d.
+        """
+    @property
+    def weighted_f(self) -> float:
+        """
+        λf·K_f.
+        """
+    @property
+    def weighted_l(self) -> float:
+        """
+        λl·K_l.
+        """
+    @property
+    def weighted_theta_x(self) -> float:
+        """
+        λx·K_Θx.
+        """
+    @property
+    def weighted_theta_y(self) -> float:
+        """
+        λy·K_Θy.
+        """
+    @property
+    def weighted_unknown(self) -> float:
+        """
+        −λn·unknown.
+        """
+class EvaluationFunction:
+    """
+    f_e of eq. 13 over one planning snapshot: one counter call per pose gives N_uv and every pv_i.
+    The counter and the distance field are kept alive by this object. The value given to optimisers
+    (and by __call__) is finite: NaN/inf or anything above MAX_VALUE becomes MAX_VALUE.
+    """
+    MAX_VALUE: typing.ClassVar[float] = 1000000000000000.0
+    def __call__(self, pose: humanoid_nbv._core.core.CameraPose) -> float:
+        """
+        Guarded f_e at `pose`.
+        """
+    def __init__(self, counter: VisibilityCounter, distance_field: humanoid_nbv._core.grid.DistanceField, landmarks: typing.Any = None, forbidden: typing.Any = None, parameters: NbvParameters = ...) -> None:
+        """
+        landmarks: sequence of objects with position (3,), normal (3,), min_pixels; forbidden: sequence of CameraPose or (6,) vectors.
+        """
+    def add_forbidden(self, pose: humanoid_nbv._core.core.CameraPose) -> None:
+        ...
+    def evaluate(self, pose: humanoid_nbv._core.core.CameraPose) -> TermBreakdown:
+        """
+        Every term at `pose`.
+        """
+    def evaluate_many(self, poses: numpy.typing.ArrayLike) -> dict:
+        """
+        Every term for poses (K, 6): dict of (K,) float64 arrays.
+        """
+    def reset_counters(self) -> None:
+        ...
+    @property
+    def evaluations(self) -> int:
+        ...
+    @property
+    def forbidden(self) -> list[humanoid_nbv._core.core.CameraPose]:
+        """
+        Forbidden poses of eq. 12 (list of CameraPose).
+        """
+    @forbidden.setter
+    def forbidden(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def landmark_count(self) -> int:
+        ...
+    @property
+    def non_finite_evaluations(self) -> int:
+        ...
+    @property
+    def parameters(self) -> NbvParameters:
+        """
+        Term and search parameters (copy).
+        """
+    @parameters.setter
+    def parameters(self, arg1: NbvParameters) -> None:
+        ...
+class StartResult:
+    """
+    One start of the multi-start search.
+    """
+    def __repr__(self) -> str:
+        ...
+    @property
+    def best(self) -> humanoid_nbv._core.core.CameraPose:
+        ...
+    @property
+    def converged(self) -> bool:
+        """
+        Two successive runs agreed.
+        """
+    @property
+    def evaluations(self) -> int:
+        ...
+    @property
+    def runs(self) -> int:
+        """
+        1 + restarts.
+        """
+    @property
+    def seconds(self) -> float:
+        ...
+    @property
+    def start(self) -> humanoid_nbv._core.core.CameraPose:
+        ...
+    @property
+    def stop_reason(self) -> str:
+        """
+        NLopt result of the last run.
+        """
+    @property
+    def value(self) -> float:
+        """
+        Guarded f_e at best.
+        """
+class SearchProgress:
+    """
+    Given to the progress callback.
+    """
+    @property
+    def best(self) -> humanoid_nbv._core.core.CameraPose:
+        ...
+    @property
+    def best_value(self) -> float:
+        ...
+    @property
+    def evaluations(self) -> int:
+        ...
+    @property
+    def run(self) -> int:
+        ...
+    @property
+    def seconds(self) -> float:
+        ...
+    @property
+    def start(self) -> int:
+        ...
+    @property
+    def starts(self) -> int:
+        ...
+class NbvSearchResult:
+    """
+    Result of search_next_best_view.
+    """
+    def __repr__(self) -> str:
+        ...
+    @property
+    def best(self) -> humanoid_nbv._core.core.CameraPose:
+        """
+        The next best view (angles wrapped).
+        """
+    @property
+    def breakdown(self) -> TermBreakdown:
+        ...
+    @property
+    def evaluations(self) -> int:
+        ...
+    @property
+    def history(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (E,) best guarded f_e after each optimiser evaluation.
+        """
+    @property
+    def non_finite_evaluations(self) -> int:
+        ...
+    @property
+    def seconds(self) -> float:
+        ...
+    @property
+    def starts(self) -> list[StartResult]:
+        ...
+    @property
+    def stop_reason(self) -> str:
+        ...
+class LandscapeOptions:
+    """
+    Starts of each position's search.
+    """
+    def __init__(self, look_at: numpy.typing.ArrayLike = ..., yaw_starts: int = 1) -> None:
+        ...
+    @property
+    def look_at(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        World point (3,) the start faces, m.
+        """
+    @look_at.setter
+    def look_at(self, arg0: numpy.typing.NDArray[numpy.float64]) -> None:
+        ...
+    @property
+    def yaw_starts(self) -> int:
+        """
+        Starts per position.
+        """
+    @yaw_starts.setter
+    def yaw_starts(self, arg0: int) -> None:
+        ...
+class Landscape:
+    """
+    f_e and its terms over xs × ys at one height, with the best orientation at each position.
+    Every array has shape (ny, nx) (row iy, column ix); positions not computed hold NaN.
+    """
+    def __getstate__(self) -> tuple:
+        ...
+    def __setstate__(self, arg0: tuple) -> None:
+        ...
+    def merge(self, part: Landscape) -> None:
+        """
+        Copy the computed range of `part` (same axes) into this one.
+        """
+    @property
+    def begin(self) -> int:
+        ...
+    @property
+    def distance(self) -> numpy.ndarray:
+        ...
+    @property
+    def end(self) -> int:
+        ...
+    @property
+    def evaluations(self) -> numpy.typing.NDArray[numpy.int64]:
+        ...
+    @property
+    def f_e(self) -> numpy.ndarray:
+        ...
+    @property
+    def height(self) -> float:
+        ...
+    @property
+    def k_cz(self) -> numpy.ndarray:
+        ...
+    @property
+    def k_d(self) -> numpy.ndarray:
+        ...
+    @property
+    def k_f(self) -> numpy.ndarray:
+        ...
+    @property
+    def k_l(self) -> numpy.ndarray:
+        ...
+    @property
+    def k_theta_x(self) -> numpy.ndarray:
+        ...
+    @property
+    def k_theta_y(self) -> numpy.ndarray:
+        ...
+    @property
+    def landmark_visibility(self) -> numpy.ndarray:
+        ...
+    @property
+    def pitch(self) -> numpy.ndarray:
+        ...
+    @property
+    def roll(self) -> numpy.ndarray:
+        ...
+    @property
+    def seconds(self) -> float:
+        ...
+    @property
+    def total_evaluations(self) -> int:
+        ...
+    @property
+    def unknown_pixels(self) -> numpy.ndarray:
+        ...
+    @property
+    def unknown_voxels(self) -> numpy.ndarray:
+        ...
+    @property
+    def weighted_d(self) -> numpy.ndarray:
+        ...
+    @property
+    def weighted_f(self) -> numpy.ndarray:
+        ...
+    @property
+    def weighted_l(self) -> numpy.ndarray:
+        ...
+    @property
+    def xs(self) -> list[float]:
+        ...
+    @property
+    def yaw(self) -> numpy.ndarray:
+        ...
+    @property
+    def ys(self) -> list[float]:
+        ...
+def compute_landscape(f: EvaluationFunction, xs: list[float], ys: list[float], height: float, parameters: typing.Any = None, options: LandscapeOptions = ..., begin: int = 0, end: int = -1) -> Landscape:
+    """
+    Landscape over xs (nx,) × ys (ny,) at `height` (m), for flattened positions [begin, end) (iy·nx + ix; end = -1: all): best orientation by NEWUOA over (θx, θy, θz) at each. Split a landscape across processes with begin/end and Landscape.merge.
+    """
+def search_next_best_view(f: EvaluationFunction, current: humanoid_nbv._core.core.CameraPose, parameters: typing.Any = None, progress: typing.Any = None) -> NbvSearchResult:
+    """
+    Minimise f_e from the pattern of starts around `current` (§II-E). `parameters` gives the search settings (default: f.parameters); progress(SearchProgress) is called after every local run.
+    """
+def starting_poses(current: humanoid_nbv._core.core.CameraPose, parameters: NbvParameters) -> list[humanoid_nbv._core.core.CameraPose]:
+    """
+    The multi-start pattern's poses around `current`.
+    """

@@ -1,0 +1,93 @@
+"""The NBV stage from Python: parameters, breakdown, search, landscapes (humanoid_nbv.nbv)."""
+
+from __future__ import annotations
+
+import math
+import pickle
+
+import humanoid_nbv as hn
+import numpy as np
+import pytest
+from humanoid_nbv import grid, nbv
+
+
+def _free_field() -> grid.DistanceField:
+    snapshot = grid.GridSnapshot([0.0, 0.0, 0.0], 0.5, np.zeros((4, 4, 4), np.uint8))
+    return grid.DistanceField(snapshot, include_ground=False)
+
+
+def _bump_counter(centre: tuple[float, float]) -> nbv.CallbackCounter:
+    """N_uv = a smooth bump of the camera's XY position (no landmarks)."""
+
+    def count(pose: hn.CameraPose) -> tuple[int, int, list[int]]:
+        x, y = pose.position[0] - centre[0], pose.position[1] - centre[1]
+        n = int(round(1000.0 * math.exp(-(x * x + y * y) / 4.0)))
+        return n, 4 * n, []
+
+    return nbv.CallbackCounter(count)
+
+
+def test_parameters_defaults_repr_and_round_trip() -> None:
+    p = nbv.NbvParameters()
+    assert p.method == nbv.Method.NEWUOA
+    assert p.criterion == nbv.Criterion.UNKNOWN_VOXELS
+    assert p.z_min < p.z_max and p.pitch_min < p.pitch_max and p.d_min > 0
+    assert p.start_offsets.shape == (5, 6)
+    assert "delta=5" in repr(p) and "method='newuoa'" in repr(p)
+    q = nbv.NbvParameters(delta=0.5, method="cobyla", criterion="unknown_pixels", seed=7)
+    d = q.to_dict()
+    assert d["method"] == "cobyla" and d["criterion"] == "unknown_pixels" and d["seed"] == 7
+    assert nbv.NbvParameters.from_dict(d) == q
+    assert pickle.loads(pickle.dumps(q)) == q
+    assert set(d) == set(nbv.NbvParameters.names()) | {"start_offsets"}
+
+
+@pytest.mark.parametrize(
+    ("values", "message"),
+    [
+        ({"lambda_q": 1.0}, "unknown NBV parameter 'lambda_q'"),
+        ({"z_min": 2.0, "z_max": 1.0}, "z_min"),
+        ({"nlm_min": 0.0}, "nlm_min"),
+        ({"method": "lbfgs"}, "unknown search method 'lbfgs'"),
+        ({"max_restarts": 1.5}, "max_restarts must be an integer"),
+        ({"d_min": float("nan")}, "d_min must be finite"),
+        ({"start_offsets": np.zeros((2, 5))}, r"start_offsets must have shape \(N, 6\)"),
+    ],
+)
+def test_parameters_reject_bad_values(values: dict, message: str) -> None:
+    with pytest.raises(ValueError, match=message):
+        nbv.NbvParameters.from_dict(values)
+
+
+def test_breakdown_terms_from_python() -> None:
+    f = nbv.EvaluationFunction(_bump_counter((1.0, 1.0)), _free_field())
+    b = f.evaluate(hn.CameraPose([1.0, 1.0, 1.8], [0.0, 0.0, 0.0]))
+    assert b.unknown_voxels == 1000 and b.unknown_pixels == 4000
+    assert b.k_cz == pytest.approx(4.0)  # (0.2 / 0.1)²
+    assert b.k_l == pytest.approx(1.0)  # no landmark: lv = −Nlm_min
+    assert b.f_e == pytest.approx(1000 * 4.0 + 100 * 1.0 - 1000)
+    assert b.to_dict()["weighted_unknown"] == -1000
+    assert f(hn.CameraPose([1.0, 1.0, 1e300], [0, 0, 0])) == nbv.EvaluationFunction.MAX_VALUE
+    many = f.evaluate_many(np.array([[1.0, 1.0, 1.3, 0, 0, 0], [5.0, 1.0, 1.3, 0, 0, 0]]))
+    assert many["unknown_voxels"].shape == (2,) and many["unknown_voxels"][0] == 1000
+
+
+def test_search_finds_the_bump_and_reports_progress() -> None:
+    f = nbv.EvaluationFunction(_bump_counter((2.0, -1.0)), _free_field())
+    seen: list[nbv.SearchProgress] = []
+    r = nbv.search_next_best_view(f, hn.CameraPose([0.0, 0.0, 1.3], [0, 0, 0]), None, seen.append)
+    assert abs(r.best.position[0] - 2.0) < 0.3 and abs(r.best.position[1] + 1.0) < 0.3
+    assert r.breakdown.unknown_voxels >= 990
+    assert len(r.starts) == 5 and seen and seen[-1].evaluations <= r.evaluations
+    assert r.history.shape[0] == r.evaluations - 1
+    assert np.all(np.diff(r.history) <= 0)
+
+
+def test_landscape_arrays() -> None:
+    f = nbv.EvaluationFunction(_bump_counter((0.0, 0.0)), _free_field())
+    xs, ys = [-1.0, 0.0, 1.0], [0.0, 2.0]
+    land = nbv.compute_landscape(f, xs, ys, 1.3, nbv.NbvParameters(max_restarts=0))
+    assert land.f_e.shape == (2, 3) and land.unknown_voxels[0, 1] == 1000
+    part = nbv.compute_landscape(f, xs, ys, 1.3, None, nbv.LandscapeOptions(), 2, 4)
+    assert np.isnan(part.f_e[0, 0]) and not np.isnan(part.f_e[0, 2])
+    assert pickle.loads(pickle.dumps(part)).begin == 2
