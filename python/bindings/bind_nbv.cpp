@@ -190,6 +190,7 @@ py::dict breakdownToDict(const TermBreakdown& b) {
   d["weighted_l"] = b.weightedL;
   d["weighted_f"] = b.weightedF;
   d["weighted_unknown"] = b.weightedUnknown;
+  d["weighted_pixels"] = b.weightedPixels;
   return d;
 }
 
@@ -293,6 +294,8 @@ See cpp/humanoid_nbv/nbv/parameters.h for the meaning and default of each field.
   HNBV_FIELD("lambda_l", lambdaL, "λl, weight of K_l (eq. 10-11).");
   HNBV_FIELD("lambda_f", lambdaF, "λf, weight of K_f (eq. 12).");
   HNBV_FIELD("lambda_n", lambdaN, "λn, weight of N_uv (or of the unknown pixels).");
+  HNBV_FIELD("lambda_p", lambdaP,
+             "λp, smoothing (not in the paper; 0 = eq. 13): −λp·unknown_pixels in voxel mode.");
   HNBV_FIELD("z_min", zMin, "Camera height range min, m (eq. 1).");
   HNBV_FIELD("z_max", zMax, "Camera height range max, m.");
   HNBV_FIELD("z_scale", zScale, "Normalising scale s_z of K_Cz, m.");
@@ -353,6 +356,8 @@ See cpp/humanoid_nbv/nbv/parameters.h for the meaning and default of each field.
       .def_readonly("weighted_l", &TermBreakdown::weightedL, "λl·K_l.")
       .def_readonly("weighted_f", &TermBreakdown::weightedF, "λf·K_f.")
       .def_readonly("weighted_unknown", &TermBreakdown::weightedUnknown, "−λn·unknown.")
+      .def_readonly("weighted_pixels", &TermBreakdown::weightedPixels,
+                    "−λp·unknown_pixels (smoothing, voxel mode only).")
       .def_property_readonly("finite", &TermBreakdown::finite)
       .def("to_dict", &breakdownToDict, "Every scalar term by name.")
       .def("__repr__", &TermBreakdown::toString);

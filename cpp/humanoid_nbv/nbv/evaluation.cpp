@@ -139,8 +139,11 @@ TermBreakdown EvaluationFunction::evaluate(const CameraPose& pose) {
   b.weightedL = p.lambdaL * b.kL;
   b.weightedF = p.lambdaF * b.kF;
   b.weightedUnknown = -p.lambdaN * b.unknown;
+  b.weightedPixels = p.criterion == NbvCriterion::UnknownVoxels
+                         ? -p.lambdaP * static_cast<double>(b.unknownPixels)
+                         : 0.0;
   b.fE = b.weightedCz + b.weightedThetaX + b.weightedThetaY + b.weightedD + b.weightedL +
-         b.weightedF + b.weightedUnknown;
+         b.weightedF + b.weightedUnknown + b.weightedPixels;
   if (!std::isfinite(b.fE)) ++nonFinite_;
   return b;
 }

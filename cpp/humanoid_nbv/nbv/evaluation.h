@@ -42,6 +42,7 @@ struct TermBreakdown {
   double weightedL = 0.0;        ///< λl·K_l
   double weightedF = 0.0;        ///< λf·K_f
   double weightedUnknown = 0.0;  ///< −λn·unknown
+  double weightedPixels = 0.0;  ///< −λp·unknown_pixels (smoothing; 0 unless λp > 0 and voxels)
   double fE = 0.0;  ///< f_e, exactly as computed (may be inf/NaN; see EvaluationFunction)
   /// Whether fE is finite. The value given to optimisers is EvaluationFunction::guard(fE).
   bool finite() const;

@@ -35,6 +35,7 @@ const std::vector<Field>& fields() {
       {"lambda_l", Kind::Real, &P::lambdaL},
       {"lambda_f", Kind::Real, &P::lambdaF},
       {"lambda_n", Kind::Real, &P::lambdaN},
+      {"lambda_p", Kind::Real, &P::lambdaP},
       {"z_min", Kind::Real, &P::zMin},
       {"z_max", Kind::Real, &P::zMax},
       {"z_scale", Kind::Real, &P::zScale},

@@ -49,6 +49,11 @@ struct NbvParameters {
   double lambdaL = 100.0;   ///< λl: weight of K_l (landmarks, eq. 10-11)
   double lambdaF = 1000.0;  ///< λf: weight of K_f (forbidden poses, eq. 12)
   double lambdaN = 1.0;     ///< λn: weight of N_uv (or of the unknown pixels)
+  /// λp: smoothing, not in the paper (0 gives eq. 13 exactly): f_e also subtracts λp × the
+  /// unknown pixel count in the voxel criterion. N_uv is piecewise constant over wide plateaus
+  /// (a voxel more appears only at a few poses); the pixel count grows steadily as the unknown
+  /// fills more of the image, which gives the local methods a slope towards those poses.
+  double lambdaP = 0.0;
 
   // --- ranges of eq. 1, 3, 4 and their normalising scales -----------------------------------
   // HRP-2 (about 1.54 m tall): the head camera reaches about 1.0 m (crouching) to 1.6 m;

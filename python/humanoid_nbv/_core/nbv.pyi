@@ -271,6 +271,14 @@ class NbvParameters:
     def lambda_n(self, arg0: float) -> None:
         ...
     @property
+    def lambda_p(self) -> float:
+        """
+        λp, smoothing (not in the paper; 0 = eq. 13): −λp·unknown_pixels in voxel mode.
+        """
+    @lambda_p.setter
+    def lambda_p(self, arg0: float) -> None:
+        ...
+    @property
     def lambda_x(self) -> float:
         """
         λx, weight of K_Θx (eq. 3).
@@ -559,6 +567,11 @@ class TermBreakdown:
     def weighted_l(self) -> float:
         """
         λl·K_l.
+        """
+    @property
+    def weighted_pixels(self) -> float:
+        """
+        −λp·unknown_pixels (smoothing, voxel mode only).
         """
     @property
     def weighted_theta_x(self) -> float:
