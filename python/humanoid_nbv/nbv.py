@@ -1,4 +1,83 @@
 """Next-best-view step: the evaluation function f_e (eq. 1-13), the NEWUOA search (§II-E),
 comparison methods and landscapes (Fig. 2-3)."""
 
+from __future__ import annotations
+
+import multiprocessing as _mp
+from collections.abc import Callable, Sequence
+from concurrent.futures import ProcessPoolExecutor as _ProcessPoolExecutor
+
 from ._core.nbv import *  # noqa: F403
+from ._core.nbv import (
+    EvaluationFunction,
+    Landscape,
+    LandscapeOptions,
+    NbvParameters,
+    compute_landscape,
+)
+
+_WORKER_FUNCTION: EvaluationFunction | None = None
+
+
+def _init_worker(make_function: Callable[[], EvaluationFunction]) -> None:
+    global _WORKER_FUNCTION
+    _WORKER_FUNCTION = make_function()
+
+
+def _landscape_part(args: tuple) -> Landscape:
+    xs, ys, height, parameters, look_at, yaw_starts, begin, end = args
+    assert _WORKER_FUNCTION is not None
+    options = LandscapeOptions(look_at, yaw_starts)
+    return compute_landscape(_WORKER_FUNCTION, xs, ys, height, parameters, options, begin, end)
+
+
+def compute_landscape_parallel(
+    make_function: Callable[[], EvaluationFunction],
+    xs: Sequence[float],
+    ys: Sequence[float],
+    height: float,
+    parameters: NbvParameters | None = None,
+    options: LandscapeOptions | None = None,
+    processes: int = 2,
+    chunks_per_process: int = 4,
+) -> Landscape:
+    """A landscape (see :func:`compute_landscape`) split over worker processes.
+
+    The GL visibility counters hold one context per process and llvmpipe does not scale with
+    threads inside a process, so each worker process builds its own evaluation function by
+    calling ``make_function()`` once (it must be picklable: a module-level function or a
+    ``functools.partial`` of one) and computes ranges of positions; the parts are merged.
+    ``processes=0`` computes everything in this process (no pickling needed). Workers are
+    started with the 'spawn' method (a GL context must not be inherited through fork).
+    """
+    if processes < 0 or chunks_per_process < 1:
+        raise ValueError(
+            f"processes must be ≥ 0 and chunks_per_process ≥ 1, got {processes} and "
+            f"{chunks_per_process}"
+        )
+    xs, ys = [float(x) for x in xs], [float(y) for y in ys]
+    options = options if options is not None else LandscapeOptions()
+    look_at, yaw_starts = [float(v) for v in options.look_at], int(options.yaw_starts)
+    if processes == 0:
+        return compute_landscape(make_function(), xs, ys, height, parameters, options)
+    n = len(xs) * len(ys)
+    if n == 0:
+        raise ValueError("landscape axes must not be empty")
+    chunks = max(1, min(n, processes * chunks_per_process))
+    bounds = [round(i * n / chunks) for i in range(chunks + 1)]
+    tasks = [
+        (xs, ys, float(height), parameters, look_at, yaw_starts, b, e)
+        for b, e in zip(bounds[:-1], bounds[1:])
+        if e > b
+    ]
+    with _ProcessPoolExecutor(
+        max_workers=processes,
+        mp_context=_mp.get_context("spawn"),
+        initializer=_init_worker,
+        initargs=(make_function,),
+    ) as pool:
+        parts = list(pool.map(_landscape_part, tasks))
+    result = parts[0]
+    for part in parts[1:]:
+        result.merge(part)
+    return result

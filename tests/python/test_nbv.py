@@ -91,3 +91,43 @@ def test_landscape_arrays() -> None:
     part = nbv.compute_landscape(f, xs, ys, 1.3, None, nbv.LandscapeOptions(), 2, 4)
     assert np.isnan(part.f_e[0, 0]) and not np.isnan(part.f_e[0, 2])
     assert pickle.loads(pickle.dumps(part)).begin == 2
+
+
+_WORKER_MODULE = """
+import math
+import numpy as np
+from humanoid_nbv import grid, nbv
+
+
+def count(pose):
+    x, y = pose.position[0], pose.position[1]
+    n = int(round(1000.0 * math.exp(-(x * x + y * y) / 4.0)))
+    return n, 4 * n, []
+
+
+def make():
+    snapshot = grid.GridSnapshot([0.0, 0.0, 0.0], 0.5, np.zeros((4, 4, 4), np.uint8))
+    field = grid.DistanceField(snapshot, include_ground=False)
+    return nbv.EvaluationFunction(nbv.CallbackCounter(count), field)
+"""
+
+
+def test_landscape_over_processes_equals_one_process(tmp_path, monkeypatch) -> None:
+    (tmp_path / "nbv_worker_factory.py").write_text(_WORKER_MODULE)
+    monkeypatch.syspath_prepend(str(tmp_path))
+    import nbv_worker_factory  # type: ignore[import-not-found]
+
+    xs, ys = [-2.0, -1.0, 0.0, 1.0], [-1.0, 0.5, 2.0]
+    params = nbv.NbvParameters(max_restarts=0, max_evaluations_per_run=60)
+    serial = nbv.compute_landscape_parallel(
+        nbv_worker_factory.make, xs, ys, 1.3, params, processes=0
+    )
+    parallel = nbv.compute_landscape_parallel(
+        nbv_worker_factory.make, xs, ys, 1.3, params, processes=2, chunks_per_process=2
+    )
+    assert parallel.begin == 0 and parallel.end == 12
+    np.testing.assert_array_equal(parallel.f_e, serial.f_e)
+    np.testing.assert_array_equal(parallel.yaw, serial.yaw)
+    assert parallel.total_evaluations == serial.total_evaluations
+    with pytest.raises(ValueError, match="processes"):
+        nbv.compute_landscape_parallel(nbv_worker_factory.make, xs, ys, 1.3, processes=-1)
