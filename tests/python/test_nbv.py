@@ -131,3 +131,51 @@ def test_landscape_over_processes_equals_one_process(tmp_path, monkeypatch) -> N
     assert parallel.total_evaluations == serial.total_evaluations
     with pytest.raises(ValueError, match="processes"):
         nbv.compute_landscape_parallel(nbv_worker_factory.make, xs, ys, 1.3, processes=-1)
+
+
+class _DuckLandmark:
+    def __init__(self, position, normal, min_pixels):
+        self.position, self.normal, self.min_pixels = position, normal, min_pixels
+
+
+def test_landmarks_forbidden_poses_and_errors() -> None:
+    def count(pose: hn.CameraPose) -> tuple[int, int, list[int]]:
+        return 10, 40, [50, 50]
+
+    lms = [_DuckLandmark([5.0, 0, 1.3], [-1.0, 0, 0], 2.0)] * 2
+    counter = nbv.CallbackCounter(count)
+    forbidden = [np.array([0.0, 0.0, 1.3, 0, 0, 0]), hn.CameraPose([9.0, 9, 1.3], [0, 0, 0])]
+    f = nbv.EvaluationFunction(counter, _free_field(), lms, forbidden, nbv.NbvParameters())
+    assert f.landmark_count == 2 and len(f.forbidden) == 2
+    b = f.evaluate(hn.CameraPose([0.0, 0.0, 1.3], [0, 0, 0]))
+    assert b.landmark_pixels == [50, 50]
+    assert b.k_f == pytest.approx(1.0 + math.exp(-5.0 * 18.0))
+    ln = 1 / (1 + math.exp(10 * (-1 + 0.3)))
+    lv = 2 * ln / (1 + math.exp(2.0 - 50.0)) - 3.0
+    assert b.landmark_visibility == pytest.approx(lv)
+    assert b.k_l == pytest.approx((lv / 3.0) ** 2)
+    with pytest.raises(ValueError, match="landmark 0 must have attributes"):
+        nbv.EvaluationFunction(counter, _free_field(), [object()])
+    with pytest.raises(ValueError, match=r"forbidden pose must have shape \(6,\)"):
+        nbv.EvaluationFunction(counter, _free_field(), None, [[1.0, 2.0]])
+    bad = nbv.EvaluationFunction(nbv.CallbackCounter(lambda pose: (1, 2, [3])), _free_field())
+    with pytest.raises(RuntimeError, match="1 landmark pixel counts for 0 landmarks"):
+        bad.evaluate(hn.CameraPose([0.0, 0.0, 1.3], [0, 0, 0]))
+    with pytest.raises(ValueError, match="must return"):
+        nbv.CallbackCounter(lambda pose: (1, 2)).count(hn.CameraPose())
+
+
+def test_an_exception_in_a_python_counter_propagates_from_the_search() -> None:
+    calls = []
+
+    def count(pose: hn.CameraPose) -> tuple[int, int, list[int]]:
+        calls.append(1)
+        if len(calls) > 20:
+            raise KeyError("counter broke")
+        return 1, 1, []
+
+    f = nbv.EvaluationFunction(nbv.CallbackCounter(count), _free_field())
+    with pytest.raises(KeyError, match="counter broke"):
+        nbv.search_next_best_view(f, hn.CameraPose([0.0, 0.0, 1.3], [0, 0, 0]))
+    with pytest.raises(KeyError):
+        nbv.compute_landscape(f, [0.0], [0.0], 1.3)

@@ -273,3 +273,33 @@ TEST(Landscape, OrientationSearchPerPositionAndRanges) {
 
 }  // namespace
 }  // namespace hnbv
+
+namespace hnbv {
+namespace {
+
+TEST(Search, StartingPatternTurnsWithTheCurrentYaw) {
+  NbvParameters p;
+  const CameraPose current({1.0, 2.0, 1.3}, {0.0, 0.1, kPi / 2});  // looking along +y
+  const std::vector<CameraPose> starts = startingPoses(current, p);
+  ASSERT_EQ(starts.size(), 5u);
+  EXPECT_TRUE(starts[0].vector().isApprox(current.vector()));
+  // Offset (1.5, 0) = 1.5 m forward = +y in the world.
+  EXPECT_TRUE(starts[1].position().isApprox(Eigen::Vector3d(1.0, 3.5, 1.3), 1e-12));
+  EXPECT_TRUE(starts[3].position().isApprox(Eigen::Vector3d(-0.5, 2.0, 1.3), 1e-12));  // left
+  EXPECT_NEAR(starts[1].yaw(), kPi / 2, 1e-12);
+  Vector6d turn = Vector6d::Zero();
+  turn[5] = 0.5;
+  p.startOffsets = {turn};
+  EXPECT_NEAR(startingPoses(current, p)[0].yaw(), kPi / 2 + 0.5, 1e-12);
+}
+
+TEST(Search, AgreementTolerances) {
+  NbvParameters p;
+  const CameraPose a({0, 0, 1.3}, {0, 0, kPi - 0.001});
+  EXPECT_TRUE(posesAgree(a, CameraPose({0.01, 0, 1.3}, {0, 0, -kPi + 0.001}), p));  // wrapped
+  EXPECT_FALSE(posesAgree(a, CameraPose({0.03, 0, 1.3}, {0, 0, kPi - 0.001}), p));
+  EXPECT_FALSE(posesAgree(a, CameraPose({0, 0, 1.3}, {0.02, 0, kPi - 0.001}), p));
+}
+
+}  // namespace
+}  // namespace hnbv

@@ -1,0 +1,149 @@
+// Benchmark of one full NBV step (issue 5): the house after one view, the real GL visibility
+// counter at 160×120, the default multi-start NEWUOA search — wall time, evaluations, best
+// N_uv — and the best f_e against evaluations for every method on the same problem.
+//
+//   build/dev/benchmarks/nbv_step [--backend gl] [--out benchmarks/results/nbv_step.json]
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <string>
+#include <vector>
+
+#include "humanoid_nbv/grid/distance_field.h"
+#include "humanoid_nbv/grid/occupancy_grid.h"
+#include "humanoid_nbv/nbv/search.h"
+#include "humanoid_nbv/render/visibility_counter.h"
+#include "humanoid_nbv/scene/scene.h"
+#include "humanoid_nbv/sensor/stereo.h"
+
+using namespace hnbv;
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+double seconds(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Best f_e after k evaluations (history is the best-so-far sequence).
+double bestAt(const NbvSearchResult& r, std::size_t k) {
+  if (r.history.empty()) return std::nan("");
+  return r.history[std::min(k, r.history.size()) - 1];
+}
+
+std::string json(double v) { return std::isfinite(v) ? std::to_string(v) : "null"; }
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string backend = "gl", out = "benchmarks/results/nbv_step.json";
+  int repeats = 3;
+  for (int i = 1; i + 1 < argc; i += 2) {
+    if (!std::strcmp(argv[i], "--backend")) backend = argv[i + 1];
+    if (!std::strcmp(argv[i], "--out")) out = argv[i + 1];
+    if (!std::strcmp(argv[i], "--repeats")) repeats = std::atoi(argv[i + 1]);
+  }
+
+  // The house after one view: the robot 6 m in front of the door, looking at it.
+  const Scene scene = builtinScene("house");
+  const StereoCamera camera = StereoCamera::hrp2Default();
+  const StereoSensor sensor(scene, camera);
+  OccupancyGrid grid(OccupancyGrid::regionAround(scene), 0.1);
+  const CameraPose view({0.0, -9.0, 1.3}, {0.0, -0.05, kPi / 2});
+  const PointCloud cloud = sensor.capture(view, 1);
+  grid.carve(cloud);
+  const std::vector<Landmark> landmarks =
+      grid.pickLandmarks(cloud, view, camera.intrinsics, 10, 1, 0, 0);
+  const GridSnapshot snapshot = grid.snapshot();
+  const auto c = snapshot.counts();
+  std::printf("house after one view: %ld free, %ld unknown, %ld occupied voxels, %zu landmarks\n",
+              long(c[0]), long(c[1]), long(c[2]), landmarks.size());
+
+  const auto tSetup = std::chrono::steady_clock::now();
+  const DistanceField field(snapshot);
+  RenderOptions render;  // 160×120
+  auto counter = makeVisibilityCounter(backend, snapshot, landmarks, camera.intrinsics, render);
+  const double setupSeconds = seconds(tSetup);
+
+  NbvParameters defaults;
+  EvaluationFunction f(*counter, field, landmarks, {}, defaults);
+
+  // Counter speed alone on this problem.
+  const auto tCount = std::chrono::steady_clock::now();
+  for (int i = 0; i < 500; ++i) f(view);
+  const double perEvaluation = seconds(tCount) / 500;
+
+  // One full NBV step with the default multi-start, repeated (best and median time).
+  std::vector<double> times;
+  NbvSearchResult step;
+  for (int r = 0; r < repeats; ++r) {
+    step = searchNextBestView(f, view, defaults);
+    times.push_back(step.seconds);
+  }
+  std::sort(times.begin(), times.end());
+  const TermBreakdown& b = step.breakdown;
+  std::printf("backend %s: %.3f ms per evaluation; setup %.3f s\n", counter->backendName(),
+              1e3 * perEvaluation, setupSeconds);
+  std::printf("NBV step: %.3f s (median of %d), %ld evaluations, N_uv %ld, f_e %.2f\n  best %s\n",
+              times[times.size() / 2], repeats, long(step.evaluations), long(b.unknownVoxels),
+              b.fE, step.best.toString().c_str());
+
+  // Best f_e against evaluations, every method from the same starts.
+  struct Row {
+    std::string method;
+    NbvSearchResult r;
+  };
+  std::vector<Row> rows;
+  for (NbvMethod m : {NbvMethod::NEWUOA, NbvMethod::BOBYQA, NbvMethod::COBYLA,
+                      NbvMethod::NelderMead, NbvMethod::Sbplx}) {
+    NbvParameters p = defaults;
+    p.method = m;
+    rows.push_back({toString(m), searchNextBestView(f, view, p)});
+  }
+  NbvParameters random = defaults;
+  random.method = NbvMethod::RandomSampling;
+  random.randomSamples = static_cast<int>(step.evaluations);  // NEWUOA's budget
+  rows.push_back({"random_sampling", searchNextBestView(f, view, random)});
+  // Smoothing option: the same NEWUOA step with the pixel tie-breaker λp.
+  NbvParameters smooth = defaults;
+  smooth.lambdaP = 0.01;
+  rows.push_back({"newuoa_lambda_p_0.01", searchNextBestView(f, view, smooth)});
+
+  const std::vector<std::size_t> budgets = {50, 100, 200, 500, 1000, 2000, 5000};
+  std::printf("\n%-22s %8s %7s %8s", "method", "evals", "N_uv", "seconds");
+  for (std::size_t k : budgets) std::printf(" %9s", ("f@" + std::to_string(k)).c_str());
+  std::printf("\n");
+  for (const Row& row : rows) {
+    std::printf("%-22s %8ld %7ld %8.3f", row.method.c_str(), long(row.r.evaluations),
+                long(row.r.breakdown.unknownVoxels), row.r.seconds);
+    for (std::size_t k : budgets) std::printf(" %9.1f", bestAt(row.r, k));
+    std::printf("\n");
+  }
+
+  std::ofstream o(out);
+  o << "{\n  \"benchmark\": \"nbv_step\",\n  \"scene\": \"house after one view, 0.1 m\",\n"
+    << "  \"backend\": \"" << counter->backendName() << "\",\n  \"render\": \"" << render.width
+    << "x" << render.height << "\",\n  \"landmarks\": " << landmarks.size()
+    << ",\n  \"unknown_voxels_in_grid\": " << c[1] << ",\n  \"setup_seconds\": "
+    << setupSeconds << ",\n  \"seconds_per_evaluation\": " << perEvaluation
+    << ",\n  \"step\": {\"seconds_median\": " << times[times.size() / 2]
+    << ", \"seconds_min\": " << times.front() << ", \"evaluations\": " << step.evaluations
+    << ", \"best_unknown_voxels\": " << b.unknownVoxels << ", \"best_f_e\": " << b.fE
+    << ", \"starts\": " << step.starts.size() << "},\n  \"methods\": [\n";
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const Row& row = rows[i];
+    o << "    {\"method\": \"" << row.method << "\", \"evaluations\": " << row.r.evaluations
+      << ", \"seconds\": " << row.r.seconds << ", \"best_f_e\": " << json(row.r.breakdown.fE)
+      << ", \"best_unknown_voxels\": " << row.r.breakdown.unknownVoxels
+      << ", \"best_f_e_at\": {";
+    for (std::size_t j = 0; j < budgets.size(); ++j)
+      o << (j ? ", " : "") << "\"" << budgets[j] << "\": " << json(bestAt(row.r, budgets[j]));
+    o << "}}" << (i + 1 < rows.size() ? "," : "") << "\n";
+  }
+  o << "  ]\n}\n";
+  std::printf("\nwrote %s\n", out.c_str());
+  return 0;
+}
