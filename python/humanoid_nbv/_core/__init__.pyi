@@ -6,8 +6,9 @@ from . import core
 from . import scene
 from . import sensor
 from . import grid
+from . import nbv
 from . import robot
 from . import posture
-__all__: list[str] = ['core', 'grid', 'posture', 'robot', 'scene', 'sensor']
+__all__: list[str] = ['core', 'grid', 'nbv', 'posture', 'robot', 'scene', 'sensor']
 __pybind11_version__: tuple[int, int, int]
 __version__: str = '0.1.0'
