@@ -26,7 +26,16 @@ hnbv_require_pkg(nlopt nlopt libnlopt-dev)
 hnbv_require_pkg(octomap octomap liboctomap-dev)
 hnbv_require_pkg(ipopt ipopt coinor-libipopt-dev)
 hnbv_require_pkg(urdfdom urdfdom liburdfdom-dev)
-hnbv_require_pkg(osmesa osmesa libosmesa6-dev)
+# OSMesa is optional (libOSMesa is gone from Mesa 25.1 on): the renderer needs OSMesa or EGL.
+pkg_check_modules(HNBV_PC_osmesa QUIET IMPORTED_TARGET GLOBAL osmesa)
+if(HNBV_PC_osmesa_FOUND)
+  add_library(hnbv::dep::osmesa ALIAS PkgConfig::HNBV_PC_osmesa)
+  set(HNBV_HAVE_OSMESA ON)
+  message(STATUS "humanoid_nbv: osmesa ${HNBV_PC_osmesa_VERSION}")
+else()
+  set(HNBV_HAVE_OSMESA OFF)
+  message(STATUS "humanoid_nbv: OSMesa not found (Debian package 'libosmesa6-dev'): EGL only")
+endif()
 # The GL API itself (glDrawElements, ...) comes from libOpenGL through glvnd for EGL and from
 # libOSMesa for OSMesa; both use the same headers.
 hnbv_require_pkg(gl gl libgl-dev)
@@ -43,6 +52,10 @@ if(HNBV_WITH_EGL)
                     "Pass -DHNBV_WITH_EGL=OFF to silence this.")
     set(HNBV_WITH_EGL OFF CACHE BOOL "" FORCE)
   endif()
+endif()
+if(NOT HNBV_HAVE_OSMESA AND NOT HNBV_WITH_EGL)
+  message(FATAL_ERROR "humanoid_nbv needs an off-screen GL backend: install the Debian package "
+                      "'libosmesa6-dev' (OSMesa) or 'libegl-dev' (EGL, with -DHNBV_WITH_EGL=ON)")
 endif()
 
 if(HNBV_BUILD_TESTS)

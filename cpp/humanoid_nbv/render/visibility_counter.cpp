@@ -1,7 +1,174 @@
 #include "humanoid_nbv/render/visibility_counter.h"
 
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "humanoid_nbv/core/check.h"
+
 namespace hnbv {
 
+void RenderOptions::validate() const {
+  requireArg(std::isfinite(scale) && scale >= 0.0 && scale <= 16.0,
+             "RenderOptions.scale must be 0 (use width/height) or in (0, 16], got ", scale);
+  if (scale == 0.0)
+    requireArg(width > 0 && height > 0 && width <= 8192 && height <= 8192,
+               "RenderOptions width and height must be within 1..8192, got ", width, "×", height);
+  requireArg(std::isfinite(nearPlane) && nearPlane > 0.0,
+             "RenderOptions.nearPlane must be positive, got ", nearPlane, " m");
+  requireArg(std::isfinite(farPlane) && (farPlane == 0.0 || farPlane > nearPlane),
+             "RenderOptions.farPlane must be 0 (no limit) or larger than nearPlane (", nearPlane,
+             " m), got ", farPlane, " m");
+}
+
+CameraIntrinsics RenderOptions::renderIntrinsics(const CameraIntrinsics& sensor) const {
+  validate();
+  sensor.validate();
+  if (scale > 0.0) {
+    const int w = std::max(1, static_cast<int>(std::lround(sensor.width * scale)));
+    const int h = std::max(1, static_cast<int>(std::lround(sensor.height * scale)));
+    requireArg(w <= 8192 && h <= 8192, "RenderOptions.scale ", scale, " gives ", w, "×", h,
+               " pixels, more than 8192");
+    return sensor.scaled(w, h);
+  }
+  return sensor.scaled(width, height);
+}
+
+// ---------------------------------------------------------------------------------------------
+
+VoxelIds::VoxelIds(const GridSnapshot& snapshot, const std::vector<Landmark>& landmarks)
+    : dims_(snapshot.dims()) {
+  landmarkIds_.reserve(landmarks.size());
+  for (std::size_t n = 0; n < landmarks.size(); ++n) {
+    const Eigen::Vector3i& v = landmarks[n].voxel;
+    requireArg(snapshot.contains(v.x(), v.y(), v.z()), "landmark ", n, " voxel (", v.x(), ", ",
+               v.y(), ", ", v.z(), ") is outside the snapshot");
+    const std::int64_t index = snapshot.index(v.x(), v.y(), v.z());
+    auto it = std::find(landmarkIdVoxels_.begin(), landmarkIdVoxels_.end(), index);
+    if (it == landmarkIdVoxels_.end()) {
+      landmarkIdVoxels_.push_back(index);
+      landmarkIds_.push_back(static_cast<std::uint32_t>(landmarkIdVoxels_.size()));
+    } else {
+      landmarkIds_.push_back(static_cast<std::uint32_t>(it - landmarkIdVoxels_.begin()) + 1);
+    }
+  }
+  std::vector<std::int64_t> sortedLandmarks = landmarkIdVoxels_;
+  std::sort(sortedLandmarks.begin(), sortedLandmarks.end());
+  const Eigen::Vector3i n = snapshot.dims();
+  const auto& states = snapshot.states();
+  for (int i = 0; i < n.x(); ++i)
+    for (int j = 0; j < n.y(); ++j)
+      for (int k = 0; k < n.z(); ++k) {
+        const std::int64_t index = snapshot.index(i, j, k);
+        if (states[index] != VoxelState::Unknown || !snapshot.isBorder(i, j, k)) continue;
+        if (std::binary_search(sortedLandmarks.begin(), sortedLandmarks.end(), index)) continue;
+        unknownVoxels_.push_back(index);
+      }
+  requireArg(unknownVoxels_.size() + landmarkIdVoxels_.size() < 0xFFFFFFF0u,
+             "too many border unknown voxels for 32-bit ids: ", unknownVoxels_.size());
+}
+
+std::uint32_t VoxelIds::idOfVoxel(std::int64_t index) const {
+  for (std::size_t n = 0; n < landmarkIdVoxels_.size(); ++n)
+    if (landmarkIdVoxels_[n] == index) return static_cast<std::uint32_t>(n + 1);
+  auto it = std::lower_bound(unknownVoxels_.begin(), unknownVoxels_.end(), index);
+  if (it == unknownVoxels_.end() || *it != index) return 0;
+  return 1 + landmarkIdCount() + static_cast<std::uint32_t>(it - unknownVoxels_.begin());
+}
+
+std::int64_t VoxelIds::voxelOfId(std::uint32_t id) const {
+  if (isLandmarkId(id)) return landmarkIdVoxels_[id - 1];
+  if (isUnknownId(id)) return unknownVoxels_[id - 1 - landmarkIdCount()];
+  return -1;
+}
+
+Eigen::Vector3i VoxelIds::voxelCoordsOfId(std::uint32_t id) const {
+  const std::int64_t index = voxelOfId(id);
+  requireArg(index >= 0, "id ", id, " names no voxel (valid: 1 … ", idCount() - 1, ")");
+  const std::int64_t plane = static_cast<std::int64_t>(dims_.y()) * dims_.z();
+  return {static_cast<int>(index / plane), static_cast<int>((index % plane) / dims_.z()),
+          static_cast<int>(index % dims_.z())};
+}
+
+std::size_t VoxelIds::byteSize() const {
+  return sizeof(*this) + unknownVoxels_.capacity() * sizeof(std::int64_t) +
+         landmarkIdVoxels_.capacity() * sizeof(std::int64_t) +
+         landmarkIds_.capacity() * sizeof(std::uint32_t);
+}
+
+void VoxelIds::landmarkPixelsFromIdCounts(const std::vector<std::int32_t>& perId,
+                                          std::vector<std::int32_t>& out) const {
+  out.resize(landmarkIds_.size());
+  for (std::size_t n = 0; n < landmarkIds_.size(); ++n) out[n] = perId[landmarkIds_[n]];
+}
+
+// ---------------------------------------------------------------------------------------------
+
+IdTally::IdTally(const VoxelIds* ids) { reset(ids); }
+
+void IdTally::reset(const VoxelIds* ids) {
+  ids_ = ids;
+  landmarkIdCount_ = ids ? ids->landmarkIdCount() : 0;
+  stamps_.assign(ids ? ids->idCount() : 1, 0u);
+  landmarkIdPixels_.assign(landmarkIdCount_ + 1, 0);
+  generation_ = 0;
+  seen_.clear();
+  unknownPixels_ = 0;
+}
+
+void IdTally::begin() {
+  if (++generation_ == 0) {  // wrapped after 2^32 views: clear once
+    std::fill(stamps_.begin(), stamps_.end(), 0u);
+    generation_ = 1;
+  }
+  std::fill(landmarkIdPixels_.begin(), landmarkIdPixels_.end(), 0);
+  unknownPixels_ = 0;
+  seen_.clear();
+}
+
+VisibilityCounts IdTally::result() const {
+  VisibilityCounts c;
+  c.unknownVoxels = static_cast<std::int64_t>(seen_.size());
+  c.unknownPixels = unknownPixels_;
+  if (ids_) ids_->landmarkPixelsFromIdCounts(landmarkIdPixels_, c.landmarkPixels);
+  return c;
+}
+
+std::vector<std::int64_t> IdTally::visibleUnknownIds() const {
+  std::vector<std::int64_t> out(seen_.begin(), seen_.end());
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+// ---------------------------------------------------------------------------------------------
+
 VisibilityCounter::~VisibilityCounter() = default;  // key function: one vtable, in this library
+
+IdImage VisibilityCounter::renderIds(const CameraPose&) {
+  throw std::logic_error(concat("the '", backendName(), "' backend does not produce id images"));
+}
+
+std::vector<std::int64_t> VisibilityCounter::visibleUnknownIds(const CameraPose& pose) {
+  const IdImage image = renderIds(pose);
+  const VoxelIds& ids = voxelIds();
+  std::vector<std::int64_t> out;
+  for (std::uint32_t id : image.ids)
+    if (ids.isUnknownId(id)) out.push_back(id);
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+const VoxelIds& VisibilityCounter::voxelIds() const {
+  throw std::logic_error(concat("the '", backendName(), "' backend has no voxel id numbering"));
+}
+
+std::vector<VisibilityCounts> countBatch(VisibilityCounter& counter,
+                                         const std::vector<CameraPose>& poses) {
+  std::vector<VisibilityCounts> out;
+  out.reserve(poses.size());
+  for (const CameraPose& pose : poses) out.push_back(counter.count(pose));
+  return out;
+}
 
 }  // namespace hnbv

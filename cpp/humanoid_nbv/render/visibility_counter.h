@@ -1,27 +1,172 @@
 #pragma once
 // What the NBV search asks of a camera pose (paper §II-A): one render gives N_uv, the unknown
 // pixel count and every landmark's visible pixels pv_i (eq. 7).
+//
+// What "visible" means, for every backend alike: through the pixel centre (u + 0.5, v + 0.5)
+// of the render resolution (CameraIntrinsics' image convention), the ray from the camera
+// C + t·R·(1, −(u+0.5−cx)/fx, −(v+0.5−cy)/fy), t ∈ [near, far] being the depth along the optical
+// axis (m), sees the first voxel face that it crosses from a free voxel into a non-free one
+// (unknown or occupied) — exactly the faces that the GL backends draw (faces bordering free
+// space, back faces culled, clipped by the near and far planes).
 #include <cstdint>
+#include <memory>
+#include <string>
 #include <vector>
 
+#include "humanoid_nbv/core/camera_intrinsics.h"
 #include "humanoid_nbv/core/pose.h"
+#include "humanoid_nbv/grid/landmark.h"
+#include "humanoid_nbv/grid/snapshot.h"
 
 namespace hnbv {
 
 struct VisibilityCounts {
-  std::int64_t unknownVoxels = 0;   ///< N_uv: distinct unknown voxels visible
-  std::int64_t unknownPixels = 0;   ///< pixels showing an unknown voxel (earlier criterion)
+  std::int64_t unknownVoxels = 0;  ///< N_uv: distinct unknown voxels visible
+  std::int64_t unknownPixels = 0;  ///< pixels showing an unknown voxel (earlier criterion)
   std::vector<std::int32_t> landmarkPixels;  ///< pv_i, indexed like the landmark list
 };
 
+/// Resolution and clipping of the visibility render.
+struct RenderOptions {
+  int width = 160;   ///< pixels (the sensor intrinsics are rescaled to width × height)
+  int height = 120;  ///< pixels
+  /// When > 0, overrides width/height: the sensor's own resolution times `scale`
+  /// (e.g. 0.5 for half the sensor's size), rounded.
+  double scale = 0.0;
+  double nearPlane = 0.05;  ///< m, depth along the optical axis below which nothing is seen
+  /// m; 0 = no limit (everything in the snapshot box is in range).
+  double farPlane = 0.0;
+
+  /// Throws std::invalid_argument naming the bad field.
+  void validate() const;
+  /// The intrinsics used for rendering: `sensor` rescaled to this resolution.
+  CameraIntrinsics renderIntrinsics(const CameraIntrinsics& sensor) const;
+};
+
+/// Per-pixel ids of one render: width × height, row-major, row 0 the top image row (v = 0).
+/// Id 0: nothing, or a known occupied voxel; 1 ≤ id ≤ VoxelIds::landmarkIdCount(): a landmark
+/// voxel; larger ids: one border unknown voxel each (see VoxelIds for the mapping to voxels).
+struct IdImage {
+  int width = 0;
+  int height = 0;
+  std::vector<std::uint32_t> ids;
+  std::uint32_t at(int u, int v) const { return ids[static_cast<std::size_t>(v) * width + u]; }
+};
+
+/// The id numbering shared by every backend of one snapshot: landmark voxels first (one id per
+/// distinct voxel, landmarks sharing a voxel share it; a landmark takes precedence over the
+/// voxel's state), then every unknown voxel bordering free space in C order of its linear
+/// index. Memory grows with the border, not with the volume.
+class VoxelIds {
+ public:
+  VoxelIds() = default;
+  /// Throws std::invalid_argument if a landmark's voxel is outside the snapshot.
+  VoxelIds(const GridSnapshot& snapshot, const std::vector<Landmark>& landmarks);
+
+  /// Largest id + 1 (ids are 0 … idCount() − 1).
+  std::uint32_t idCount() const {
+    return 1 + landmarkIdCount() + static_cast<std::uint32_t>(unknownVoxels_.size());
+  }
+  std::uint32_t landmarkIdCount() const {
+    return static_cast<std::uint32_t>(landmarkIdVoxels_.size());
+  }
+  std::size_t landmarkCount() const { return landmarkIds_.size(); }
+  std::size_t unknownCount() const { return unknownVoxels_.size(); }
+  bool isLandmarkId(std::uint32_t id) const { return id >= 1 && id <= landmarkIdCount(); }
+  bool isUnknownId(std::uint32_t id) const { return id > landmarkIdCount() && id < idCount(); }
+  /// The id of landmark number `landmark` (index in the landmark list).
+  std::uint32_t idOfLandmark(std::size_t landmark) const { return landmarkIds_[landmark]; }
+  /// Id of the voxel with linear index `index` (GridSnapshot::index): 0 when the voxel is
+  /// neither a landmark nor a border unknown voxel. O(log n).
+  std::uint32_t idOfVoxel(std::int64_t index) const;
+  /// Linear voxel index of a non-zero id; −1 for 0 or an id out of range.
+  std::int64_t voxelOfId(std::uint32_t id) const;
+  /// Voxel coordinates (i, j, k) of a non-zero id (std::invalid_argument for 0 or out of range).
+  Eigen::Vector3i voxelCoordsOfId(std::uint32_t id) const;
+  /// Bytes held.
+  std::size_t byteSize() const;
+
+  /// Adds landmark pixel counts from per-id counts (ids 1 … landmarkIdCount()).
+  void landmarkPixelsFromIdCounts(const std::vector<std::int32_t>& perId,
+                                  std::vector<std::int32_t>& out) const;
+
+ private:
+  Eigen::Vector3i dims_ = Eigen::Vector3i::Zero();
+  std::vector<std::int64_t> unknownVoxels_;     // sorted linear indices, id = 1 + L + rank
+  std::vector<std::int64_t> landmarkIdVoxels_;  // linear index of landmark id (1 + n)
+  std::vector<std::uint32_t> landmarkIds_;      // per landmark in the list: its id
+};
+
+/// Counts distinct ids with a stamp array (no clearing between views: one generation number
+/// per view) and gathers the pixel counts of one view.
+class IdTally {
+ public:
+  explicit IdTally(const VoxelIds* ids = nullptr);
+  void reset(const VoxelIds* ids);
+  /// Starts a view.
+  void begin();
+  void add(std::uint32_t id) {
+    if (id == 0) return;
+    if (id <= landmarkIdCount_) {
+      ++landmarkIdPixels_[id];
+      return;
+    }
+    if (id >= stamps_.size()) return;  // cannot happen with a consistent renderer; ignore
+    ++unknownPixels_;
+    if (stamps_[id] != generation_) {
+      stamps_[id] = generation_;
+      seen_.push_back(id);
+    }
+  }
+  /// Ends the view.
+  VisibilityCounts result() const;
+  /// Distinct unknown ids of the view, sorted.
+  std::vector<std::int64_t> visibleUnknownIds() const;
+
+ private:
+  const VoxelIds* ids_ = nullptr;
+  std::uint32_t landmarkIdCount_ = 0;
+  std::vector<std::uint32_t> stamps_;
+  std::uint32_t generation_ = 0;
+  std::int64_t unknownPixels_ = 0;
+  std::vector<std::uint32_t> seen_;
+  std::vector<std::int32_t> landmarkIdPixels_;  // indexed by id (0 unused)
+};
+
 /// Interface of every visibility backend (GL renderers, exact CPU ray cast, OctoMap castRay).
-/// Implementations are bound to one planning snapshot and its landmarks.
+/// Implementations are bound to one planning snapshot and its landmarks; one instance is used
+/// by one thread at a time.
 class VisibilityCounter {
  public:
   virtual ~VisibilityCounter();
   virtual VisibilityCounts count(const CameraPose& pose) = 0;
   /// Name of the backend ("osmesa", "egl", "raycast", "octomap").
   virtual const char* backendName() const = 0;
+
+  /// The per-pixel ids of one view (the render backends implement it; the default throws
+  /// std::logic_error).
+  virtual IdImage renderIds(const CameraPose& pose);
+  /// Sorted distinct unknown ids visible from `pose` (map them to voxels with voxelIds()).
+  /// The default derives them from renderIds().
+  virtual std::vector<std::int64_t> visibleUnknownIds(const CameraPose& pose);
+  /// The id numbering (the default throws std::logic_error).
+  virtual const VoxelIds& voxelIds() const;
 };
+
+/// Counts for many poses, in order (sequential; see ParallelCounter in Python for both cores).
+std::vector<VisibilityCounts> countBatch(VisibilityCounter& counter,
+                                         const std::vector<CameraPose>& poses);
+
+/// Names accepted by makeVisibilityCounter: "gl" (defaultGLBackend(), falling back to the other
+/// GL backend), "osmesa", "egl", "raycast", "octomap".
+std::vector<std::string> visibilityBackendNames();
+
+/// A counter of the named backend (std::invalid_argument listing the valid names otherwise;
+/// std::runtime_error when a GL backend cannot start, saying what was tried).
+std::unique_ptr<VisibilityCounter> makeVisibilityCounter(const std::string& backend,
+                                                         const GridSnapshot& snapshot,
+                                                         const std::vector<Landmark>& landmarks,
+                                                         const CameraIntrinsics& intrinsics,
+                                                         const RenderOptions& options = {});
 
 }  // namespace hnbv

@@ -4,6 +4,7 @@ humanoid_nbv compiled engine (one submodule per pipeline stage)
 from __future__ import annotations
 from . import core
 from . import grid
-__all__: list[str] = ['core', 'grid']
+from . import render
+__all__: list[str] = ['core', 'grid', 'render']
 __pybind11_version__: tuple[int, int, int]
 __version__: str = '0.1.0'

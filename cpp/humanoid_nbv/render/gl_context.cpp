@@ -1,0 +1,408 @@
+#include "humanoid_nbv/render/gl_context.h"
+
+#include <algorithm>
+#include <atomic>
+#include <cctype>
+#include <cstdlib>
+#include <mutex>
+#include <stdexcept>
+
+#include "humanoid_nbv/core/check.h"
+
+#ifdef HNBV_HAVE_OSMESA
+#include <GL/osmesa.h>
+#endif
+#ifdef HNBV_HAVE_EGL
+#include <EGL/egl.h>
+#include <EGL/eglext.h>
+#endif
+
+namespace hnbv {
+
+namespace {
+
+std::atomic<std::uint64_t> gNextSerial{1};
+thread_local std::uint64_t tCurrentSerial = 0;  // the GLContext current on this thread
+
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(),
+                 [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return s;
+}
+
+/// HNBV_GL_DISABLE="osmesa,egl" makes the listed backends fail to start, as on a machine
+/// without them (used by the tests of the "no GL" error path).
+bool disabledByEnv(GLBackend backend) {
+  const char* env = std::getenv("HNBV_GL_DISABLE");
+  if (!env) return false;
+  return lower(env).find(toString(backend)) != std::string::npos;
+}
+
+/// llvmpipe's rasteriser threads cost more than they give at 160×120 and steal the core that a
+/// second worker process would use: one thread per context unless the user chose otherwise.
+void defaultLlvmpipeThreads() { setenv("LP_NUM_THREADS", "0", /*overwrite=*/0); }
+
+template <typename Loader>
+void loadFunctions(GLFunctions& gl, Loader load, const char* loaderName) {
+  std::string missing;
+#define HNBV_GL_LOAD(name)                                    \
+  gl.name = reinterpret_cast<decltype(gl.name)>(load(#name)); \
+  if (!gl.name) missing += (missing.empty() ? "" : ", ") + std::string(#name);
+  HNBV_GL_FUNCTIONS(HNBV_GL_LOAD)
+#undef HNBV_GL_LOAD
+  if (!missing.empty()) throw std::runtime_error(concat(loaderName, " did not provide: ", missing));
+}
+
+std::string glString(const GLFunctions& gl, GLenum name) {
+  const GLubyte* s = gl.glGetString(name);
+  return s ? reinterpret_cast<const char*>(s) : "?";
+}
+
+#ifdef HNBV_HAVE_EGL
+// One EGLDisplay per process (eglGetPlatformDisplay returns the same handle for the same
+// arguments, and eglTerminate would end every context on it): reference-counted.
+std::mutex gEglMutex;
+EGLDisplay gEglDisplay = EGL_NO_DISPLAY;
+int gEglUsers = 0;
+std::string gEglPlatform;
+
+const char* eglErrorName(EGLint e) {
+  switch (e) {
+    case EGL_SUCCESS:
+      return "EGL_SUCCESS";
+    case EGL_NOT_INITIALIZED:
+      return "EGL_NOT_INITIALIZED";
+    case EGL_BAD_ACCESS:
+      return "EGL_BAD_ACCESS";
+    case EGL_BAD_ALLOC:
+      return "EGL_BAD_ALLOC";
+    case EGL_BAD_ATTRIBUTE:
+      return "EGL_BAD_ATTRIBUTE";
+    case EGL_BAD_CONFIG:
+      return "EGL_BAD_CONFIG";
+    case EGL_BAD_CONTEXT:
+      return "EGL_BAD_CONTEXT";
+    case EGL_BAD_DISPLAY:
+      return "EGL_BAD_DISPLAY";
+    case EGL_BAD_MATCH:
+      return "EGL_BAD_MATCH";
+    case EGL_BAD_PARAMETER:
+      return "EGL_BAD_PARAMETER";
+    default:
+      return "EGL error";
+  }
+}
+
+std::string eglError() {
+  const EGLint e = eglGetError();
+  return concat(eglErrorName(e), " (0x", std::hex, e, ")");
+}
+
+/// Surfaceless Mesa platform first (llvmpipe or Mesa's GPU drivers), then the EGL devices
+/// (EGL_EXT_platform_device: NVIDIA's driver), then the default display.
+EGLDisplay acquireEglDisplay(std::string& why) {
+  std::lock_guard<std::mutex> lock(gEglMutex);
+  if (gEglUsers > 0) {
+    ++gEglUsers;
+    return gEglDisplay;
+  }
+  auto getPlatformDisplay = reinterpret_cast<PFNEGLGETPLATFORMDISPLAYEXTPROC>(
+      eglGetProcAddress("eglGetPlatformDisplayEXT"));
+  auto queryDevices =
+      reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(eglGetProcAddress("eglQueryDevicesEXT"));
+  auto tryDisplay = [&](EGLDisplay d, const std::string& name) {
+    if (d == EGL_NO_DISPLAY) {
+      why += concat(name, ": no display (", eglError(), "); ");
+      return false;
+    }
+    EGLint major = 0, minor = 0;
+    if (!eglInitialize(d, &major, &minor)) {
+      why += concat(name, ": eglInitialize failed (", eglError(), "); ");
+      return false;
+    }
+    gEglDisplay = d;
+    gEglPlatform = name;
+    return true;
+  };
+  bool ok = false;
+  if (getPlatformDisplay) {
+    ok = tryDisplay(getPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr),
+                    "EGL_PLATFORM_SURFACELESS_MESA");
+    if (!ok && queryDevices) {
+      EGLDeviceEXT devices[16];
+      EGLint n = 0;
+      if (queryDevices(16, devices, &n)) {
+        for (EGLint i = 0; i < n && !ok; ++i)
+          ok = tryDisplay(getPlatformDisplay(EGL_PLATFORM_DEVICE_EXT, devices[i], nullptr),
+                          concat("EGL_PLATFORM_DEVICE_EXT device ", i));
+      } else {
+        why += concat("eglQueryDevicesEXT failed (", eglError(), "); ");
+      }
+    }
+  } else {
+    why += "eglGetPlatformDisplayEXT unavailable; ";
+  }
+  if (!ok)
+    ok = tryDisplay(eglGetDisplay(EGL_DEFAULT_DISPLAY), "eglGetDisplay(EGL_DEFAULT_DISPLAY)");
+  if (!ok) return EGL_NO_DISPLAY;
+  gEglUsers = 1;
+  return gEglDisplay;
+}
+
+void releaseEglDisplay() {
+  std::lock_guard<std::mutex> lock(gEglMutex);
+  if (--gEglUsers == 0) {
+    eglTerminate(gEglDisplay);
+    gEglDisplay = EGL_NO_DISPLAY;
+  }
+}
+#endif
+
+}  // namespace
+
+const char* toString(GLBackend backend) { return backend == GLBackend::OSMesa ? "osmesa" : "egl"; }
+
+GLBackend parseGLBackend(const std::string& name) {
+  const std::string n = lower(name);
+  if (n == "osmesa") return GLBackend::OSMesa;
+  if (n == "egl") return GLBackend::EGL;
+  throw std::invalid_argument(
+      concat("unknown GL backend '", name, "': valid names are 'osmesa' and 'egl'"));
+}
+
+bool isGLBackendCompiled(GLBackend backend) {
+#ifdef HNBV_HAVE_OSMESA
+  if (backend == GLBackend::OSMesa) return true;
+#endif
+#ifdef HNBV_HAVE_EGL
+  if (backend == GLBackend::EGL) return true;
+#endif
+  return false;
+}
+
+GLBackend defaultGLBackend() {
+  const char* env = std::getenv("HNBV_GL");
+  if (env && *env) {
+    try {
+      return parseGLBackend(env);
+    } catch (const std::invalid_argument&) {
+      throw std::invalid_argument(
+          concat("environment variable HNBV_GL='", env, "': valid values are 'osmesa' and 'egl'"));
+    }
+  }
+  // Probe once per process: a 1×1 OSMesa context costs about a millisecond.
+  static std::mutex mutex;
+  static int cached = -1;
+  static std::string cachedWhy;
+  std::lock_guard<std::mutex> lock(mutex);
+  if (cached < 0) {
+    std::string why;
+    for (GLBackend b : {GLBackend::OSMesa, GLBackend::EGL}) {
+      try {
+        GLContext probe(b, 1, 1);
+        cached = static_cast<int>(b);
+        break;
+      } catch (const std::exception& e) {
+        why += concat(toString(b), ": ", e.what(), "; ");
+      }
+    }
+    if (cached < 0) {
+      cachedWhy = why;
+      cached = 2;
+    }
+  }
+  if (cached == 2)
+    throw std::runtime_error(
+        concat("no off-screen GL context could be created (tried OSMesa, "
+               "then EGL): ",
+               cachedWhy));
+  return static_cast<GLBackend>(cached);
+}
+
+struct GLContext::Impl {
+#ifdef HNBV_HAVE_OSMESA
+  OSMesaContext osmesa = nullptr;
+#endif
+#ifdef HNBV_HAVE_EGL
+  EGLDisplay display = EGL_NO_DISPLAY;
+  EGLContext context = EGL_NO_CONTEXT;
+  GLuint framebuffer = 0, colour = 0, depth = 0;
+#endif
+};
+
+GLContext::GLContext(GLBackend backend, int width, int height)
+    : backend_(backend),
+      width_(width),
+      height_(height),
+      serial_(gNextSerial++),
+      impl_(std::make_unique<Impl>()) {
+  requireArg(width > 0 && height > 0 && width <= 16384 && height <= 16384,
+             "GL framebuffer size must be within 1..16384, got ", width, "×", height);
+  const char* name = backend == GLBackend::OSMesa ? "OSMesa" : "EGL";
+  if (!isGLBackendCompiled(backend))
+    throw std::runtime_error(
+        concat(name,
+               " backend not compiled in (its development package was not found when "
+               "humanoid_nbv was built)"));
+  if (disabledByEnv(backend))
+    throw std::runtime_error(concat(name, " disabled by the environment variable HNBV_GL_DISABLE"));
+  defaultLlvmpipeThreads();
+  pixels_.assign(static_cast<std::size_t>(width) * height, 0u);
+
+  if (backend == GLBackend::OSMesa) {
+#ifdef HNBV_HAVE_OSMESA
+    const int attribs[] = {OSMESA_FORMAT,
+                           OSMESA_RGBA,
+                           OSMESA_DEPTH_BITS,
+                           24,
+                           OSMESA_STENCIL_BITS,
+                           0,
+                           OSMESA_ACCUM_BITS,
+                           0,
+                           OSMESA_PROFILE,
+                           OSMESA_COMPAT_PROFILE,
+                           0};
+    impl_->osmesa = OSMesaCreateContextAttribs(attribs, nullptr);
+    if (!impl_->osmesa)
+      throw std::runtime_error("OSMesa: OSMesaCreateContextAttribs(RGBA, depth 24) failed");
+    if (!OSMesaMakeCurrent(impl_->osmesa, pixels_.data(), GL_UNSIGNED_BYTE, width, height)) {
+      OSMesaDestroyContext(impl_->osmesa);
+      throw std::runtime_error(
+          concat("OSMesa: OSMesaMakeCurrent(", width, "×", height, ") failed"));
+    }
+    tCurrentSerial = serial_;
+    try {
+      loadFunctions(
+          gl_, [](const char* n) { return reinterpret_cast<void*>(OSMesaGetProcAddress(n)); },
+          "OSMesaGetProcAddress");
+    } catch (...) {
+      OSMesaDestroyContext(impl_->osmesa);
+      tCurrentSerial = 0;
+      throw;
+    }
+#endif
+  } else {
+#ifdef HNBV_HAVE_EGL
+    std::string why;
+    impl_->display = acquireEglDisplay(why);
+    if (impl_->display == EGL_NO_DISPLAY) throw std::runtime_error(concat("EGL: ", why));
+    auto fail = [&](const std::string& what) {
+      if (impl_->context != EGL_NO_CONTEXT) {
+        eglMakeCurrent(impl_->display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+        eglDestroyContext(impl_->display, impl_->context);
+      }
+      tCurrentSerial = 0;
+      releaseEglDisplay();
+      throw std::runtime_error(concat("EGL (", gEglPlatform, "): ", what));
+    };
+    if (!eglBindAPI(EGL_OPENGL_API))
+      fail(concat("eglBindAPI(EGL_OPENGL_API) failed: ", eglError()));
+    const EGLint configAttribs[] = {EGL_RENDERABLE_TYPE,
+                                    EGL_OPENGL_BIT,
+                                    EGL_RED_SIZE,
+                                    8,
+                                    EGL_GREEN_SIZE,
+                                    8,
+                                    EGL_BLUE_SIZE,
+                                    8,
+                                    EGL_NONE};
+    EGLConfig config = nullptr;
+    EGLint nConfigs = 0;
+    if (!eglChooseConfig(impl_->display, configAttribs, &config, 1, &nConfigs) || nConfigs < 1)
+      config = nullptr;  // EGL_KHR_no_config_context: the FBO defines the formats anyway
+    impl_->context = eglCreateContext(impl_->display, config, EGL_NO_CONTEXT, nullptr);
+    if (impl_->context == EGL_NO_CONTEXT) fail(concat("eglCreateContext failed: ", eglError()));
+    if (!eglMakeCurrent(impl_->display, EGL_NO_SURFACE, EGL_NO_SURFACE, impl_->context))
+      fail(concat("eglMakeCurrent without surface (EGL_KHR_surfaceless_context) failed: ",
+                  eglError()));
+    tCurrentSerial = serial_;
+    try {
+      loadFunctions(
+          gl_, [](const char* n) { return reinterpret_cast<void*>(eglGetProcAddress(n)); },
+          "eglGetProcAddress");
+    } catch (const std::exception& e) {
+      fail(e.what());
+    }
+    auto& gl = gl_;
+    gl.glGenFramebuffers(1, &impl_->framebuffer);
+    gl.glBindFramebuffer(GL_FRAMEBUFFER, impl_->framebuffer);
+    gl.glGenRenderbuffers(1, &impl_->colour);
+    gl.glBindRenderbuffer(GL_RENDERBUFFER, impl_->colour);
+    gl.glRenderbufferStorage(GL_RENDERBUFFER, GL_RGBA8, width, height);
+    gl.glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_COLOR_ATTACHMENT0, GL_RENDERBUFFER,
+                                 impl_->colour);
+    gl.glGenRenderbuffers(1, &impl_->depth);
+    gl.glBindRenderbuffer(GL_RENDERBUFFER, impl_->depth);
+    gl.glRenderbufferStorage(GL_RENDERBUFFER, GL_DEPTH_COMPONENT24, width, height);
+    gl.glFramebufferRenderbuffer(GL_FRAMEBUFFER, GL_DEPTH_ATTACHMENT, GL_RENDERBUFFER,
+                                 impl_->depth);
+    const GLenum status = gl.glCheckFramebufferStatus(GL_FRAMEBUFFER);
+    if (status != GL_FRAMEBUFFER_COMPLETE)
+      fail(concat("framebuffer RGBA8 + DEPTH24 incomplete (status 0x", std::hex, status, ")"));
+    gl.glDrawBuffer(GL_COLOR_ATTACHMENT0);
+    gl.glReadBuffer(GL_COLOR_ATTACHMENT0);
+#endif
+  }
+  renderer_ = concat(glString(gl_, GL_VENDOR), " / ", glString(gl_, GL_RENDERER), " / ",
+                     glString(gl_, GL_VERSION));
+#ifdef HNBV_HAVE_EGL
+  if (backend == GLBackend::EGL) renderer_ += concat(" [", gEglPlatform, "]");
+#endif
+}
+
+GLContext::~GLContext() {
+#ifdef HNBV_HAVE_OSMESA
+  if (impl_->osmesa) {
+    OSMesaDestroyContext(impl_->osmesa);
+  }
+#endif
+#ifdef HNBV_HAVE_EGL
+  if (impl_->context != EGL_NO_CONTEXT) {
+    if (tCurrentSerial == serial_ || eglGetCurrentContext() == impl_->context) {
+      // Free the FBO while the context is current, then release it.
+      if (tCurrentSerial == serial_ && impl_->framebuffer) {
+        gl_.glDeleteFramebuffers(1, &impl_->framebuffer);
+        gl_.glDeleteRenderbuffers(1, &impl_->colour);
+        gl_.glDeleteRenderbuffers(1, &impl_->depth);
+      }
+      eglMakeCurrent(impl_->display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
+    }
+    eglDestroyContext(impl_->display, impl_->context);
+    releaseEglDisplay();
+  }
+#endif
+  if (tCurrentSerial == serial_) tCurrentSerial = 0;
+}
+
+void GLContext::makeCurrent() {
+  if (tCurrentSerial == serial_) return;
+#ifdef HNBV_HAVE_OSMESA
+  if (impl_->osmesa) {
+    if (!OSMesaMakeCurrent(impl_->osmesa, pixels_.data(), GL_UNSIGNED_BYTE, width_, height_))
+      throw std::runtime_error("OSMesa: OSMesaMakeCurrent failed");
+  }
+#endif
+#ifdef HNBV_HAVE_EGL
+  if (impl_->context != EGL_NO_CONTEXT) {
+    if (!eglMakeCurrent(impl_->display, EGL_NO_SURFACE, EGL_NO_SURFACE, impl_->context))
+      throw std::runtime_error(
+          concat("EGL: eglMakeCurrent failed (", eglError(),
+                 "); an EGL context can be current in one thread only: use each counter from "
+                 "the thread that created it"));
+    gl_.glBindFramebuffer(GL_FRAMEBUFFER, impl_->framebuffer);
+  }
+#endif
+  tCurrentSerial = serial_;
+}
+
+const std::uint32_t* GLContext::readPixels() {
+  if (backend_ == GLBackend::OSMesa) {
+    gl_.glFinish();  // OSMesa renders straight into pixels_
+  } else {
+    gl_.glPixelStorei(GL_PACK_ALIGNMENT, 4);
+    gl_.glReadPixels(0, 0, width_, height_, GL_RGBA, GL_UNSIGNED_BYTE, pixels_.data());
+  }
+  return pixels_.data();
+}
+
+}  // namespace hnbv

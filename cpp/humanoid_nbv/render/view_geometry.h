@@ -1,0 +1,55 @@
+#pragma once
+// Internal: one pose's viewing geometry in the snapshot's lattice coordinates
+// (g = (p_world − origin) / r), shared by the GL and ray-cast backends so that both clip and
+// sample the same way.
+#include <Eigen/Core>
+#include <algorithm>
+#include <cmath>
+
+#include "humanoid_nbv/core/camera_intrinsics.h"
+#include "humanoid_nbv/core/pose.h"
+#include "humanoid_nbv/render/visibility_counter.h"
+
+namespace hnbv::detail {
+
+struct ViewGeometry {
+  Eigen::Matrix3d rotation;  ///< head → world
+  Eigen::Vector3d eye;       ///< camera position, lattice units
+  double nearPlane = 0.05;   ///< m of depth along the optical axis
+  double farPlane = 1.0;     ///< m; resolved (never 0)
+  bool empty = false;        ///< the whole box is behind the near plane or beyond the far one
+
+  /// Lattice-unit direction whose parameter t is the head-frame depth x (m): the point at t is
+  /// eye + t·direction(a, b) for the head ray (1, a, b).
+  Eigen::Vector3d direction(double a, double b, double invResolution) const {
+    return rotation * Eigen::Vector3d(1.0, a, b) * invResolution;
+  }
+};
+
+inline ViewGeometry makeViewGeometry(const Eigen::Vector3d& origin, double resolution,
+                                     const Eigen::Vector3i& dims, const CameraPose& pose,
+                                     const RenderOptions& options) {
+  ViewGeometry g;
+  g.rotation = pose.rotation();
+  g.eye = (pose.position() - origin) / resolution;
+  g.nearPlane = options.nearPlane;
+  // Depth range of the box: its corners' depths along the optical axis.
+  const Eigen::Vector3d axis = g.rotation.col(0);
+  double maxDepth = -1e300;
+  for (int c = 0; c < 8; ++c) {
+    const Eigen::Vector3d corner =
+        origin + resolution * Eigen::Vector3d((c & 1) ? dims.x() : 0, (c & 2) ? dims.y() : 0,
+                                              (c & 4) ? dims.z() : 0);
+    maxDepth = std::max(maxDepth, (corner - pose.position()).dot(axis));
+  }
+  const double boxFar = maxDepth + resolution;  // margin: depth-buffer rounding at the back
+  g.farPlane = options.farPlane > 0.0 ? options.farPlane : boxFar;
+  if (g.farPlane > boxFar) g.farPlane = boxFar;  // tighter depth range, same visible set
+  if (g.farPlane <= g.nearPlane) {
+    g.empty = true;
+    g.farPlane = 2.0 * g.nearPlane;
+  }
+  return g;
+}
+
+}  // namespace hnbv::detail

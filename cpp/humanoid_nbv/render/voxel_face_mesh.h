@@ -1,0 +1,51 @@
+#pragma once
+// The planning snapshot as GL geometry, built once per planning step and drawn for every pose
+// (design.md §9): only the voxel faces that border free space, each face a quad carrying its
+// voxel's id as an RGBA8 colour, grouped in 8³ blocks (and by face direction inside a block) so
+// that whole groups are skipped when outside the view frustum or facing away.
+#include <array>
+#include <cstdint>
+#include <vector>
+
+#include "humanoid_nbv/render/visibility_counter.h"
+
+namespace hnbv {
+
+struct VoxelFaceMesh {
+  /// Face directions, in the order of Block::first: +x, −x, +y, −y, +z, −z.
+  static constexpr int kDirections = 6;
+  static constexpr int kBlockSize = 8;  ///< voxels per block edge
+
+  /// One quad corner: grid-lattice coordinates (voxel corner (i, j, k) is world
+  /// origin + r·(i, j, k)) and the voxel's id (RGBA8 bytes, R the low byte). 12 bytes.
+  struct Vertex {
+    std::int16_t x, y, z, pad;
+    std::uint32_t id;
+  };
+  /// A block of up to 8³ voxels holding at least one face: its lattice bounds [lo, hi) and
+  /// its quads, vertices [first[d], first[d + 1]) facing direction d.
+  struct Block {
+    std::array<std::int16_t, 3> lo, hi;
+    std::array<std::int32_t, kDirections + 1> first;
+  };
+
+  VoxelFaceMesh() = default;
+  /// Throws std::invalid_argument if the snapshot is larger than 32767 voxels along an axis or a
+  /// landmark is outside it. Faces: every non-free voxel of the box with a free 6-neighbour
+  /// (the box's outside counts: free above the ground, occupied below), one quad per free side,
+  /// wound counter-clockwise seen from the free side.
+  VoxelFaceMesh(const GridSnapshot& snapshot, const std::vector<Landmark>& landmarks);
+
+  std::vector<Vertex> vertices;  ///< 4 per face, in block order
+  std::vector<Block> blocks;
+  VoxelIds ids;
+  Eigen::Vector3d origin = Eigen::Vector3d::Zero();  ///< world position of lattice (0, 0, 0), m
+  double resolution = 0.1;                           ///< m
+  Eigen::Vector3i dims = Eigen::Vector3i::Zero();
+
+  std::size_t faceCount() const { return vertices.size() / 4; }
+  /// Bytes held (vertices, blocks, id table).
+  std::size_t byteSize() const;
+};
+
+}  // namespace hnbv

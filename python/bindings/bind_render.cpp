@@ -1,0 +1,519 @@
+// humanoid_nbv._core.render: the visibility counter (N_uv, unknown pixels, landmark pixels).
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <cstring>
+
+#include "humanoid_nbv/render/gl_visibility_counter.h"
+#include "humanoid_nbv/render/raycast_visibility_counter.h"
+#include "numpy_convert.h"
+
+namespace hnbv::python {
+
+namespace {
+
+template <typename T>
+bool isRegistered() {
+  return py::detail::get_type_info(typeid(T)) != nullptr;
+}
+
+/// Shared contracts (core/camera_intrinsics.h, grid/landmark.h) that another stage may bind
+/// first: bound here only when nobody did.
+void bindContractsIfMissing(py::module_& m) {
+  if (!isRegistered<CameraIntrinsics>()) {
+    py::class_<CameraIntrinsics>(m, "CameraIntrinsics", R"doc(
+Pinhole intrinsics: image (u, v) with u right, v down, (0, 0) the top-left pixel and pixel
+centres at (u + 0.5, v + 0.5); in the head frame (x optical axis, y left, z up) the ray through
+(u, v) is (1, −(u − cx)/fx, −(v − cy)/fy).
+)doc")
+        .def(py::init([](int width, int height, double fx, double fy, double cx, double cy) {
+               CameraIntrinsics k;
+               k.width = width;
+               k.height = height;
+               k.fx = fx;
+               k.fy = fy;
+               k.cx = cx;
+               k.cy = cy;
+               k.validate();
+               return k;
+             }),
+             py::arg("width"), py::arg("height"), py::arg("fx"), py::arg("fy"), py::arg("cx"),
+             py::arg("cy"), "Size in pixels, focal lengths and principal point in pixels.")
+        .def_static("from_horizontal_fov", &CameraIntrinsics::fromHorizontalFov,
+                    py::arg("horizontal_fov_deg"), py::arg("width"), py::arg("height"),
+                    "Square pixels, centred principal point, horizontal field of view (deg).")
+        .def_readwrite("width", &CameraIntrinsics::width)
+        .def_readwrite("height", &CameraIntrinsics::height)
+        .def_readwrite("fx", &CameraIntrinsics::fx)
+        .def_readwrite("fy", &CameraIntrinsics::fy)
+        .def_readwrite("cx", &CameraIntrinsics::cx)
+        .def_readwrite("cy", &CameraIntrinsics::cy)
+        .def("horizontal_fov_deg", &CameraIntrinsics::horizontalFovDeg)
+        .def("vertical_fov_deg", &CameraIntrinsics::verticalFovDeg)
+        .def("scaled", &CameraIntrinsics::scaled, py::arg("width"), py::arg("height"),
+             "The same camera at another resolution.")
+        .def("ray_direction", &CameraIntrinsics::rayDirection, py::arg("u"), py::arg("v"),
+             "Head-frame ray (3,) with x = 1 through image point (u, v).")
+        .def("__repr__", &CameraIntrinsics::toString)
+        .def(py::pickle(
+            [](const CameraIntrinsics& k) {
+              return py::make_tuple(k.width, k.height, k.fx, k.fy, k.cx, k.cy);
+            },
+            [](const py::tuple& t) {
+              CameraIntrinsics k;
+              k.width = t[0].cast<int>();
+              k.height = t[1].cast<int>();
+              k.fx = t[2].cast<double>();
+              k.fy = t[3].cast<double>();
+              k.cx = t[4].cast<double>();
+              k.cy = t[5].cast<double>();
+              return k;
+            }));
+  }
+  if (!isRegistered<Landmark>()) {
+    py::class_<Landmark>(m, "Landmark",
+                         "A known occupied voxel that later views must keep visible (eq. 7).")
+        .def(py::init([](int id, const ArrayLike& voxel, const ArrayLike& position,
+                         const ArrayLike& normal, double minPixels, int viewIndex) {
+               Landmark l;
+               l.id = id;
+               l.voxel = toFixed<3, 1>(voxel, "voxel").cast<int>();
+               l.position = toFixed<3, 1>(position, "position");
+               l.normal = toFixed<3, 1>(normal, "normal");
+               l.minPixels = minPixels;
+               l.viewIndex = viewIndex;
+               return l;
+             }),
+             py::arg("id"), py::arg("voxel"), py::arg("position") = Eigen::Vector3d::Zero().eval(),
+             py::arg("normal") = Eigen::Vector3d::UnitZ().eval(), py::arg("min_pixels") = 1.0,
+             py::arg("view_index") = 0,
+             "id, voxel (i, j, k), position (3,) m, outward normal (3,), pmin (pixels), view.")
+        .def_readwrite("id", &Landmark::id)
+        .def_readwrite("voxel", &Landmark::voxel, "Voxel coordinates (3,) in the snapshot.")
+        .def_readwrite("position", &Landmark::position, "Voxel centre (3,), world, m.")
+        .def_readwrite("normal", &Landmark::normal, "Outward unit normal (3,), world.")
+        .def_readwrite("min_pixels", &Landmark::minPixels, "pmin_i of eq. 7, pixels.")
+        .def_readwrite("view_index", &Landmark::viewIndex);
+  }
+}
+
+CameraPose toPose(const py::handle& pose) {
+  if (py::isinstance<CameraPose>(pose)) return pose.cast<CameraPose>();
+  return CameraPose::fromVector(toFixed<6, 1>(pose, "pose"));
+}
+
+std::vector<CameraPose> toPoses(const ArrayLike& poses) {
+  const auto rows = toRows(poses, 6, "poses");
+  std::vector<CameraPose> out;
+  out.reserve(static_cast<std::size_t>(rows.rows()));
+  for (Eigen::Index n = 0; n < rows.rows(); ++n)
+    out.push_back(CameraPose::fromVector(rows.row(n).transpose()));
+  return out;
+}
+
+py::dict batchDict(const std::vector<VisibilityCounts>& counts, std::size_t landmarks) {
+  const auto k = static_cast<py::ssize_t>(counts.size());
+  py::array_t<std::int64_t> voxels(k), pixels(k);
+  py::array_t<std::int32_t> lm({k, static_cast<py::ssize_t>(landmarks)});
+  auto v = voxels.mutable_unchecked<1>();
+  auto p = pixels.mutable_unchecked<1>();
+  auto l = lm.mutable_unchecked<2>();
+  for (py::ssize_t n = 0; n < k; ++n) {
+    v(n) = counts[n].unknownVoxels;
+    p(n) = counts[n].unknownPixels;
+    for (std::size_t j = 0; j < landmarks; ++j)
+      l(n, static_cast<py::ssize_t>(j)) =
+          j < counts[n].landmarkPixels.size() ? counts[n].landmarkPixels[j] : 0;
+  }
+  py::dict d;
+  d["unknown_voxels"] = voxels;
+  d["unknown_pixels"] = pixels;
+  d["landmark_pixels"] = lm;
+  return d;
+}
+
+py::array_t<int> voxelRows(const VoxelIds& ids, const std::vector<std::int64_t>& idList) {
+  py::array_t<int> out({static_cast<py::ssize_t>(idList.size()), py::ssize_t(3)});
+  auto w = out.mutable_unchecked<2>();
+  for (std::size_t n = 0; n < idList.size(); ++n) {
+    requireArg(idList[n] >= 0 && idList[n] < ids.idCount(), "id ", idList[n], " out of range");
+    const Eigen::Vector3i v = ids.voxelCoordsOfId(static_cast<std::uint32_t>(idList[n]));
+    for (int a = 0; a < 3; ++a) w(static_cast<py::ssize_t>(n), a) = v[a];
+  }
+  return out;
+}
+
+// Serialised counter inputs for worker processes (ParallelCounter): snapshot, landmarks,
+// intrinsics and options as one bytes object, whatever binds those types.
+template <typename T>
+void put(std::string& s, const T& v) {
+  s.append(reinterpret_cast<const char*>(&v), sizeof(T));
+}
+template <typename T>
+T get(const std::string& s, std::size_t& at) {
+  requireArg(at + sizeof(T) <= s.size(), "truncated counter inputs");
+  T v;
+  std::memcpy(&v, s.data() + at, sizeof(T));
+  at += sizeof(T);
+  return v;
+}
+constexpr std::uint32_t kPackMagic = 0x484e4256;  // "HNBV"
+
+py::bytes packInputs(const GridSnapshot& s, const std::vector<Landmark>& landmarks,
+                     const CameraIntrinsics& k, const RenderOptions& o) {
+  std::string b;
+  put(b, kPackMagic);
+  for (int a = 0; a < 3; ++a) put(b, s.origin()[a]);
+  put(b, s.resolution());
+  for (int a = 0; a < 3; ++a) put(b, s.dims()[a]);
+  b.append(reinterpret_cast<const char*>(s.states().data()), s.states().size());
+  put(b, static_cast<std::uint64_t>(landmarks.size()));
+  for (const Landmark& l : landmarks) {
+    put(b, l.id);
+    for (int a = 0; a < 3; ++a) put(b, l.voxel[a]);
+    for (int a = 0; a < 3; ++a) put(b, l.position[a]);
+    for (int a = 0; a < 3; ++a) put(b, l.normal[a]);
+    put(b, l.minPixels);
+    put(b, l.viewIndex);
+  }
+  put(b, k.width);
+  put(b, k.height);
+  put(b, k.fx);
+  put(b, k.fy);
+  put(b, k.cx);
+  put(b, k.cy);
+  put(b, o.width);
+  put(b, o.height);
+  put(b, o.scale);
+  put(b, o.nearPlane);
+  put(b, o.farPlane);
+  return py::bytes(b);
+}
+
+std::unique_ptr<VisibilityCounter> counterFromPacked(const py::bytes& data,
+                                                     const std::string& backend) {
+  const std::string b = data;
+  std::size_t at = 0;
+  requireArg(get<std::uint32_t>(b, at) == kPackMagic, "not a packed counter input");
+  Eigen::Vector3d origin;
+  for (int a = 0; a < 3; ++a) origin[a] = get<double>(b, at);
+  const double r = get<double>(b, at);
+  Eigen::Vector3i dims;
+  for (int a = 0; a < 3; ++a) dims[a] = get<int>(b, at);
+  const std::size_t n = static_cast<std::size_t>(dims.x()) * dims.y() * dims.z();
+  requireArg(at + n <= b.size(), "truncated counter inputs");
+  std::vector<VoxelState> states(n);
+  std::memcpy(states.data(), b.data() + at, n);
+  at += n;
+  GridSnapshot s(origin, r, dims, std::move(states));
+  std::vector<Landmark> landmarks(get<std::uint64_t>(b, at));
+  for (Landmark& l : landmarks) {
+    l.id = get<int>(b, at);
+    for (int a = 0; a < 3; ++a) l.voxel[a] = get<int>(b, at);
+    for (int a = 0; a < 3; ++a) l.position[a] = get<double>(b, at);
+    for (int a = 0; a < 3; ++a) l.normal[a] = get<double>(b, at);
+    l.minPixels = get<double>(b, at);
+    l.viewIndex = get<int>(b, at);
+  }
+  CameraIntrinsics k;
+  k.width = get<int>(b, at);
+  k.height = get<int>(b, at);
+  k.fx = get<double>(b, at);
+  k.fy = get<double>(b, at);
+  k.cx = get<double>(b, at);
+  k.cy = get<double>(b, at);
+  RenderOptions o;
+  o.width = get<int>(b, at);
+  o.height = get<int>(b, at);
+  o.scale = get<double>(b, at);
+  o.nearPlane = get<double>(b, at);
+  o.farPlane = get<double>(b, at);
+  return makeVisibilityCounter(backend, s, landmarks, k, o);
+}
+
+}  // namespace
+
+void bind_render(py::module_ m) {
+  m.doc() =
+      R"doc(Visibility counter (paper §II-A): N_uv, unknown pixels and landmark pixels per pose.
+
+Backends: 'osmesa' and 'egl' (GL renders of the faces bordering free space, ids as colours),
+'raycast' (exact Amanatides–Woo at pixel centres) and 'octomap' (OcTree.castRay, baseline);
+'gl' picks the GL default (environment variable HNBV_GL = osmesa | egl).
+)doc";
+  bindContractsIfMissing(m);
+
+  py::enum_<GLBackend>(m, "GLBackend", "Off-screen GL backend.")
+      .value("OSMESA", GLBackend::OSMesa)
+      .value("EGL", GLBackend::EGL);
+  m.def("default_gl_backend", &defaultGLBackend,
+        "The GL backend named by HNBV_GL ('osmesa' | 'egl'); unset: OSMesa if it starts, else "
+        "EGL. RuntimeError if none starts.");
+  m.def("gl_backend_compiled", &isGLBackendCompiled, py::arg("backend"),
+        "Whether the backend was compiled into this build.");
+  m.def(
+      "gl_renderer",
+      [](GLBackend backend) {
+        py::gil_scoped_release release;
+        GLContext context(backend, 1, 1);
+        return context.renderer();
+      },
+      py::arg("backend"),
+      "Start a 1×1 context of `backend` and return its 'vendor / renderer / version' string "
+      "(RuntimeError saying why if it cannot start).");
+
+  py::class_<RenderOptions>(m, "RenderOptions", "Resolution and clipping of the render.")
+      .def(py::init([](int width, int height, double scale, double nearPlane, double farPlane) {
+             RenderOptions o;
+             o.width = width;
+             o.height = height;
+             o.scale = scale;
+             o.nearPlane = nearPlane;
+             o.farPlane = farPlane;
+             o.validate();
+             return o;
+           }),
+           py::arg("width") = 160, py::arg("height") = 120, py::arg("scale") = 0.0,
+           py::arg("near_plane") = 0.05, py::arg("far_plane") = 0.0,
+           "width × height pixels (the sensor intrinsics are rescaled), or scale > 0: the "
+           "sensor's size times scale; near/far planes (m of depth; far 0 = no limit).")
+      .def_readwrite("width", &RenderOptions::width)
+      .def_readwrite("height", &RenderOptions::height)
+      .def_readwrite("scale", &RenderOptions::scale)
+      .def_readwrite("near_plane", &RenderOptions::nearPlane)
+      .def_readwrite("far_plane", &RenderOptions::farPlane)
+      .def("render_intrinsics", &RenderOptions::renderIntrinsics, py::arg("sensor"),
+           "The intrinsics used for rendering: the sensor's, rescaled.")
+      .def("__repr__",
+           [](const RenderOptions& o) {
+             return concat("RenderOptions(width=", o.width, ", height=", o.height,
+                           ", scale=", o.scale, ", near_plane=", o.nearPlane,
+                           ", far_plane=", o.farPlane, ")");
+           })
+      .def(py::pickle(
+          [](const RenderOptions& o) {
+            return py::make_tuple(o.width, o.height, o.scale, o.nearPlane, o.farPlane);
+          },
+          [](const py::tuple& t) {
+            RenderOptions o;
+            o.width = t[0].cast<int>();
+            o.height = t[1].cast<int>();
+            o.scale = t[2].cast<double>();
+            o.nearPlane = t[3].cast<double>();
+            o.farPlane = t[4].cast<double>();
+            return o;
+          }));
+
+  py::class_<VisibilityCounts>(m, "VisibilityCounts", "What one view sees.")
+      .def_readonly("unknown_voxels", &VisibilityCounts::unknownVoxels,
+                    "N_uv: distinct unknown voxels visible.")
+      .def_readonly("unknown_pixels", &VisibilityCounts::unknownPixels,
+                    "Pixels showing an unknown voxel.")
+      .def_property_readonly(
+          "landmark_pixels",
+          [](const VisibilityCounts& c) {
+            py::array_t<std::int32_t> a(static_cast<py::ssize_t>(c.landmarkPixels.size()));
+            std::copy(c.landmarkPixels.begin(), c.landmarkPixels.end(), a.mutable_data());
+            return a;
+          },
+          "pv_i (L,) int32, indexed like the landmark list.")
+      .def("__repr__", [](const VisibilityCounts& c) {
+        std::string lm;
+        for (std::size_t i = 0; i < c.landmarkPixels.size(); ++i)
+          lm += (i ? ", " : "") + std::to_string(c.landmarkPixels[i]);
+        return concat("VisibilityCounts(unknown_voxels=", c.unknownVoxels,
+                      ", unknown_pixels=", c.unknownPixels, ", landmark_pixels=[", lm, "])");
+      });
+
+  py::class_<VoxelIds>(m, "VoxelIds", R"doc(
+Id numbering of one snapshot, shared by every backend: 0 = nothing / known occupied; 1 … L =
+landmark voxels (landmarks sharing a voxel share an id); then one id per unknown voxel bordering
+free space, in C order of its linear index.
+)doc")
+      .def_property_readonly("id_count", &VoxelIds::idCount, "Largest id + 1.")
+      .def_property_readonly("landmark_id_count", &VoxelIds::landmarkIdCount)
+      .def_property_readonly("unknown_count", &VoxelIds::unknownCount,
+                             "Border unknown voxels (ids landmark_id_count + 1 …).")
+      .def("id_of_landmark", &VoxelIds::idOfLandmark, py::arg("landmark"))
+      .def(
+          "voxels_of_ids",
+          [](const VoxelIds& ids, const std::vector<std::int64_t>& list) {
+            return voxelRows(ids, list);
+          },
+          py::arg("ids"), "Voxel coordinates (N, 3) int of non-zero ids (N,).")
+      .def(
+          "ids_of_voxels",
+          [](const VoxelIds& ids, const GridSnapshot& s, const ArrayLike& voxels) {
+            const auto rows = toRows(voxels, 3, "voxels");
+            py::array_t<std::uint32_t> out(rows.rows());
+            auto w = out.mutable_unchecked<1>();
+            for (Eigen::Index n = 0; n < rows.rows(); ++n) {
+              const int i = int(rows(n, 0)), j = int(rows(n, 1)), k = int(rows(n, 2));
+              w(n) = s.contains(i, j, k) ? ids.idOfVoxel(s.index(i, j, k)) : 0u;
+            }
+            return out;
+          },
+          py::arg("snapshot"), py::arg("voxels"),
+          "Ids (N,) uint32 of voxels (N, 3) of `snapshot` (0 when they have none).");
+
+  py::class_<VoxelFaceMesh>(m, "VoxelFaceMesh", R"doc(
+Faces of the snapshot that border free space, one quad each with its voxel's id, grouped in 8³
+blocks: what the GL backends draw. Memory grows with the border, not with the volume.
+)doc")
+      .def(py::init<const GridSnapshot&, const std::vector<Landmark>&>(), py::arg("snapshot"),
+           py::arg("landmarks") = std::vector<Landmark>{})
+      .def_property_readonly("face_count", &VoxelFaceMesh::faceCount)
+      .def_property_readonly("block_count",
+                             [](const VoxelFaceMesh& mesh) { return mesh.blocks.size(); })
+      .def_property_readonly("byte_size", &VoxelFaceMesh::byteSize, "Bytes held.")
+      .def_readonly("ids", &VoxelFaceMesh::ids);
+
+  py::class_<VisibilityCounter> base(m, "VisibilityCounter", R"doc(
+Interface of every backend, bound to one snapshot and its landmarks. Poses: CameraPose or
+(x, y, z, θx, θy, θz) (6,). Visible = the first voxel face that the ray through a pixel centre
+crosses from a free voxel into a non-free one, at depth in [near, far].
+)doc");
+  base.def(
+          "count",
+          [](VisibilityCounter& c, const py::object& pose) {
+            const CameraPose p = toPose(pose);
+            py::gil_scoped_release release;
+            return c.count(p);
+          },
+          py::arg("pose"), "Counts of one view.")
+      .def(
+          "count_batch",
+          [](VisibilityCounter& c, const ArrayLike& poses) {
+            const std::vector<CameraPose> list = toPoses(poses);
+            std::vector<VisibilityCounts> counts;
+            {
+              py::gil_scoped_release release;
+              counts = countBatch(c, list);
+            }
+            const std::size_t landmarks = counts.empty() ? 0 : counts[0].landmarkPixels.size();
+            return batchDict(counts, landmarks);
+          },
+          py::arg("poses"),
+          "Counts of K poses (K, 6) in one call, GIL released: {'unknown_voxels': (K,) int64, "
+          "'unknown_pixels': (K,) int64, 'landmark_pixels': (K, L) int32}.")
+      .def_property_readonly("backend_name", &VisibilityCounter::backendName)
+      .def(
+          "render_ids",
+          [](VisibilityCounter& c, const py::object& pose) {
+            const CameraPose p = toPose(pose);
+            IdImage image;
+            {
+              py::gil_scoped_release release;
+              image = c.renderIds(p);
+            }
+            py::array_t<std::uint32_t> out({image.height, image.width});
+            std::copy(image.ids.begin(), image.ids.end(), out.mutable_data());
+            return out;
+          },
+          py::arg("pose"), "Id image (H, W) uint32, row 0 the top row (see VoxelIds).")
+      .def(
+          "visible_unknown_ids",
+          [](VisibilityCounter& c, const py::object& pose) {
+            const CameraPose p = toPose(pose);
+            std::vector<std::int64_t> ids;
+            {
+              py::gil_scoped_release release;
+              ids = c.visibleUnknownIds(p);
+            }
+            py::array_t<std::int64_t> out(static_cast<py::ssize_t>(ids.size()));
+            std::copy(ids.begin(), ids.end(), out.mutable_data());
+            return out;
+          },
+          py::arg("pose"), "Sorted ids (N,) int64 of the distinct unknown voxels visible.")
+      .def(
+          "visible_unknown_voxels",
+          [](VisibilityCounter& c, const py::object& pose) {
+            const CameraPose p = toPose(pose);
+            std::vector<std::int64_t> ids;
+            {
+              py::gil_scoped_release release;
+              ids = c.visibleUnknownIds(p);
+            }
+            return voxelRows(c.voxelIds(), ids);
+          },
+          py::arg("pose"), "Voxel coordinates (N, 3) int of the visible unknown voxels.")
+      .def_property_readonly(
+          "voxel_ids", [](const VisibilityCounter& c) -> const VoxelIds& { return c.voxelIds(); },
+          py::return_value_policy::reference_internal, "The id numbering.");
+
+  py::class_<GLVisibilityCounter, VisibilityCounter>(m, "GLVisibilityCounter", R"doc(
+GL backend: renders the VoxelFaceMesh off screen (one context per counter) with ids as colours
+and counts distinct ids with a stamp array. One process renders on one core (llvmpipe): use
+ParallelCounter (processes) for both.
+)doc")
+      .def(py::init([](const GridSnapshot& s, const std::vector<Landmark>& l,
+                       const CameraIntrinsics& k, const RenderOptions& o,
+                       std::optional<GLBackend> backend) {
+             const GLBackend b = backend ? *backend : defaultGLBackend();
+             py::gil_scoped_release release;
+             return std::make_unique<GLVisibilityCounter>(s, l, k, o, b);
+           }),
+           py::arg("snapshot"), py::arg("landmarks"), py::arg("intrinsics"),
+           py::arg("options") = RenderOptions{}, py::arg("backend") = py::none(),
+           "Builds the face mesh of `snapshot` and starts a context of `backend` (default: "
+           "default_gl_backend()). `intrinsics`: the sensor's, rescaled to `options`.")
+      .def_property_readonly("backend", &GLVisibilityCounter::backend)
+      .def_property_readonly("renderer", &GLVisibilityCounter::renderer,
+                             "GL vendor / renderer / version.")
+      .def_property_readonly("intrinsics", &GLVisibilityCounter::intrinsics,
+                             "Render intrinsics (rescaled).")
+      .def_property_readonly("mesh_bytes",
+                             [](const GLVisibilityCounter& c) { return c.mesh().byteSize(); })
+      .def_property_readonly("face_count",
+                             [](const GLVisibilityCounter& c) { return c.mesh().faceCount(); })
+      .def_property_readonly("last_submitted_faces", &GLVisibilityCounter::lastSubmittedFaces,
+                             "Faces drawn by the last render after block culling.");
+
+  py::class_<RaycastVisibilityCounter, VisibilityCounter>(m, "RaycastVisibilityCounter", R"doc(
+Exact reference: Amanatides–Woo through the snapshot at every pixel centre (ties at voxel edges
+and corners step x, then y, then z).
+)doc")
+      .def(py::init<const GridSnapshot&, const std::vector<Landmark>&, const CameraIntrinsics&,
+                    RenderOptions>(),
+           py::arg("snapshot"), py::arg("landmarks"), py::arg("intrinsics"),
+           py::arg("options") = RenderOptions{})
+      .def_property_readonly("intrinsics", &RaycastVisibilityCounter::intrinsics);
+
+  py::class_<OctomapVisibilityCounter, VisibilityCounter>(m, "OctomapVisibilityCounter", R"doc(
+Baseline: octomap.OcTree.castRay (ignoreUnknown = False) per pixel through a tree built from the
+snapshot (unknown voxels absent).
+)doc")
+      .def(py::init<const GridSnapshot&, const std::vector<Landmark>&, const CameraIntrinsics&,
+                    RenderOptions>(),
+           py::arg("snapshot"), py::arg("landmarks"), py::arg("intrinsics"),
+           py::arg("options") = RenderOptions{})
+      .def_property_readonly("tree_bytes", &OctomapVisibilityCounter::treeBytes);
+
+  m.def("visibility_backend_names", &visibilityBackendNames,
+        "Backend names for make_visibility_counter.");
+  m.def(
+      "make_visibility_counter",
+      [](const std::string& backend, const GridSnapshot& s, const std::vector<Landmark>& l,
+         const CameraIntrinsics& k, const RenderOptions& o) {
+        py::gil_scoped_release release;
+        return makeVisibilityCounter(backend, s, l, k, o);
+      },
+      py::arg("backend"), py::arg("snapshot"), py::arg("landmarks"), py::arg("intrinsics"),
+      py::arg("options") = RenderOptions{},
+      "A counter of the named backend: 'gl' (default GL, falling back to the other), 'osmesa', "
+      "'egl', 'raycast', 'octomap'. ValueError for another name, RuntimeError when GL cannot "
+      "start (saying what was tried).");
+  m.def("_pack_counter_inputs", &packInputs, py::arg("snapshot"), py::arg("landmarks"),
+        py::arg("intrinsics"), py::arg("options"),
+        "Serialised inputs of a counter, for worker processes.");
+  m.def(
+      "_counter_from_packed",
+      [](const py::bytes& data, const std::string& backend) {
+        return counterFromPacked(data, backend);
+      },
+      py::arg("data"), py::arg("backend"), "A counter from _pack_counter_inputs() bytes.");
+}
+
+}  // namespace hnbv::python

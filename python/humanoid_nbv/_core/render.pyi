@@ -1,0 +1,343 @@
+"""
+Visibility counter (paper §II-A): N_uv, unknown pixels and landmark pixels per pose.
+
+Backends: 'osmesa' and 'egl' (GL renders of the faces bordering free space, ids as colours),
+'raycast' (exact Amanatides–Woo at pixel centres) and 'octomap' (OcTree.castRay, baseline);
+'gl' picks the GL default (environment variable HNBV_GL = osmesa | egl).
+"""
+from __future__ import annotations
+import humanoid_nbv._core.grid
+import numpy
+import numpy.typing
+import typing
+__all__: list[str] = ['CameraIntrinsics', 'GLBackend', 'GLVisibilityCounter', 'Landmark', 'OctomapVisibilityCounter', 'RaycastVisibilityCounter', 'RenderOptions', 'VisibilityCounter', 'VisibilityCounts', 'VoxelFaceMesh', 'VoxelIds', 'default_gl_backend', 'gl_backend_compiled', 'gl_renderer', 'make_visibility_counter', 'visibility_backend_names']
+class CameraIntrinsics:
+    """
+    Pinhole intrinsics: image (u, v) with u right, v down, (0, 0) the top-left pixel and pixel
+    centres at (u + 0.5, v + 0.5); in the head frame (x optical axis, y left, z up) the ray through
+    (u, v) is (1, −(u − cx)/fx, −(v − cy)/fy).
+    """
+    cx: float
+    cy: float
+    fx: float
+    fy: float
+    height: int
+    width: int
+    @staticmethod
+    def from_horizontal_fov(horizontal_fov_deg: float, width: int, height: int) -> CameraIntrinsics:
+        """
+        Square pixels, centred principal point, horizontal field of view (deg).
+        """
+    def __getstate__(self) -> tuple:
+        ...
+    def __init__(self, width: int, height: int, fx: float, fy: float, cx: float, cy: float) -> None:
+        """
+        Size in pixels, focal lengths and principal point in pixels.
+        """
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: tuple) -> None:
+        ...
+    def horizontal_fov_deg(self) -> float:
+        ...
+    def ray_direction(self, u: float, v: float) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        Head-frame ray (3,) with x = 1 through image point (u, v).
+        """
+    def scaled(self, width: int, height: int) -> CameraIntrinsics:
+        """
+        The same camera at another resolution.
+        """
+    def vertical_fov_deg(self) -> float:
+        ...
+class Landmark:
+    """
+    A known occupied voxel that later views must keep visible (eq. 7).
+    """
+    id: int
+    view_index: int
+    def __init__(self, id: int, voxel: numpy.typing.ArrayLike, position: numpy.typing.ArrayLike = ..., normal: numpy.typing.ArrayLike = ..., min_pixels: float = 1.0, view_index: int = 0) -> None:
+        """
+        id, voxel (i, j, k), position (3,) m, outward normal (3,), pmin (pixels), view.
+        """
+    @property
+    def min_pixels(self) -> float:
+        """
+        pmin_i of eq. 7, pixels.
+        """
+    @min_pixels.setter
+    def min_pixels(self, arg0: float) -> None:
+        ...
+    @property
+    def normal(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        Outward unit normal (3,), world.
+        """
+    @normal.setter
+    def normal(self, arg0: numpy.typing.NDArray[numpy.float64]) -> None:
+        ...
+    @property
+    def position(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        Voxel centre (3,), world, m.
+        """
+    @position.setter
+    def position(self, arg0: numpy.typing.NDArray[numpy.float64]) -> None:
+        ...
+    @property
+    def voxel(self) -> numpy.typing.NDArray[numpy.int32]:
+        """
+        Voxel coordinates (3,) in the snapshot.
+        """
+    @voxel.setter
+    def voxel(self, arg0: numpy.typing.NDArray[numpy.int32]) -> None:
+        ...
+class GLBackend:
+    """
+    Off-screen GL backend.
+    
+    Members:
+    
+      OSMESA
+    
+      EGL
+    """
+    EGL: typing.ClassVar[GLBackend]
+    OSMESA: typing.ClassVar[GLBackend]
+    __members__: typing.ClassVar[dict[str, GLBackend]]
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    def __init__(self, value: int) -> None:
+        ...
+    def __int__(self) -> int:
+        ...
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: int) -> None:
+        ...
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
+class RenderOptions:
+    """
+    Resolution and clipping of the render.
+    """
+    far_plane: float
+    height: int
+    near_plane: float
+    scale: float
+    width: int
+    def __getstate__(self) -> tuple:
+        ...
+    def __init__(self, width: int = 160, height: int = 120, scale: float = 0.0, near_plane: float = 0.05, far_plane: float = 0.0) -> None:
+        """
+        width × height pixels (the sensor intrinsics are rescaled), or scale > 0: the sensor's size times scale; near/far planes (m of depth; far 0 = no limit).
+        """
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: tuple) -> None:
+        ...
+    def render_intrinsics(self, sensor: CameraIntrinsics) -> CameraIntrinsics:
+        """
+        The intrinsics used for rendering: the sensor's, rescaled.
+        """
+class VisibilityCounts:
+    """
+    What one view sees.
+    """
+    def __repr__(self) -> str:
+        ...
+    @property
+    def landmark_pixels(self) -> numpy.typing.NDArray[numpy.int32]:
+        """
+        pv_i (L,) int32, indexed like the landmark list.
+        """
+    @property
+    def unknown_pixels(self) -> int:
+        """
+        Pixels showing an unknown voxel.
+        """
+    @property
+    def unknown_voxels(self) -> int:
+        """
+        N_uv: distinct unknown voxels visible.
+        """
+class VoxelIds:
+    """
+    Id numbering of one snapshot, shared by every backend: 0 = nothing / known occupied; 1 … L =
+    landmark voxels (landmarks sharing a voxel share an id); then one id per unknown voxel bordering
+    free space, in C order of its linear index.
+    """
+    def id_of_landmark(self, landmark: int) -> int:
+        ...
+    def ids_of_voxels(self, snapshot: humanoid_nbv._core.grid.GridSnapshot, voxels: numpy.typing.ArrayLike) -> numpy.typing.NDArray[numpy.uint32]:
+        """
+        Ids (N,) uint32 of voxels (N, 3) of `snapshot` (0 when they have none).
+        """
+    def voxels_of_ids(self, ids: list[int]) -> numpy.typing.NDArray[numpy.int32]:
+        """
+        Voxel coordinates (N, 3) int of non-zero ids (N,).
+        """
+    @property
+    def id_count(self) -> int:
+        """
+        Largest id + 1.
+        """
+    @property
+    def landmark_id_count(self) -> int:
+        ...
+    @property
+    def unknown_count(self) -> int:
+        """
+        Border unknown voxels (ids landmark_id_count + 1 …).
+        """
+class VoxelFaceMesh:
+    """
+    Faces of the snapshot that border free space, one quad each with its voxel's id, grouped in 8³
+    blocks: what the GL backends draw. Memory grows with the border, not with the volume.
+    """
+    def __init__(self, snapshot: humanoid_nbv._core.grid.GridSnapshot, landmarks: list[Landmark] = []) -> None:
+        ...
+    @property
+    def block_count(self) -> int:
+        ...
+    @property
+    def byte_size(self) -> int:
+        """
+        Bytes held.
+        """
+    @property
+    def face_count(self) -> int:
+        ...
+    @property
+    def ids(self) -> VoxelIds:
+        ...
+class VisibilityCounter:
+    """
+    Interface of every backend, bound to one snapshot and its landmarks. Poses: CameraPose or
+    (x, y, z, θx, θy, θz) (6,). Visible = the first voxel face that the ray through a pixel centre
+    crosses from a free voxel into a non-free one, at depth in [near, far].
+    """
+    def count(self, pose: typing.Any) -> VisibilityCounts:
+        """
+        Counts of one view.
+        """
+    def count_batch(self, poses: numpy.typing.ArrayLike) -> dict:
+        """
+        Counts of K poses (K, 6) in one call, GIL released: {'unknown_voxels': (K,) int64, 'unknown_pixels': (K,) int64, 'landmark_pixels': (K, L) int32}.
+        """
+    def render_ids(self, pose: typing.Any) -> numpy.typing.NDArray[numpy.uint32]:
+        """
+        Id image (H, W) uint32, row 0 the top row (see VoxelIds).
+        """
+    def visible_unknown_ids(self, pose: typing.Any) -> numpy.typing.NDArray[numpy.int64]:
+        """
+        Sorted ids (N,) int64 of the distinct unknown voxels visible.
+        """
+    def visible_unknown_voxels(self, pose: typing.Any) -> numpy.typing.NDArray[numpy.int32]:
+        """
+        Voxel coordinates (N, 3) int of the visible unknown voxels.
+        """
+    @property
+    def backend_name(self) -> str:
+        ...
+    @property
+    def voxel_ids(self) -> VoxelIds:
+        """
+        The id numbering.
+        """
+class GLVisibilityCounter(VisibilityCounter):
+    """
+    GL backend: renders the VoxelFaceMesh off screen (one context per counter) with ids as colours
+    and counts distinct ids with a stamp array. One process renders on one core (llvmpipe): use
+    ParallelCounter (processes) for both.
+    """
+    def __init__(self, snapshot: humanoid_nbv._core.grid.GridSnapshot, landmarks: list[Landmark], intrinsics: CameraIntrinsics, options: RenderOptions = ..., backend: GLBackend | None = None) -> None:
+        """
+        Builds the face mesh of `snapshot` and starts a context of `backend` (default: default_gl_backend()). `intrinsics`: the sensor's, rescaled to `options`.
+        """
+    @property
+    def backend(self) -> GLBackend:
+        ...
+    @property
+    def face_count(self) -> int:
+        ...
+    @property
+    def intrinsics(self) -> CameraIntrinsics:
+        """
+        Render intrinsics (rescaled).
+        """
+    @property
+    def last_submitted_faces(self) -> int:
+        """
+        Faces drawn by the last render after block culling.
+        """
+    @property
+    def mesh_bytes(self) -> int:
+        ...
+    @property
+    def renderer(self) -> str:
+        """
+        GL vendor / renderer / version.
+        """
+class RaycastVisibilityCounter(VisibilityCounter):
+    """
+    Exact reference: Amanatides–Woo through the snapshot at every pixel centre (ties at voxel edges
+    and corners step x, then y, then z).
+    """
+    def __init__(self, snapshot: humanoid_nbv._core.grid.GridSnapshot, landmarks: list[Landmark], intrinsics: CameraIntrinsics, options: RenderOptions = ...) -> None:
+        ...
+    @property
+    def intrinsics(self) -> CameraIntrinsics:
+        ...
+class OctomapVisibilityCounter(VisibilityCounter):
+    """
+    Baseline: octomap.OcTree.castRay (ignoreUnknown = False) per pixel through a tree built from the
+    snapshot (unknown voxels absent).
+    """
+    def __init__(self, snapshot: humanoid_nbv._core.grid.GridSnapshot, landmarks: list[Landmark], intrinsics: CameraIntrinsics, options: RenderOptions = ...) -> None:
+        ...
+    @property
+    def tree_bytes(self) -> int:
+        ...
+def _counter_from_packed(data: bytes, backend: str) -> VisibilityCounter:
+    """
+    A counter from _pack_counter_inputs() bytes.
+    """
+def _pack_counter_inputs(snapshot: humanoid_nbv._core.grid.GridSnapshot, landmarks: list[Landmark], intrinsics: CameraIntrinsics, options: RenderOptions) -> bytes:
+    """
+    Serialised inputs of a counter, for worker processes.
+    """
+def default_gl_backend() -> GLBackend:
+    """
+    The GL backend named by HNBV_GL ('osmesa' | 'egl'); unset: OSMesa if it starts, else EGL. RuntimeError if none starts.
+    """
+def gl_backend_compiled(backend: GLBackend) -> bool:
+    """
+    Whether the backend was compiled into this build.
+    """
+def gl_renderer(backend: GLBackend) -> str:
+    """
+    Start a 1×1 context of `backend` and return its 'vendor / renderer / version' string (RuntimeError saying why if it cannot start).
+    """
+def make_visibility_counter(backend: str, snapshot: humanoid_nbv._core.grid.GridSnapshot, landmarks: list[Landmark], intrinsics: CameraIntrinsics, options: RenderOptions = ...) -> VisibilityCounter:
+    """
+    A counter of the named backend: 'gl' (default GL, falling back to the other), 'osmesa', 'egl', 'raycast', 'octomap'. ValueError for another name, RuntimeError when GL cannot start (saying what was tried).
+    """
+def visibility_backend_names() -> list[str]:
+    """
+    Backend names for make_visibility_counter.
+    """
