@@ -36,19 +36,24 @@ bool isGLBackendCompiled(GLBackend backend);
 GLBackend defaultGLBackend();
 
 // Every GL function the renderer calls, loaded per context (see the header comment).
-#define HNBV_GL_FUNCTIONS(X)                                                                     \
-  X(glGetError)                                                                                  \
-  X(glGetString) X(glGetIntegerv) X(glViewport) X(glClearColor) X(glClearDepth) X(glClear)       \
-      X(glEnable) X(glDisable) X(glCullFace) X(glFrontFace) X(glDepthFunc) X(glDepthMask)        \
-          X(glColorMask) X(glShadeModel) X(glMatrixMode) X(glLoadMatrixd) X(glEnableClientState) \
-              X(glDisableClientState) X(glVertexPointer) X(glColorPointer) X(glDrawArrays)       \
-                  X(glMultiDrawArrays) X(glFinish) X(glFlush) X(glReadPixels) X(glPixelStorei)   \
-                      X(glReadBuffer) X(glDrawBuffer) X(glGenBuffers) X(glDeleteBuffers)         \
-                          X(glBindBuffer) X(glBufferData) X(glGenFramebuffers)                   \
-                              X(glDeleteFramebuffers) X(glBindFramebuffer) X(glGenRenderbuffers) \
-                                  X(glDeleteRenderbuffers) X(glBindRenderbuffer)                 \
-                                      X(glRenderbufferStorage) X(glFramebufferRenderbuffer)      \
-                                          X(glCheckFramebufferStatus)
+// clang-format off
+#define HNBV_GL_FUNCTIONS(X)                                                                 \
+  X(glGetError) X(glGetString) X(glGetIntegerv) X(glViewport) X(glClearColor)                \
+  X(glClearDepth) X(glClear) X(glEnable) X(glDisable) X(glCullFace) X(glFrontFace)           \
+  X(glDepthFunc) X(glDepthMask) X(glColorMask) X(glDrawArrays) X(glMultiDrawArrays)          \
+  X(glFinish) X(glFlush) X(glReadPixels) X(glPixelStorei) X(glReadBuffer) X(glDrawBuffer)    \
+  X(glGenBuffers) X(glDeleteBuffers) X(glBindBuffer) X(glBufferData)                         \
+  X(glGenFramebuffers) X(glDeleteFramebuffers) X(glBindFramebuffer) X(glGenRenderbuffers)    \
+  X(glDeleteRenderbuffers) X(glBindRenderbuffer) X(glRenderbufferStorage)                    \
+  X(glFramebufferRenderbuffer) X(glCheckFramebufferStatus)                                   \
+  X(glCreateShader) X(glShaderSource) X(glCompileShader) X(glGetShaderiv)                    \
+  X(glGetShaderInfoLog) X(glDeleteShader) X(glCreateProgram) X(glAttachShader)               \
+  X(glLinkProgram) X(glGetProgramiv) X(glGetProgramInfoLog) X(glUseProgram)                  \
+  X(glDeleteProgram) X(glGetUniformLocation) X(glUniform1f) X(glUniform1i) X(glUniform3f)                 \
+  X(glUniformMatrix3fv) X(glUniformMatrix4fv) X(glVertexAttribIPointer)                      \
+  X(glEnableVertexAttribArray) X(glGenVertexArrays) X(glBindVertexArray)                     \
+  X(glDeleteVertexArrays)
+// clang-format on
 
 struct GLFunctions {
 #define HNBV_GL_DECLARE(name) decltype(&::name) name = nullptr;

@@ -1,6 +1,9 @@
 #include "humanoid_nbv/render/gl_visibility_counter.h"
 
+#include <algorithm>
+#include <cstdlib>
 #include <cstring>
+#include <string>
 
 #include "humanoid_nbv/core/check.h"
 #include "humanoid_nbv/render/view_geometry.h"
@@ -36,6 +39,96 @@ Matrix4dCol projection(const CameraIntrinsics& k, double n, double f) {
   return p;
 }
 
+// Vertex stage: drops back faces exactly (the eye must lie on the free side of the face's
+// plane), grows each quad by `margin` lattice units in its plane, so that the rasteriser's
+// sub-pixel vertex snapping (1/256 pixel in llvmpipe) cannot lose a pixel centre that the true
+// face covers, and passes the in-plane coordinates relative to the face's square on.
+const char* kVertexShader = R"glsl(
+#version 330
+layout(location = 0) in ivec4 corner;  // lattice corner xyz, w = direction | (corner - voxel) << 3
+layout(location = 1) in uint id;
+uniform mat4 latticeToClip;
+uniform vec3 eye;  // lattice units
+uniform float margin;
+out vec2 square;  // (0, 0)-(1, 1) on the true face, perspective-correct
+flat out uint faceId;
+void main() {
+  int d = corner.w & 7;
+  int a = d >> 1;
+  ivec3 c = ivec3((corner.w >> 3) & 1, (corner.w >> 4) & 1, (corner.w >> 5) & 1);
+  float plane = float(corner[a]);
+  bool front = (d & 1) == 0 ? eye[a] > plane : eye[a] < plane;
+  vec3 grow = margin * vec3(2 * c - 1);
+  grow[a] = 0.0;
+  vec3 s = vec3(c) + grow;  // position in the voxel's unit cube
+  square = a == 0 ? s.yz : (a == 1 ? s.zx : s.xy);
+  faceId = id;
+  gl_Position = front ? latticeToClip * vec4(vec3(corner.xyz) + grow, 1.0)
+                      : vec4(2.0, 2.0, 2.0, 1.0);  // outside the clip volume: dropped
+}
+)glsl";
+
+// Fragment stage: keeps the pixel only if its centre lies on the true unit square (within
+// 2e-5 voxel), from the interpolated plane coordinates (float, from unsnapped positions): the
+// ray cast's own test. Inside the tolerance band both faces of an edge may claim a pixel;
+// the depth test then keeps the nearer (or, coplanar, the first drawn).
+const char* kFragmentShader = R"glsl(
+#version 330
+in vec2 square;
+flat in uint faceId;
+layout(location = 0) out vec4 colour;
+void main() {
+  // The tolerance closes cracks where two faces meet: their interpolations round
+  // independently, so a centre on the shared edge could fall outside both.
+  const float eps = 2e-5;
+  if (any(lessThan(square, vec2(-eps))) || any(greaterThanEqual(square, vec2(1.0 + eps))))
+    discard;
+  colour = vec4(uvec4(faceId & 255u, (faceId >> 8) & 255u, (faceId >> 16) & 255u,
+                      faceId >> 24)) / 255.0;
+}
+)glsl";
+
+unsigned compileProgram(const GLFunctions& gl, const char* backend) {
+  auto compile = [&](GLenum type, const char* source, const char* what) {
+    const GLuint shader = gl.glCreateShader(type);
+    gl.glShaderSource(shader, 1, &source, nullptr);
+    gl.glCompileShader(shader);
+    GLint ok = 0;
+    gl.glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+    if (!ok) {
+      char log[2048] = {0};
+      gl.glGetShaderInfoLog(shader, sizeof(log) - 1, nullptr, log);
+      gl.glDeleteShader(shader);
+      throw std::runtime_error(concat(backend, ": the ", what, " shader does not compile: ", log));
+    }
+    return shader;
+  };
+  const GLuint vs = compile(GL_VERTEX_SHADER, kVertexShader, "vertex");
+  const GLuint fs = compile(GL_FRAGMENT_SHADER, kFragmentShader, "fragment");
+  const GLuint program = gl.glCreateProgram();
+  gl.glAttachShader(program, vs);
+  gl.glAttachShader(program, fs);
+  gl.glLinkProgram(program);
+  gl.glDeleteShader(vs);
+  gl.glDeleteShader(fs);
+  GLint ok = 0;
+  gl.glGetProgramiv(program, GL_LINK_STATUS, &ok);
+  if (!ok) {
+    char log[2048] = {0};
+    gl.glGetProgramInfoLog(program, sizeof(log) - 1, nullptr, log);
+    gl.glDeleteProgram(program);
+    throw std::runtime_error(concat(backend, ": the shader program does not link: ", log));
+  }
+  return program;
+}
+
+/// HNBV_GL_EXACT=0 turns the exact per-fragment test off (plain rasterisation), to measure its
+/// cost; default on.
+bool exactFromEnv() {
+  const char* env = std::getenv("HNBV_GL_EXACT");
+  return !(env && std::string(env) == "0");
+}
+
 }  // namespace
 
 GLVisibilityCounter::GLVisibilityCounter(const GridSnapshot& snapshot,
@@ -55,25 +148,33 @@ GLVisibilityCounter::GLVisibilityCounter(const GridSnapshot& snapshot,
   gl.glEnable(GL_DEPTH_TEST);
   gl.glDepthFunc(GL_LESS);
   gl.glDepthMask(GL_TRUE);
-  gl.glEnable(GL_CULL_FACE);
-  gl.glCullFace(GL_BACK);
-  gl.glFrontFace(GL_CCW);
+  // No GL_CULL_FACE: the vertex stage drops back faces exactly; the rasteriser would decide
+  // from snapped positions and could drop an almost edge-on front face.
+  gl.glDisable(GL_CULL_FACE);
   gl.glDisable(GL_DITHER);
   gl.glDisable(GL_BLEND);
-  gl.glDisable(GL_LIGHTING);
   gl.glDisable(GL_MULTISAMPLE);
-  gl.glShadeModel(GL_FLAT);
   gl.glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  program_ = compileProgram(gl, toString(backend));
+  gl.glUseProgram(program_);
+  uLatticeToClip_ = gl.glGetUniformLocation(program_, "latticeToClip");
+  uEye_ = gl.glGetUniformLocation(program_, "eye");
+  exact_ = exactFromEnv();
+  frontToBack_ =
+      !(std::getenv("HNBV_GL_ORDER") && std::string(std::getenv("HNBV_GL_ORDER")) == "0");
+  gl.glUniform1f(gl.glGetUniformLocation(program_, "margin"), exact_ ? kMargin : 0.0f);
+  gl.glGenVertexArrays(1, &vertexArray_);
+  gl.glBindVertexArray(vertexArray_);
   gl.glGenBuffers(1, &vertexBuffer_);
   gl.glBindBuffer(GL_ARRAY_BUFFER, vertexBuffer_);
   gl.glBufferData(GL_ARRAY_BUFFER,
                   static_cast<GLsizeiptr>(mesh_.vertices.size() * sizeof(VoxelFaceMesh::Vertex)),
                   mesh_.vertices.empty() ? nullptr : mesh_.vertices.data(), GL_STATIC_DRAW);
-  gl.glEnableClientState(GL_VERTEX_ARRAY);
-  gl.glEnableClientState(GL_COLOR_ARRAY);
-  gl.glVertexPointer(3, GL_SHORT, sizeof(VoxelFaceMesh::Vertex), nullptr);
-  gl.glColorPointer(4, GL_UNSIGNED_BYTE, sizeof(VoxelFaceMesh::Vertex),
-                    reinterpret_cast<const void*>(offsetof(VoxelFaceMesh::Vertex, id)));
+  gl.glEnableVertexAttribArray(0);
+  gl.glVertexAttribIPointer(0, 4, GL_SHORT, sizeof(VoxelFaceMesh::Vertex), nullptr);
+  gl.glEnableVertexAttribArray(1);
+  gl.glVertexAttribIPointer(1, 1, GL_UNSIGNED_INT, sizeof(VoxelFaceMesh::Vertex),
+                            reinterpret_cast<const void*>(offsetof(VoxelFaceMesh::Vertex, id)));
   const GLenum error = gl.glGetError();
   if (error != GL_NO_ERROR)
     throw std::runtime_error(concat(toString(backend), ": GL error 0x", std::hex, error,
@@ -87,6 +188,8 @@ GLVisibilityCounter::~GLVisibilityCounter() {
     try {
       context_->makeCurrent();
       context_->gl().glDeleteBuffers(1, &vertexBuffer_);
+      context_->gl().glDeleteVertexArrays(1, &vertexArray_);
+      context_->gl().glDeleteProgram(program_);
     } catch (...) {  // the context goes away anyway
     }
   }
@@ -119,8 +222,10 @@ const std::uint32_t* GLVisibilityCounter::render(const CameraPose& pose) {
   }
   firsts_.clear();
   counts_.clear();
+  order_.clear();
   const Eigen::Vector3d& eye = view.eye;
-  for (const VoxelFaceMesh::Block& b : mesh_.blocks) {
+  for (std::size_t n = 0; n < mesh_.blocks.size(); ++n) {
+    const VoxelFaceMesh::Block& b = mesh_.blocks[n];
     bool outside = false;
     for (const Eigen::Vector4d& p : planes) {
       const double x = p.x() > 0 ? b.hi[0] : b.lo[0];
@@ -132,6 +237,17 @@ const std::uint32_t* GLVisibilityCounter::render(const CameraPose& pose) {
       }
     }
     if (outside) continue;
+    double d2 = 0.0;  // squared distance from the eye to the block's box
+    for (int a = 0; a < 3; ++a) {
+      const double gap = std::max({b.lo[a] - eye[a], eye[a] - b.hi[a], 0.0});
+      d2 += gap * gap;
+    }
+    order_.emplace_back(static_cast<float>(d2), static_cast<int>(n));
+  }
+  // Front to back: the depth test then rejects hidden fragments before they are shaded.
+  if (frontToBack_) std::sort(order_.begin(), order_.end());
+  for (const auto& entry : order_) {
+    const VoxelFaceMesh::Block& b = mesh_.blocks[entry.second];
     for (int d = 0; d < VoxelFaceMesh::kDirections; ++d) {
       const int first = b.first[d], n = b.first[d + 1] - first;
       if (n == 0) continue;
@@ -151,10 +267,10 @@ const std::uint32_t* GLVisibilityCounter::render(const CameraPose& pose) {
 
   gl.glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
   if (!firsts_.empty()) {
-    gl.glMatrixMode(GL_PROJECTION);
-    gl.glLoadMatrixd(proj.data());
-    gl.glMatrixMode(GL_MODELVIEW);
-    gl.glLoadMatrixd(modelView.data());
+    const Eigen::Matrix4f clipF = clip.cast<float>();
+    gl.glUniformMatrix4fv(uLatticeToClip_, 1, GL_FALSE, clipF.data());
+    const Eigen::Vector3f eyeF = view.eye.cast<float>();
+    gl.glUniform3f(uEye_, eyeF.x(), eyeF.y(), eyeF.z());
     gl.glMultiDrawArrays(GL_QUADS, firsts_.data(), counts_.data(),
                          static_cast<GLsizei>(firsts_.size()));
   }

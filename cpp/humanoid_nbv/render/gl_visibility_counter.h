@@ -55,7 +55,13 @@ class GLVisibilityCounter : public VisibilityCounter {
   RenderOptions options_;
   VoxelFaceMesh mesh_;
   std::unique_ptr<GLContext> context_;
-  unsigned int vertexBuffer_ = 0;
+  /// Lattice units each quad grows by in its plane (the exact fragment test trims it back).
+  static constexpr float kMargin = 0.1f;
+  unsigned int vertexBuffer_ = 0, vertexArray_ = 0, program_ = 0;
+  int uLatticeToClip_ = -1, uEye_ = -1, uWindowToRay_ = -1;
+  bool exact_ = true;
+  bool frontToBack_ = true;
+  std::vector<std::pair<float, int>> order_;  // (squared distance, block) of visible blocks
   IdTally tally_;
   std::vector<int> firsts_, counts_;
   std::int64_t lastSubmittedFaces_ = 0;

@@ -55,9 +55,10 @@ VoxelFaceMesh::VoxelFaceMesh(const GridSnapshot& snapshot, const std::vector<Lan
                   continue;
                 const std::uint32_t id = ids.idOfVoxel(index);
                 for (const auto& c : kCorners[d])
-                  vertices.push_back({static_cast<std::int16_t>(i + c[0]),
-                                      static_cast<std::int16_t>(j + c[1]),
-                                      static_cast<std::int16_t>(k + c[2]), 0, id});
+                  vertices.push_back(
+                      {static_cast<std::int16_t>(i + c[0]), static_cast<std::int16_t>(j + c[1]),
+                       static_cast<std::int16_t>(k + c[2]),
+                       static_cast<std::int16_t>(d | c[0] << 3 | c[1] << 4 | c[2] << 5), id});
               }
           block.first[d + 1] = static_cast<std::int32_t>(vertices.size());
         }

@@ -17,9 +17,10 @@ struct VoxelFaceMesh {
   static constexpr int kBlockSize = 8;  ///< voxels per block edge
 
   /// One quad corner: grid-lattice coordinates (voxel corner (i, j, k) is world
-  /// origin + r·(i, j, k)) and the voxel's id (RGBA8 bytes, R the low byte). 12 bytes.
+  /// origin + r·(i, j, k)), `info` = face direction d | (corner − voxel) bits (x << 3, y << 4,
+  /// z << 5), and the voxel's id (RGBA8 bytes, R the low byte). 12 bytes.
   struct Vertex {
-    std::int16_t x, y, z, pad;
+    std::int16_t x, y, z, info;
     std::uint32_t id;
   };
   /// A block of up to 8³ voxels holding at least one face: its lattice bounds [lo, hi) and

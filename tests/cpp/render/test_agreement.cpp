@@ -42,7 +42,7 @@ TEST(RenderAgreement, GLMatchesRaycastOnHouseLikeGrid) {
       EXPECT_NEAR(double(cg.unknownPixels), double(cr.unknownPixels),
                   0.01 * double(cr.unknownPixels) + 3);
     }
-    EXPECT_GE(same, 90) << toString(b) << ": " << same << " of " << total;
+    EXPECT_GE(same, 99) << toString(b) << ": " << same << " of " << total;
   }
 }
 
