@@ -1,0 +1,690 @@
+"""Parameter studies from Python: landscapes like the paper's Fig. 2-3 and sweeps of modeling runs.
+
+Landscapes
+    :class:`CarvingSetup` describes a scene carved once by one stereo view (the state of the
+    paper's Fig. 2): :func:`carve_once` builds it, :func:`make_evaluation_function` gives the
+    evaluation function f_e on it (counter from the render stage's factory), and
+    :func:`compute_landscape` computes f_e and its terms over an XY grid of camera positions at a
+    fixed height, split over worker processes. :func:`fig3_landscapes` computes the pair of
+    Fig. 3 (before / after a forbidden pose). Plot them with humanoid_nbv.plots.
+
+Sweeps
+    :func:`sweep` runs :func:`run_task` (or any module-level task with the same signature) for
+    every parameter set × scene × seed on any concurrent.futures.Executor (default: a local
+    process pool, 'forkserver' or 'spawn' context since a GL context does not survive fork;
+    dask.distributed's ``Client.get_executor()`` works unchanged), with a tqdm progress bar and an
+    on-disk cache (one JSON file per task, named by the hash of its inputs) so that an interrupted
+    sweep resumes where it stopped. The result is a pandas DataFrame, one row per task, in task
+    order whatever the executor.
+"""
+
+from __future__ import annotations
+
+import concurrent.futures as _cf
+import dataclasses
+import functools
+import hashlib
+import itertools
+import json
+import math
+import multiprocessing as _mp
+import os
+import time
+from collections.abc import Callable, Iterable, Mapping, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+__all__ = [
+    "CarvedScene",
+    "CarvingSetup",
+    "ModelingRun",
+    "OUTCOME_COLUMNS",
+    "RunOptions",
+    "carve_once",
+    "compute_landscape",
+    "default_executor",
+    "fig3_landscapes",
+    "make_evaluation_function",
+    "parameter_grid",
+    "run_modeling",
+    "run_task",
+    "sweep",
+    "task_key",
+]
+
+
+# --- Landscapes ----------------------------------------------------------------------------
+
+
+@dataclasses.dataclass(frozen=True)
+class CarvingSetup:
+    """A scene carved once by one stereo view, and how f_e is evaluated on it (picklable).
+
+    Attributes:
+        scene: a built-in scene name (humanoid_nbv.scene.builtin_scene_names()).
+        resolution: voxel edge of the occupancy grid, m.
+        margin: region of interest = the object's bounds grown by this, m.
+        carving_pose: (x, y, z, θx, θy, θz) of the carving view, m and rad.
+        landmarks: landmarks picked in the carving view (seeded).
+        seed: seed of the sensor noise and the landmark choice.
+        backend: visibility counter backend ("raycast" is exact and needs no GL; "gl", "osmesa",
+            "egl", "octomap").
+        render_width, render_height: pixels of the visibility renders.
+        parameters: NbvParameters fields by name (defaults for the rest).
+        forbidden: forbidden poses (K × 6) of eq. 12.
+    """
+
+    scene: str = "sculpture"
+    resolution: float = 0.1
+    margin: float = 0.5
+    carving_pose: tuple[float, ...] = (-6.0, 0.0, 1.3, 0.0, 0.0, 0.0)
+    landmarks: int = 20
+    seed: int = 0
+    backend: str = "raycast"
+    render_width: int = 80
+    render_height: int = 60
+    parameters: tuple[tuple[str, Any], ...] = ()
+    forbidden: tuple[tuple[float, ...], ...] = ()
+
+    def with_parameters(self, **values: Any) -> CarvingSetup:
+        """A copy with NbvParameters fields set (merged with those already given)."""
+        merged = dict(self.parameters)
+        merged.update(values)
+        return dataclasses.replace(self, parameters=tuple(sorted(merged.items())))
+
+    def with_forbidden(self, *poses: Any) -> CarvingSetup:
+        """A copy with more forbidden poses (CameraPose or (6,) each)."""
+        added = tuple(tuple(float(v) for v in _pose_vector(p)) for p in poses)
+        return dataclasses.replace(self, forbidden=self.forbidden + added)
+
+    def nbv_parameters(self):
+        from .nbv import NbvParameters
+
+        return NbvParameters.from_dict(dict(self.parameters))
+
+
+@dataclasses.dataclass
+class CarvedScene:
+    """What :func:`carve_once` builds: the scene, its grid after one view, the planning snapshot,
+    the landmarks picked in that view and the carving pose."""
+
+    setup: CarvingSetup
+    scene: Any
+    grid: Any
+    snapshot: Any
+    landmarks: list
+    carving_pose: Any
+    camera: Any
+    carve_stats: dict
+
+    def object_centre(self) -> np.ndarray:
+        lo, hi = (np.asarray(b, float) for b in self.scene.object_bounds())
+        return 0.5 * (lo + hi)
+
+
+def _pose_vector(pose: Any) -> np.ndarray:
+    if hasattr(pose, "position") and hasattr(pose, "angles"):
+        return np.concatenate([np.asarray(pose.position, float), np.asarray(pose.angles, float)])
+    v = np.asarray(pose, dtype=float).ravel()
+    if v.shape != (6,):
+        raise ValueError(f"a pose must be a CameraPose or a (6,) vector, got shape {v.shape}")
+    return v
+
+
+def _camera_pose(vector: Any):
+    from .core import CameraPose
+
+    v = _pose_vector(vector)
+    return CameraPose(v[:3], v[3:])
+
+
+def carve_once(setup: CarvingSetup | None = None) -> CarvedScene:
+    """Builds the scene of `setup`, its occupancy grid, carves it with one view of the HRP-2
+    stereo camera (StereoCamera.hrp2_default()) from ``setup.carving_pose`` and picks the
+    landmarks of that view."""
+    from .grid import OccupancyGrid
+    from .scene import builtin_scene
+    from .sensor import StereoCamera, StereoSensor
+
+    setup = setup if setup is not None else CarvingSetup()
+    scene = builtin_scene(setup.scene)
+    grid = OccupancyGrid.for_scene(scene, setup.resolution, setup.margin)
+    camera = StereoCamera.hrp2_default()
+    sensor = StereoSensor(scene, camera)
+    pose = _camera_pose(setup.carving_pose)
+    cloud = sensor.capture(pose, setup.seed)
+    stats = grid.carve(cloud)
+    landmarks = grid.pick_landmarks(
+        cloud, pose, camera.intrinsics, setup.landmarks, setup.seed, 0, 0
+    )
+    return CarvedScene(setup, scene, grid, grid.snapshot(), list(landmarks), pose, camera, stats)
+
+
+def _make_counter(backend: str, snapshot: Any, landmarks: list, intrinsics: Any, w: int, h: int):
+    try:
+        from .render import RenderOptions, make_visibility_counter
+    except ImportError as error:  # the render stage is not built into this extension
+        raise RuntimeError(
+            "humanoid_nbv was built without the render stage (no visibility counter)"
+        ) from error
+    return make_visibility_counter(backend, snapshot, landmarks, intrinsics, RenderOptions(w, h))
+
+
+def make_evaluation_function(setup: CarvingSetup, carved: CarvedScene | None = None):
+    """f_e (humanoid_nbv.nbv.EvaluationFunction) on the carved scene of `setup`: the counter of
+    ``setup.backend`` from the render factory, the distance field of the snapshot (non-free
+    voxels and the ground), the carving view's landmarks and ``setup.forbidden``.
+    Module-level so that ``functools.partial(make_evaluation_function, setup)`` pickles."""
+    from .grid import DistanceField
+    from .nbv import EvaluationFunction
+
+    carved = carved if carved is not None else carve_once(setup)
+    counter = _make_counter(
+        setup.backend,
+        carved.snapshot,
+        carved.landmarks,
+        carved.camera.intrinsics,
+        setup.render_width,
+        setup.render_height,
+    )
+    field = DistanceField(carved.snapshot)
+    forbidden = [np.asarray(p, dtype=float) for p in setup.forbidden]
+    return EvaluationFunction(counter, field, carved.landmarks, forbidden, setup.nbv_parameters())
+
+
+def compute_landscape(
+    setup: CarvingSetup,
+    xs: Sequence[float],
+    ys: Sequence[float],
+    height: float = 1.3,
+    *,
+    look_at: Sequence[float] | None = None,
+    yaw_starts: int = 1,
+    processes: int | None = None,
+    chunks_per_process: int = 4,
+):
+    """f_e and its terms over xs × ys at `height` (m), best orientation per position (NEWUOA over
+    the orientation, humanoid_nbv.nbv.compute_landscape) on the carved scene of `setup`.
+
+    Each start faces ``look_at`` (default: the object's centre). ``processes``: worker processes
+    (default: the cores; 0: this process); each carves the scene once and builds its own counter.
+    Returns a humanoid_nbv.nbv.Landscape (arrays (ny, nx)).
+    """
+    from .nbv import LandscapeOptions, compute_landscape_parallel
+
+    if look_at is None:
+        from .scene import builtin_scene
+
+        lo, hi = (np.asarray(b, float) for b in builtin_scene(setup.scene).object_bounds())
+        look_at = 0.5 * (lo + hi)
+    processes = os.cpu_count() or 1 if processes is None else int(processes)
+    options = LandscapeOptions([float(v) for v in look_at], int(yaw_starts))
+    return compute_landscape_parallel(
+        functools.partial(make_evaluation_function, setup),
+        [float(x) for x in xs],
+        [float(y) for y in ys],
+        float(height),
+        setup.nbv_parameters(),
+        options,
+        processes=processes,
+        chunks_per_process=chunks_per_process,
+    )
+
+
+def fig3_landscapes(
+    setup: CarvingSetup,
+    xs: Sequence[float],
+    ys: Sequence[float],
+    height: float = 1.3,
+    *,
+    forbidden_xy: Sequence[float] | None = None,
+    delta: float = 5.0,
+    **landscape_options: Any,
+):
+    """The pair of landscapes of the paper's Fig. 3: before and after adding a forbidden pose.
+
+    As in the paper, the forbidden pose is the pose found initially at a chosen XY position
+    (``forbidden_xy``, default: the landscape position with the lowest f_e), i.e. (x, y, height)
+    with that position's best orientation. ``delta`` is δ of eq. 12 (large: the constraint shows
+    clearly). Returns (before, after, forbidden_pose (6,)).
+    """
+    before = compute_landscape(
+        setup.with_parameters(delta=delta), xs, ys, height, **landscape_options
+    )
+    f_e = np.asarray(before.f_e)
+    if forbidden_xy is None:
+        iy, ix = np.unravel_index(int(np.nanargmin(f_e)), f_e.shape)
+    else:
+        ix = int(np.argmin(np.abs(np.asarray(before.xs) - float(forbidden_xy[0]))))
+        iy = int(np.argmin(np.abs(np.asarray(before.ys) - float(forbidden_xy[1]))))
+    forbidden = np.array(
+        [
+            before.xs[ix],
+            before.ys[iy],
+            before.height,
+            float(np.asarray(before.roll)[iy, ix]),
+            float(np.asarray(before.pitch)[iy, ix]),
+            float(np.asarray(before.yaw)[iy, ix]),
+        ]
+    )
+    after_setup = setup.with_parameters(delta=delta).with_forbidden(forbidden)
+    after = compute_landscape(after_setup, xs, ys, height, **landscape_options)
+    return before, after, forbidden
+
+
+# --- Sweeps --------------------------------------------------------------------------------
+
+#: The outcome columns of :func:`run_task` (every task function returns a dict; these are the
+#: ones run_task fills). ``seconds`` is wall time and differs between runs; every other column
+#: is a deterministic function of (parameters, scene, seed, options).
+OUTCOME_COLUMNS = (
+    "views",
+    "views_to_coverage",
+    "final_coverage",
+    "posture_failures",
+    "nbv_evaluations",
+    "stop_reason",
+    "seconds",
+)
+
+
+@dataclasses.dataclass(frozen=True)
+class RunOptions:
+    """Settings of one modeling run of :func:`run_task` that are not NBV parameters.
+
+    Attributes:
+        resolution: voxel edge, m.  margin: ROI margin around the object, m.
+        target_coverage: the coverage the run tries to reach (and ``views_to_coverage`` counts).
+        max_views: the view budget.
+        landmarks_per_view: landmarks picked in each view.
+        backend, render_width, render_height: the visibility counter.
+        start_distance, start_height: the first view, on the -x side of the object facing it, m.
+        posture: solve a whole-body posture for each NBV (Ipopt; a failure forbids the pose).
+        max_posture_failures: failures per step before the run stops.
+    """
+
+    resolution: float = 0.1
+    margin: float = 0.5
+    target_coverage: float = 0.9
+    max_views: int = 8
+    landmarks_per_view: int = 10
+    backend: str = "raycast"
+    render_width: int = 64
+    render_height: int = 48
+    start_distance: float = 3.0
+    start_height: float = 1.3
+    posture: bool = False
+    max_posture_failures: int = 3
+
+    @classmethod
+    def from_dict(cls, values: Mapping[str, Any] | None) -> RunOptions:
+        values = dict(values or {})
+        names = {f.name for f in dataclasses.fields(cls)}
+        unknown = sorted(set(values) - names)
+        if unknown:
+            raise ValueError(f"unknown run option(s) {unknown}; valid: {sorted(names)}")
+        return cls(**values)
+
+
+@dataclasses.dataclass
+class ModelingRun:
+    """What :func:`run_modeling` returns: the views taken and the final state."""
+
+    scene: Any
+    grid: Any
+    poses: list  #: camera pose of every view taken (CameraPose), the first one included
+    coverage_curve: list  #: surface coverage after each view (0 … 1)
+    forbidden: list  #: poses the posture generator could not reach
+    postures: list  #: whole-body q (nq,) of each view after the first (empty without posture)
+    views_to_coverage: int | None
+    posture_failures: int
+    nbv_evaluations: int
+    stop_reason: str
+    seconds: float
+
+    def outcomes(self) -> dict[str, Any]:
+        """The row of a sweep table (see OUTCOME_COLUMNS), with the coverage curve."""
+        return {
+            "views": len(self.coverage_curve),
+            "views_to_coverage": self.views_to_coverage,
+            "final_coverage": self.coverage_curve[-1],
+            "posture_failures": self.posture_failures,
+            "nbv_evaluations": self.nbv_evaluations,
+            "stop_reason": self.stop_reason,
+            "seconds": self.seconds,
+            "coverage_curve": list(self.coverage_curve),
+        }
+
+
+def run_modeling(
+    scene: str,
+    parameters: Mapping[str, Any] | None = None,
+    seed: int = 0,
+    options: Mapping[str, Any] | RunOptions | None = None,
+) -> ModelingRun:
+    """One modeling run of the built-in `scene` (design.md §6): capture → carve → landmarks →
+    NBV (multi-start NEWUOA on f_e) → posture (optional; a failure becomes a forbidden pose and
+    the NBV is searched again) → next view, until the target coverage or the view budget.
+
+    `parameters`: NbvParameters fields by name; `seed`: sensor noise and landmark choice;
+    `options`: RunOptions (or its fields by name). Deterministic for given inputs.
+    """
+    from .core import CameraPose
+    from .grid import DistanceField, OccupancyGrid, SurfaceGroundTruth
+    from .nbv import EvaluationFunction, NbvParameters, search_next_best_view
+    from .scene import builtin_scene
+    from .sensor import StereoCamera, StereoSensor
+
+    opts = options if isinstance(options, RunOptions) else RunOptions.from_dict(options)
+    params = NbvParameters.from_dict(dict(parameters or {}))
+    start = time.perf_counter()
+    world = builtin_scene(scene)
+    grid = OccupancyGrid.for_scene(world, opts.resolution, opts.margin)
+    truth = SurfaceGroundTruth(world.object, grid)
+    camera = StereoCamera.hrp2_default()
+    sensor = StereoSensor(world, camera)
+    lo, hi = (np.asarray(b, float) for b in world.object_bounds())
+    centre = 0.5 * (lo + hi)
+    x0 = lo[0] - opts.start_distance
+    pitch = math.atan2(opts.start_height - centre[2], centre[0] - x0)
+    pose = CameraPose([x0, centre[1], opts.start_height], [0.0, pitch, 0.0])
+    generator = _posture_generator() if opts.posture else None
+    forbidden: list[Any] = []
+    poses: list[Any] = []
+    postures: list[np.ndarray] = []
+    curve: list[float] = []
+    failures = evaluations = 0
+    views_to_coverage = None
+    stop = "view budget"
+    for view in range(opts.max_views):
+        poses.append(pose)
+        view_seed = int(seed) * 1000 + view
+        cloud = sensor.capture(pose, view_seed)
+        grid.carve(cloud)
+        grid.pick_landmarks(
+            cloud,
+            pose,
+            camera.intrinsics,
+            opts.landmarks_per_view,
+            view_seed,
+            view,
+            len(grid.landmarks),
+        )
+        curve.append(float(truth.coverage(grid)))
+        if curve[-1] >= opts.target_coverage:
+            views_to_coverage = view + 1
+            stop = "coverage"
+            break
+        if view + 1 == opts.max_views:
+            break
+        snapshot = grid.snapshot()
+        landmarks = list(grid.landmarks)
+        counter = _make_counter(
+            opts.backend,
+            snapshot,
+            landmarks,
+            camera.intrinsics,
+            opts.render_width,
+            opts.render_height,
+        )
+        field = DistanceField(snapshot)
+        f = EvaluationFunction(counter, field, landmarks, forbidden, params)
+        next_pose = None
+        for _ in range(opts.max_posture_failures + 1):
+            result = search_next_best_view(f, pose)
+            evaluations += int(result.evaluations)
+            if generator is None:
+                next_pose = result.best
+                break
+            generator.set_distance_field(field)
+            posture = generator.solve(result.best)
+            if posture.success:
+                next_pose = posture.achieved_camera
+                postures.append(np.asarray(posture.q, dtype=float))
+                break
+            failures += 1
+            forbidden.append(result.best)
+            f.add_forbidden(result.best)
+        if next_pose is None:
+            stop = "posture failures"
+            break
+        pose = next_pose
+    return ModelingRun(
+        world,
+        grid,
+        poses,
+        curve,
+        forbidden,
+        postures,
+        views_to_coverage,
+        failures,
+        evaluations,
+        stop,
+        time.perf_counter() - start,
+    )
+
+
+def run_task(
+    parameters: Mapping[str, Any],
+    scene: str,
+    seed: int,
+    options: Mapping[str, Any] | None = None,
+) -> dict[str, Any]:
+    """The unit of work of :func:`sweep`: one :func:`run_modeling` run, as a dict of outcomes
+    (OUTCOME_COLUMNS and ``coverage_curve``, one value per view; ``views_to_coverage`` is None
+    when the target was not reached). Module-level, so it pickles to worker processes."""
+    return run_modeling(scene, parameters, seed, options).outcomes()
+
+
+@functools.lru_cache(maxsize=1)
+def _posture_generator():
+    from .posture import PostureGenerator
+    from .robot import RobotModel
+
+    return PostureGenerator(RobotModel.hrp2_default())
+
+
+def parameter_grid(**axes: Iterable[Any]) -> list[dict[str, Any]]:
+    """Every combination of the given values, e.g. ``parameter_grid(eta=[0.01, 0.1],
+    delta=[1, 5])`` → 4 dicts, the last axis varying fastest."""
+    names = list(axes)
+    values = [list(v) for v in axes.values()]
+    for name, v in zip(names, values):
+        if not v:
+            raise ValueError(f"parameter axis {name!r} has no values")
+    return [dict(zip(names, combo)) for combo in itertools.product(*values)]
+
+
+def _canonical(value: Any) -> Any:
+    """JSON-able, order-independent form of a task input (for hashing and for the table)."""
+    if isinstance(value, Mapping):
+        return {str(k): _canonical(v) for k, v in sorted(value.items(), key=lambda kv: str(kv[0]))}
+    if isinstance(value, (list, tuple)):
+        return [_canonical(v) for v in value]
+    if isinstance(value, np.ndarray):
+        return _canonical(value.tolist())
+    if isinstance(value, (np.integer,)):
+        return int(value)
+    if isinstance(value, (np.floating,)):
+        return float(value)
+    if hasattr(value, "name") and type(value).__module__.startswith("humanoid_nbv"):
+        return str(value.name).lower()  # pybind11 enums (Method, Criterion)
+    if value is None or isinstance(value, (bool, int, float, str)):
+        return value
+    raise TypeError(f"sweep inputs must be JSON-like, got {type(value).__name__}: {value!r}")
+
+
+def _task_name(task: Callable[..., Any]) -> str:
+    name = f"{getattr(task, '__module__', '?')}.{getattr(task, '__qualname__', repr(task))}"
+    if "<locals>" in name or "<lambda>" in name:
+        raise ValueError(f"the sweep task must be a module-level function (picklable), got {name}")
+    return name
+
+
+def task_key(
+    task: Callable[..., Any] | str,
+    parameters: Mapping[str, Any],
+    scene: str,
+    seed: int,
+    options: Mapping[str, Any] | None,
+) -> str:
+    """The cache key of one task: SHA-256 (hex, 24 digits) of the task's name, the library
+    version and the canonical JSON of its inputs."""
+    from . import __version__
+
+    name = task if isinstance(task, str) else _task_name(task)
+    blob = json.dumps(
+        {
+            "task": name,
+            "version": __version__,
+            "parameters": _canonical(dict(parameters)),
+            "scene": scene,
+            "seed": int(seed),
+            "options": _canonical(dict(options or {})),
+        },
+        sort_keys=True,
+        allow_nan=True,
+    )
+    return hashlib.sha256(blob.encode()).hexdigest()[:24]
+
+
+def default_executor(max_workers: int | None = None) -> _cf.ProcessPoolExecutor:
+    """A local process pool sized to the cores, with the 'forkserver' start method where the
+    platform has it and 'spawn' otherwise (a GL context must not be inherited through fork)."""
+    methods = _mp.get_all_start_methods()
+    context = _mp.get_context("forkserver" if "forkserver" in methods else "spawn")
+    return _cf.ProcessPoolExecutor(
+        max_workers=max_workers or os.cpu_count() or 1, mp_context=context
+    )
+
+
+def _write_json(path: Path, record: dict[str, Any]) -> None:
+    temporary = path.with_suffix(f".tmp{os.getpid()}")
+    temporary.write_text(json.dumps(record, sort_keys=True, allow_nan=True))
+    os.replace(temporary, path)  # atomic: an interrupted write never leaves a half file
+
+
+def _read_json(path: Path) -> dict[str, Any] | None:
+    try:
+        record = json.loads(path.read_text())
+    except (OSError, ValueError):
+        return None  # missing or damaged: run the task again
+    return record if isinstance(record, dict) and "outcome" in record else None
+
+
+def sweep(
+    parameter_sets: Sequence[Mapping[str, Any]] | Mapping[str, Iterable[Any]],
+    scenes: Sequence[str] | str,
+    seeds: Sequence[int] | int = (0,),
+    options: Mapping[str, Any] | None = None,
+    *,
+    executor: _cf.Executor | None = None,
+    cache_dir: str | os.PathLike[str] | None = None,
+    task: Callable[..., dict[str, Any]] = run_task,
+    progress: bool = True,
+    keep_curves: bool = False,
+):
+    """Runs ``task(parameters, scene, seed, options)`` for every parameter set × scene × seed
+    and returns the outcomes as a pandas DataFrame.
+
+    Args:
+        parameter_sets: a list of dicts (NbvParameters fields by name), or a dict of axes whose
+            combinations are taken (:func:`parameter_grid`).
+        scenes: built-in scene names (or one name).
+        seeds: seeds (or a count n: seeds 0 … n-1).
+        options: RunOptions fields by name, the same for every task.
+        executor: any concurrent.futures.Executor (e.g. dask.distributed's
+            ``Client.get_executor()``); default :func:`default_executor`, shut down at the end.
+        cache_dir: one JSON file per finished task, ``<task_key>.json``; tasks found there are
+            not run again (an interrupted sweep resumes). None: no cache.
+        task: a module-level (picklable) function with run_task's signature returning a dict.
+        progress: a tqdm progress bar over the tasks.
+        keep_curves: keep list-valued outcomes (e.g. coverage_curve) as object columns;
+            default drops them from the table (they stay in the cache files).
+
+    Returns:
+        DataFrame with one row per task in task order (parameter sets, then scenes, then seeds),
+        columns: the parameter names, "scene", "seed", the task's outcomes, "key" (cache key)
+        and "cached" (True when read from the cache).
+    """
+    import pandas as pd
+
+    if isinstance(parameter_sets, Mapping):
+        parameter_sets = parameter_grid(**parameter_sets)
+    parameter_sets = [dict(p) for p in parameter_sets]
+    scenes = [scenes] if isinstance(scenes, str) else list(scenes)
+    seeds = list(range(seeds)) if isinstance(seeds, int) else [int(s) for s in seeds]
+    if not parameter_sets or not scenes or not seeds:
+        raise ValueError("a sweep needs at least one parameter set, one scene and one seed")
+    options = _canonical(dict(options or {}))
+    name = _task_name(task)
+    tasks = [
+        (p, s, seed, task_key(name, p, s, seed, options))
+        for p, s, seed in itertools.product(parameter_sets, scenes, seeds)
+    ]
+    cache = Path(cache_dir) if cache_dir is not None else None
+    if cache is not None:
+        cache.mkdir(parents=True, exist_ok=True)
+    outcomes: dict[str, dict[str, Any]] = {}
+    cached: set[str] = set()
+    for _, _, _, key in tasks:
+        if cache is not None and key not in outcomes:
+            record = _read_json(cache / f"{key}.json")
+            if record is not None:
+                outcomes[key] = record["outcome"]
+                cached.add(key)
+    pending: dict[str, tuple] = {}
+    for p, s, seed, key in tasks:
+        if key not in outcomes and key not in pending:
+            pending[key] = (p, s, seed)
+
+    own_executor = executor is None and bool(pending)
+    if own_executor:
+        executor = default_executor(min(len(pending), os.cpu_count() or 1))
+    bar = None
+    if progress:
+        from tqdm.auto import tqdm
+
+        bar = tqdm(total=len(tasks), initial=len(tasks) - len(pending), desc="sweep", unit="run")
+    try:
+        futures = {
+            executor.submit(task, p, s, seed, options): key  # type: ignore[union-attr]
+            for key, (p, s, seed) in pending.items()
+        }
+        for future in _cf.as_completed(futures):
+            key = futures[future]
+            outcome = future.result()  # a failing task fails the sweep (finished ones are kept)
+            if not isinstance(outcome, Mapping):
+                raise TypeError(f"the sweep task must return a dict, got {type(outcome).__name__}")
+            outcome = _canonical(dict(outcome))
+            outcomes[key] = outcome
+            if cache is not None:
+                p, s, seed = pending[key]
+                _write_json(
+                    cache / f"{key}.json",
+                    {
+                        "task": name,
+                        "parameters": _canonical(p),
+                        "scene": s,
+                        "seed": seed,
+                        "options": options,
+                        "outcome": outcome,
+                    },
+                )
+            if bar is not None:
+                bar.update(1)
+    finally:
+        if bar is not None:
+            bar.close()
+        if own_executor:
+            executor.shutdown(wait=True, cancel_futures=True)  # type: ignore[union-attr]
+
+    rows = []
+    for p, s, seed, key in tasks:
+        outcome = outcomes[key]
+        if not keep_curves:
+            outcome = {k: v for k, v in outcome.items() if not isinstance(v, (list, dict))}
+        rows.append({**p, "scene": s, "seed": seed, **outcome, "key": key, "cached": key in cached})
+    return pd.DataFrame(rows)
