@@ -261,8 +261,7 @@ def plot_landscape(
         ax = fig.add_subplot(1, 1, 1)
     values = _landscape_array(landscape, quantity)
     _, label, cmap_name = LANDSCAPE_STYLES[quantity]
-    cmap = colormaps[cmap_name].copy()
-    cmap.set_bad("0.85")
+    cmap = colormaps[cmap_name].with_extremes(bad="0.85")
     image = ax.imshow(
         np.ma.masked_invalid(values),
         origin="lower",

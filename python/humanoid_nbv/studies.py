@@ -241,6 +241,7 @@ def fig3_landscapes(
     *,
     forbidden_xy: Sequence[float] | None = None,
     delta: float = 5.0,
+    before: Any = None,
     **landscape_options: Any,
 ):
     """The pair of landscapes of the paper's Fig. 3: before and after adding a forbidden pose.
@@ -248,11 +249,16 @@ def fig3_landscapes(
     As in the paper, the forbidden pose is the pose found initially at a chosen XY position
     (``forbidden_xy``, default: the landscape position with the lowest f_e), i.e. (x, y, height)
     with that position's best orientation. ``delta`` is δ of eq. 12 (large: the constraint shows
-    clearly). Returns (before, after, forbidden_pose (6,)).
+    clearly). ``before``: a landscape already computed with `setup` over xs × ys at `height`
+    (δ changes nothing without forbidden poses), e.g. Fig. 2's, to save computing it again.
+    Returns (before, after, forbidden_pose (6,)).
     """
-    before = compute_landscape(
-        setup.with_parameters(delta=delta), xs, ys, height, **landscape_options
-    )
+    if before is None:
+        before = compute_landscape(
+            setup.with_parameters(delta=delta), xs, ys, height, **landscape_options
+        )
+    elif list(before.xs) != [float(x) for x in xs] or list(before.ys) != [float(y) for y in ys]:
+        raise ValueError("the given `before` landscape is not over xs × ys")
     f_e = np.asarray(before.f_e)
     if forbidden_xy is None:
         iy, ix = np.unravel_index(int(np.nanargmin(f_e)), f_e.shape)
