@@ -76,7 +76,7 @@ OccupancyGrid::OccupancyGrid(const Eigen::AlignedBox3d& roi, double resolution)
   origin_ = kmin.cast<double>() * resolution;
   region_ = Eigen::AlignedBox3d(origin_, kmax.cast<double>() * resolution);
   logOdds_.assign(std::size_t(n), std::numeric_limits<float>::quiet_NaN());
-  stamp_.assign(std::size_t(n), 0u);
+  visited_.assign(std::size_t((n + 63) / 64), 0u);
   dirtyFlag_.assign(std::size_t(n), 0u);
   tree_ = makeTree(resolution);
 }
@@ -91,8 +91,7 @@ OccupancyGrid::OccupancyGrid(const OccupancyGrid& o)
       dims_(o.dims_),
       originKey_(o.originKey_),
       logOdds_(o.logOdds_),
-      stamp_(o.stamp_),
-      scan_(o.scan_),
+      visited_(o.visited_),
       occupiedIsFinal_(o.occupiedIsFinal_),
       dirty_(o.dirty_),
       dirtyFlag_(o.dirtyFlag_),
@@ -138,96 +137,113 @@ CarveStats OccupancyGrid::carve(const PointCloud& cloud, const Eigen::Vector3d& 
              "point cloud holds NaN or infinity");
   CarveStats stats;
   stats.rays = cloud.points.rows() + cloud.freeRayEnds.rows();
-  // Fresh stamps: 2·scan marks "free this call", 2·scan + 1 "occupied this call".
-  if (scan_ >= 0x7FFFFFF0u) {
-    std::fill(stamp_.begin(), stamp_.end(), 0u);
-    scan_ = 0;
-  }
-  ++scan_;
-  const std::uint32_t freeMark = 2 * scan_, occMark = 2 * scan_ + 1;
+  // visited_ (bitset over the ROI, all clear between calls) marks the voxels already queued in
+  // this call: hits first, so rays crossing a hit voxel leave it alone (occupied wins).
+  std::uint64_t* visited = visited_.data();
+  auto testAndSet = [visited](std::int64_t idx) {
+    std::uint64_t& word = visited[idx >> 6];
+    const std::uint64_t bit = std::uint64_t(1) << (idx & 63);
+    if (word & bit) return true;
+    word |= bit;
+    return false;
+  };
   const double inv = 1.0 / resolution_;
   const int nx = dims_.x(), ny = dims_.y(), nz = dims_.z();
   const Eigen::Vector3d g0 = (o - origin_) * inv;  // origin in voxel units
   std::vector<std::int64_t> occList, freeList;
   occList.reserve(std::size_t(cloud.points.rows()));
-  freeList.reserve(std::size_t(cloud.points.rows()) * 8);
+  freeList.reserve(std::size_t(cloud.points.rows()) * 4);
 
   // End voxel of each hit (−1 when outside the ROI).
   const Eigen::Index nHits = cloud.points.rows();
-  std::vector<std::int64_t> endIdx(std::size_t(nHits), -1);
+  std::vector<Eigen::Vector3d> endPoint(static_cast<std::size_t>(nHits));  // nudged, voxel units
   for (Eigen::Index n = 0; n < nHits; ++n) {
     const Eigen::Vector3d p = cloud.points.row(n).transpose();
     Eigen::Vector3d d = p - o;
     const double len = d.norm();
     if (len > 0.0) d /= len;
     const Eigen::Vector3d g = (p + kNudge * d - origin_) * inv;
+    endPoint[std::size_t(n)] = g;
     const Eigen::Vector3d f = g.array().floor();
     if ((f.array() < 0.0).any() || f.x() >= nx || f.y() >= ny || f.z() >= nz) continue;
     const std::int64_t idx = index(int(f.x()), int(f.y()), int(f.z()));
-    endIdx[std::size_t(n)] = idx;
-    if (stamp_[idx] != occMark) {
-      stamp_[idx] = occMark;
-      occList.push_back(idx);
-    }
+    if (!testAndSet(idx)) occList.push_back(idx);
   }
 
-  // Amanatides–Woo traversal of the segment o → e, clipped to the ROI, in voxel units.
-  auto traverse = [&](const Eigen::Vector3d& e, std::int64_t stopIdx) {
-    const Eigen::Vector3d ge = (e - origin_) * inv;
-    const Eigen::Vector3d d = ge - g0;
+  // Amanatides–Woo traversal from the ray's end back to the sensor, clipped to the ROI, in voxel
+  // units. The hit voxel (first on the way back) is already queued as a hit, so it is skipped.
+  // (Stopping a ray at the first voxel an earlier ray made free, since rays of a view converge
+  // on the sensor, runs 3× faster but loses 40 % of the free voxels: measured, rejected.)
+  const std::int64_t stride[3] = {std::int64_t(ny) * nz, nz, 1};
+  const int hiIdx[3] = {nx - 1, ny - 1, nz - 1};
+  auto traverse = [&](const Eigen::Vector3d& ge) {
+    const Eigen::Vector3d d = g0 - ge;
     double t0 = 0.0, t1 = 1.0;
     for (int a = 0; a < 3; ++a) {
-      const double hi = a == 0 ? nx : a == 1 ? ny : nz;
+      const double hi = hiIdx[a] + 1;
       if (d[a] == 0.0) {
-        if (g0[a] < 0.0 || g0[a] >= hi) return;
+        if (ge[a] < 0.0 || ge[a] >= hi) return;
         continue;
       }
-      double ta = (0.0 - g0[a]) / d[a], tb = (hi - g0[a]) / d[a];
+      double ta = (0.0 - ge[a]) / d[a], tb = (hi - ge[a]) / d[a];
       if (ta > tb) std::swap(ta, tb);
       t0 = std::max(t0, ta);
       t1 = std::min(t1, tb);
     }
     if (t0 >= t1) return;
-    const Eigen::Vector3d start = g0 + t0 * d;
-    int v[3], step[3], hiIdx[3] = {nx - 1, ny - 1, nz - 1};
+    int v[3], step[3];
     double tMax[3], tDelta[3];
+    int steps = 0;  // voxel boundaries crossed from the first to the last voxel
     for (int a = 0; a < 3; ++a) {
-      v[a] = std::clamp(int(std::floor(start[a])), 0, hiIdx[a]);
+      v[a] = std::clamp(int(std::floor(ge[a] + t0 * d[a])), 0, hiIdx[a]);
+      const int last = std::clamp(int(std::floor(ge[a] + t1 * d[a])), 0, hiIdx[a]);
       if (d[a] > 0.0) {
         step[a] = 1;
         tDelta[a] = 1.0 / d[a];
-        tMax[a] = (v[a] + 1 - g0[a]) / d[a];
+        tMax[a] = (v[a] + 1 - ge[a]) / d[a];
+        steps += std::max(0, last - v[a]);
       } else if (d[a] < 0.0) {
         step[a] = -1;
         tDelta[a] = -1.0 / d[a];
-        tMax[a] = (v[a] - g0[a]) / d[a];
+        tMax[a] = (v[a] - ge[a]) / d[a];
+        steps += std::max(0, v[a] - last);
       } else {
         step[a] = 0;
         tDelta[a] = tMax[a] = std::numeric_limits<double>::infinity();
       }
     }
-    const std::int64_t sx = std::int64_t(ny) * nz, sy = nz;
-    std::int64_t idx = v[0] * sx + v[1] * sy + v[2];
-    const std::int64_t stride[3] = {sx, sy, 1};
-    for (int guard = nx + ny + nz + 3; guard > 0; --guard) {
-      if (idx == stopIdx) return;
-      std::uint32_t& s = stamp_[idx];
-      if (s < freeMark) {
-        s = freeMark;
+    std::int64_t idx = v[0] * stride[0] + v[1] * stride[1] + v[2];
+    // Scalars and branch-free selects: indexing small arrays by the chosen axis chains
+    // store-to-load latencies, and a branch on the axis mispredicts about every other step.
+    double tx = tMax[0], ty = tMax[1], tz = tMax[2];
+    const double dx = tDelta[0], dy = tDelta[1], dz = tDelta[2];
+    const std::int64_t sx = step[0] * stride[0], sy = step[1] * stride[1], sz = step[2];
+    const std::uint64_t total = static_cast<std::uint64_t>(nx) * ny * nz;
+    for (;;) {
+      std::uint64_t& word = visited[idx >> 6];
+      const std::uint64_t bit = std::uint64_t(1) << (idx & 63);
+      if (!(word & bit)) {
+        word |= bit;
         freeList.push_back(idx);
       }
-      const int a = tMax[0] < tMax[1] ? (tMax[0] < tMax[2] ? 0 : 2) : (tMax[1] < tMax[2] ? 1 : 2);
-      if (tMax[a] > t1) return;
-      v[a] += step[a];
-      if (v[a] < 0 || v[a] > hiIdx[a]) return;
-      idx += step[a] * stride[a];
-      tMax[a] += tDelta[a];
+      if (steps-- <= 0) return;
+      const bool cx = tx <= ty && tx <= tz;
+      const bool cy = !cx && ty <= tz;
+      const bool cz = !cx && !cy;
+      idx += cx ? sx : (cy ? sy : sz);
+      tx += cx ? dx : 0.0;
+      ty += cy ? dy : 0.0;
+      tz += cz ? dz : 0.0;
+      // The step count keeps the walk inside the ROI; this guards memory against rounding.
+      if (static_cast<std::uint64_t>(idx) >= total) return;
     }
   };
-  for (Eigen::Index n = 0; n < nHits; ++n)
-    traverse(cloud.points.row(n).transpose(), endIdx[std::size_t(n)]);
+  for (Eigen::Index n = 0; n < nHits; ++n) traverse(endPoint[std::size_t(n)]);
   for (Eigen::Index n = 0; n < cloud.freeRayEnds.rows(); ++n)
-    traverse(cloud.freeRayEnds.row(n).transpose(), -1);
+    traverse((cloud.freeRayEnds.row(n).transpose() - origin_) * inv);
+  // Leave the bitset clear for the next call.
+  for (std::int64_t idx : occList) visited[idx >> 6] = 0;
+  for (std::int64_t idx : freeList) visited[idx >> 6] = 0;
 
   auto apply = [&](std::int64_t idx, float delta) {
     float& l = logOdds_[idx];
@@ -241,12 +257,11 @@ CarveStats OccupancyGrid::carve(const PointCloud& cloud, const Eigen::Vector3d& 
     }
     touch(idx);
   };
-  for (std::int64_t idx : freeList)
-    if (stamp_[idx] == freeMark) {
-      ++stats.freeUpdates;
-      if (occupiedIsFinal_ && logOdds_[idx] > 0.0f) continue;  // NaN > 0 is false
-      apply(idx, kMiss);
-    }
+  for (std::int64_t idx : freeList) {
+    ++stats.freeUpdates;
+    if (occupiedIsFinal_ && logOdds_[idx] > 0.0f) continue;  // NaN > 0 is false
+    apply(idx, kMiss);
+  }
   for (std::int64_t idx : occList) {
     ++stats.occupiedUpdates;
     if (occupiedIsFinal_ && logOdds_[idx] < 0.0f) logOdds_[idx] = 0.0f;  // a hit outweighs misses

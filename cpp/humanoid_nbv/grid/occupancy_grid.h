@@ -161,8 +161,8 @@ class OccupancyGrid {
   Eigen::Vector3i dims_ = Eigen::Vector3i::Zero();
   Eigen::Vector3i originKey_ = Eigen::Vector3i::Zero();  // lattice index of voxel (0, 0, 0)
   std::vector<float> logOdds_;                           // NaN = unknown, C-order like snapshots
-  std::vector<std::uint32_t> stamp_;                     // per-carve dedup (2·scan, 2·scan + 1)
-  std::uint32_t scan_ = 0;
+  std::vector<std::uint64_t> visited_;  // per-carve dedup bitset, all clear between calls
+
   bool occupiedIsFinal_ = true;
   mutable std::vector<std::int64_t> dirty_;  // voxels changed since the last sync
   mutable std::vector<std::uint8_t> dirtyFlag_;

@@ -1,0 +1,5 @@
+# C++ benchmark programs (HNBV_BUILD_BENCHMARKS=ON); each guarded by the stage it needs.
+if(TARGET hnbv::grid)
+  add_executable(carve_benchmark carve_benchmark.cpp)
+  target_link_libraries(carve_benchmark PRIVATE hnbv::grid)
+endif()
