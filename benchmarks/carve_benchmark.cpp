@@ -78,9 +78,10 @@ int main(int argc, char** argv) {
      << ", \"render_2_threads\": " << json(summarise(tRender2))
      << ", \"to_disparity\": " << json(summarise(tDisp))
      << ", \"to_point_cloud\": " << json(summarise(tCloud)) << "},\n  \"carving\": [\n";
-  std::printf("sensor: render %.2f ms (1 thread), %.2f ms (2 threads), disparity %.2f ms, cloud %.2f ms\n",
-              summarise(tRender).median, summarise(tRender2).median, summarise(tDisp).median,
-              summarise(tCloud).median);
+  std::printf(
+      "sensor: render %.2f ms (1 thread), %.2f ms (2 threads), disparity %.2f ms, cloud %.2f ms\n",
+      summarise(tRender).median, summarise(tRender2).median, summarise(tDisp).median,
+      summarise(tCloud).median);
   std::printf("cloud: %d points, %ld free rays\n", cloud.size(), long(cloud.freeRayEnds.rows()));
   bool first = true;
   for (double res : {0.1, 0.05}) {
@@ -102,11 +103,13 @@ int main(int argc, char** argv) {
       octomap::OcTree tree(res);
       octomap::Pointcloud hits, far;
       for (int n = 0; n < cloud.size(); ++n)
-        hits.push_back(float(cloud.points(n, 0)), float(cloud.points(n, 1)), float(cloud.points(n, 2)));
+        hits.push_back(float(cloud.points(n, 0)), float(cloud.points(n, 1)),
+                       float(cloud.points(n, 2)));
       for (Eigen::Index n = 0; n < cloud.freeRayEnds.rows(); ++n)
         far.push_back(float(cloud.freeRayEnds(n, 0)), float(cloud.freeRayEnds(n, 1)),
                       float(cloud.freeRayEnds(n, 2)));
-      const octomap::point3d o(float(cloud.origin.x()), float(cloud.origin.y()), float(cloud.origin.z()));
+      const octomap::point3d o(float(cloud.origin.x()), float(cloud.origin.y()),
+                               float(cloud.origin.z()));
       auto t3 = Clock::now();
       tree.insertPointCloud(hits, o, -1.0, false, false);
       auto t4 = Clock::now();
@@ -122,15 +125,16 @@ int main(int argc, char** argv) {
     }
     const auto sOwn = summarise(own), sSync = summarise(ownSync), sO = summarise(omap),
                sOF = summarise(omapFull);
-    std::printf("res %.2f m (%ld voxels): carve %.2f ms (+ octree sync %.2f ms); octomap "
-                "insertPointCloud hits %.2f ms, hits + free rays %.2f ms; speed-up x%.1f\n",
-                res, long(empty.numVoxels()), sOwn.median, sSync.median, sO.median, sOF.median,
-                sOF.median / sOwn.median);
+    std::printf(
+        "res %.2f m (%ld voxels): carve %.2f ms (+ octree sync %.2f ms); octomap "
+        "insertPointCloud hits %.2f ms, hits + free rays %.2f ms; speed-up x%.1f\n",
+        res, long(empty.numVoxels()), sOwn.median, sSync.median, sO.median, sOF.median,
+        sOF.median / sOwn.median);
     std::printf("   own: free %ld occupied %ld revealed %ld | octomap: free %ld occupied %ld\n",
                 long(stats.newlyFree), long(stats.newlyOccupied), long(stats.revealed),
                 long(ostats.newlyFree), long(ostats.newlyOccupied));
-    js << (first ? "" : ",\n") << "    {\"resolution\": " << res << ", \"voxels\": "
-       << empty.numVoxels() << ", \"carve\": " << json(sOwn)
+    js << (first ? "" : ",\n") << "    {\"resolution\": " << res
+       << ", \"voxels\": " << empty.numVoxels() << ", \"carve\": " << json(sOwn)
        << ", \"carve_plus_octree_sync\": " << json(sSync)
        << ", \"octomap_insert_hits\": " << json(sO)
        << ", \"octomap_insert_hits_and_free_rays\": " << json(sOF)

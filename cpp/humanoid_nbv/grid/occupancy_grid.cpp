@@ -156,6 +156,9 @@ CarveStats OccupancyGrid::carve(const PointCloud& cloud, const Eigen::Vector3d& 
 
   // End voxel of each hit (−1 when outside the ROI).
   const Eigen::Index nHits = cloud.points.rows();
+  // Ground hits end free rays: the ground is known (z < 0 occupied), and a quantised ground
+  // point a little above z = 0 must not mark a voxel of the ROI occupied.
+  const bool groundIds = cloud.triangleIds.size() == static_cast<std::size_t>(cloud.points.rows());
   std::vector<Eigen::Vector3d> endPoint(static_cast<std::size_t>(nHits));  // nudged, voxel units
   for (Eigen::Index n = 0; n < nHits; ++n) {
     const Eigen::Vector3d p = cloud.points.row(n).transpose();
@@ -164,6 +167,7 @@ CarveStats OccupancyGrid::carve(const PointCloud& cloud, const Eigen::Vector3d& 
     if (len > 0.0) d /= len;
     const Eigen::Vector3d g = (p + kNudge * d - origin_) * inv;
     endPoint[std::size_t(n)] = g;
+    if (groundIds && cloud.triangleIds[std::size_t(n)] == kGroundHit) continue;  // known ground
     const Eigen::Vector3d f = g.array().floor();
     if ((f.array() < 0.0).any() || f.x() >= nx || f.y() >= ny || f.z() >= nz) continue;
     const std::int64_t idx = index(int(f.x()), int(f.y()), int(f.z()));

@@ -89,7 +89,9 @@ class OccupancyGrid {
   /// 1 µm along the ray so that a surface on a voxel boundary marks the voxel behind it); every
   /// free ray (cloud.freeRayEnds) makes the voxels up to its end free. Within one call a voxel
   /// is updated once, and occupied wins over free (as OctoMap's insertPointCloud), so carving
-  /// the same view twice changes no state. Points or rays outside the ROI update nothing
+  /// the same view twice changes no state. Points of the ground (triangle id kGroundHit) only
+  /// clear their ray: the ground is known, and depth quantisation puts some of them just above
+  /// z = 0. Points or rays outside the ROI update nothing
   /// outside it. Throws on a non-finite origin or point.
   CarveStats carve(const PointCloud& cloud, const Eigen::Vector3d& sensorOrigin);
   CarveStats carve(const PointCloud& cloud) { return carve(cloud, cloud.origin); }
