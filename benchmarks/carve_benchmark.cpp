@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <fstream>
 #include <iostream>
 #include <string>
@@ -21,6 +22,11 @@ using namespace hnbv;
 using Clock = std::chrono::steady_clock;
 
 namespace {
+double cpuMs() {  // this thread's CPU time: less sensitive than wall time to a shared machine
+  timespec t;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return t.tv_sec * 1e3 + t.tv_nsec * 1e-6;
+}
 double ms(Clock::time_point a, Clock::time_point b) {
   return std::chrono::duration<double, std::milli>(b - a).count();
 }
@@ -69,7 +75,13 @@ int main(int argc, char** argv) {
     tCloud.push_back(ms(t3, t4));
   }
   std::ofstream js(out);
+  std::string load;
+  {
+    std::ifstream f("/proc/loadavg");
+    std::getline(f, load);
+  }
   js << "{\n  \"benchmark\": \"carve_benchmark\",\n  \"scene\": \"house\",\n"
+     << "  \"loadavg_at_start\": \"" << load << "\",\n"
      << "  \"image\": [" << cam.intrinsics.width << ", " << cam.intrinsics.height << "],\n"
      << "  \"pose\": [0.0, -8.0, 1.5, 0.0, -0.15, 1.5708],\n"
      << "  \"repetitions\": " << reps << ",\n"
@@ -86,14 +98,16 @@ int main(int argc, char** argv) {
   bool first = true;
   for (double res : {0.1, 0.05}) {
     const OccupancyGrid empty(OccupancyGrid::regionAround(scene, 0.5), res);
-    std::vector<double> own, ownSync, omap, omapFull;
+    std::vector<double> own, ownCpu, ownSync, omap, omapFull;
     CarveStats stats, ostats;
     std::size_t octomapNodes = 0;
     for (int r = 0; r < reps; ++r) {
       OccupancyGrid g = empty;
+      const double c0 = cpuMs();
       auto t0 = Clock::now();
       stats = g.carve(cloud, cloud.origin);
       auto t1 = Clock::now();
+      ownCpu.push_back(cpuMs() - c0);
       (void)g.octree();  // sync the mirror
       auto t2 = Clock::now();
       own.push_back(ms(t0, t1));
@@ -125,6 +139,7 @@ int main(int argc, char** argv) {
     }
     const auto sOwn = summarise(own), sSync = summarise(ownSync), sO = summarise(omap),
                sOF = summarise(omapFull);
+    std::printf("res %.2f m: carve CPU time %.2f ms (median)\n", res, summarise(ownCpu).median);
     std::printf(
         "res %.2f m (%ld voxels): carve %.2f ms (+ octree sync %.2f ms); octomap "
         "insertPointCloud hits %.2f ms, hits + free rays %.2f ms; speed-up x%.1f\n",
@@ -135,6 +150,7 @@ int main(int argc, char** argv) {
                 long(ostats.newlyFree), long(ostats.newlyOccupied));
     js << (first ? "" : ",\n") << "    {\"resolution\": " << res
        << ", \"voxels\": " << empty.numVoxels() << ", \"carve\": " << json(sOwn)
+       << ", \"carve_cpu_time\": " << json(summarise(ownCpu))
        << ", \"carve_plus_octree_sync\": " << json(sSync)
        << ", \"octomap_insert_hits\": " << json(sO)
        << ", \"octomap_insert_hits_and_free_rays\": " << json(sOF)

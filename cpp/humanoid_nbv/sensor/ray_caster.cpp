@@ -66,15 +66,67 @@ int RayCaster::build(int first, int count, std::vector<Eigen::Vector3d>& centroi
   nodes_[index].first = first;
   nodes_[index].count = count;
   if (count <= kLeafSize || depth >= kMaxDepth) return index;
+  // Binned surface-area heuristic over the widest centroid axis (the scenes mix a few large
+  // wall triangles with many small ones, where a median split makes deep overlapping boxes).
   int axis;
   const double extent = cbox.sizes().maxCoeff(&axis);
   if (extent <= 0.0) return index;  // all centroids coincide: keep as a leaf
-  // Median split along the widest centroid axis.
-  const int mid = first + count / 2;
+  constexpr int kBins = 16;
+  Eigen::AlignedBox3d binBox[kBins];
+  int binCount[kBins] = {0};
+  auto binOf = [&](int i) {
+    const int b = int(kBins * (centroids[i][axis] - cbox.min()[axis]) / extent);
+    return std::clamp(b, 0, kBins - 1);
+  };
+  for (int i = first; i < first + count; ++i) {
+    const int b = binOf(i);
+    const auto& t = triangles_[i];
+    binBox[b].extend(t.a);
+    binBox[b].extend(Eigen::Vector3d(t.a + t.e1));
+    binBox[b].extend(Eigen::Vector3d(t.a + t.e2));
+    ++binCount[b];
+  }
+  auto area = [](const Eigen::AlignedBox3d& b) {
+    if (b.isEmpty()) return 0.0;
+    const Eigen::Vector3d d = b.sizes();
+    return d.x() * d.y() + d.y() * d.z() + d.z() * d.x();
+  };
+  double rightArea[kBins];
+  int rightCount[kBins];
+  Eigen::AlignedBox3d acc;
+  int n = 0;
+  for (int b = kBins - 1; b > 0; --b) {
+    acc.extend(binBox[b]);
+    n += binCount[b];
+    rightArea[b] = area(acc);
+    rightCount[b] = n;
+  }
+  double bestCost = std::numeric_limits<double>::infinity();
+  int bestSplit = -1;
+  acc.setEmpty();
+  n = 0;
+  for (int b = 0; b < kBins - 1; ++b) {
+    acc.extend(binBox[b]);
+    n += binCount[b];
+    if (n == 0 || rightCount[b + 1] == 0) continue;
+    const double cost = area(acc) * n + rightArea[b + 1] * rightCount[b + 1];
+    if (cost < bestCost) {
+      bestCost = cost;
+      bestSplit = b;
+    }
+  }
   std::vector<int> order(count);
   for (int i = 0; i < count; ++i) order[i] = first + i;
-  std::nth_element(order.begin(), order.begin() + (mid - first), order.end(),
-                   [&](int p, int q) { return centroids[p][axis] < centroids[q][axis]; });
+  int mid;
+  if (bestSplit >= 0) {
+    auto split =
+        std::partition(order.begin(), order.end(), [&](int i) { return binOf(i) <= bestSplit; });
+    mid = first + int(split - order.begin());
+  } else {  // every centroid in one bin: median split
+    mid = first + count / 2;
+    std::nth_element(order.begin(), order.begin() + (mid - first), order.end(),
+                     [&](int p, int q) { return centroids[p][axis] < centroids[q][axis]; });
+  }
   std::vector<Triangle> tris(count);
   std::vector<Eigen::Vector3d> cens(count);
   for (int i = 0; i < count; ++i) {
