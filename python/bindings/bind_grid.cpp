@@ -241,6 +241,15 @@ an octomap::OcTree on save().
           "region", [](const OccupancyGrid& g) { return boxTuple(g.region()); },
           "(min (3,), max (3,)) of the aligned ROI, m.")
       .def_property_readonly("num_voxels", &OccupancyGrid::numVoxels)
+      .def(
+          "require_contains",
+          [](const OccupancyGrid& g, const ArrayLike& lo, const ArrayLike& hi) {
+            g.requireContains(
+                Eigen::AlignedBox3d(toFixed<3, 1>(lo, "min"), toFixed<3, 1>(hi, "max")));
+          },
+          py::arg("min"), py::arg("max"),
+          "Raises ValueError unless the box [min, max] (m) lies inside the ROI (below z = 0 "
+          "ignored).")
       .def_property("occupied_is_final", &OccupancyGrid::occupiedIsFinal,
                     &OccupancyGrid::setOccupiedIsFinal,
                     "True (default): a voxel ever hit stays occupied; False: plain log-odds.")

@@ -279,6 +279,10 @@ class OccupancyGrid:
         pmin = max(1, pmin_fraction·(fx·r/Z)·(fy·r/Z)) with Z the voxel centre's depth in view_pose.
         Also appended to `landmarks`.
         """
+    def require_contains(self, min: numpy.typing.ArrayLike, max: numpy.typing.ArrayLike) -> None:
+        """
+        Raises ValueError unless the box [min, max] (m) lies inside the ROI (below z = 0 ignored).
+        """
     def save(self, path: str) -> None:
         """
         Write a .bt (binary, max-likelihood) or .ot (full log-odds) OctoMap file.
