@@ -1,0 +1,315 @@
+#include "humanoid_nbv/render/gl_visibility_counter.h"
+
+#include <algorithm>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+
+#include "humanoid_nbv/core/check.h"
+#include "humanoid_nbv/render/view_geometry.h"
+
+namespace hnbv {
+
+namespace {
+
+using Matrix4dCol = Eigen::Matrix<double, 4, 4, Eigen::ColMajor>;
+
+/// Head frame (x optical axis, y left, z up) → GL eye frame (x right, y up, looking along −z).
+Eigen::Matrix3d headToEye() {
+  Eigen::Matrix3d e;
+  e << 0, -1, 0,  //
+      0, 0, 1,    //
+      -1, 0, 0;
+  return e;
+}
+
+/// Projection such that NDC x = 2u/W − 1 and NDC y = 1 − 2v/H for the image point (u, v) of
+/// CameraIntrinsics::project: GL window pixel (i, j) has its centre at image point
+/// (i + 0.5, H − j − 0.5), i.e. the window's row j is image row H − 1 − j.
+Matrix4dCol projection(const CameraIntrinsics& k, double n, double f) {
+  const double W = k.width, H = k.height;
+  Matrix4dCol p = Matrix4dCol::Zero();
+  p(0, 0) = 2.0 * k.fx / W;
+  p(0, 2) = 1.0 - 2.0 * k.cx / W;
+  p(1, 1) = 2.0 * k.fy / H;
+  p(1, 2) = 2.0 * k.cy / H - 1.0;
+  p(2, 2) = -(f + n) / (f - n);
+  p(2, 3) = -2.0 * f * n / (f - n);
+  p(3, 2) = -1.0;
+  return p;
+}
+
+// Vertex stage: drops back faces exactly (the eye must lie on the free side of the face's
+// plane), grows each quad by `margin` lattice units in its plane, so that the rasteriser's
+// sub-pixel vertex snapping (1/256 pixel in llvmpipe) cannot lose a pixel centre that the true
+// face covers, and passes the in-plane coordinates relative to the face's square on.
+const char* kVertexShader = R"glsl(
+#version 330
+layout(location = 0) in ivec4 corner;  // lattice corner xyz, w = direction | (corner - voxel) << 3
+layout(location = 1) in uint id;
+uniform mat4 latticeToClip;
+uniform vec3 eye;  // lattice units
+uniform float margin;
+out vec2 square;  // (0, 0)-(1, 1) on the true face, perspective-correct
+flat out uint faceId;
+void main() {
+  int d = corner.w & 7;
+  int a = d >> 1;
+  ivec3 c = ivec3((corner.w >> 3) & 1, (corner.w >> 4) & 1, (corner.w >> 5) & 1);
+  float plane = float(corner[a]);
+  bool front = (d & 1) == 0 ? eye[a] > plane : eye[a] < plane;
+  vec3 grow = margin * vec3(2 * c - 1);
+  grow[a] = 0.0;
+  vec3 s = vec3(c) + grow;  // position in the voxel's unit cube
+  square = a == 0 ? s.yz : (a == 1 ? s.zx : s.xy);
+  faceId = id;
+  gl_Position = front ? latticeToClip * vec4(vec3(corner.xyz) + grow, 1.0)
+                      : vec4(2.0, 2.0, 2.0, 1.0);  // outside the clip volume: dropped
+}
+)glsl";
+
+// Fragment stage: keeps the pixel only if its centre lies on the true unit square (within
+// 2e-5 voxel), from the interpolated plane coordinates (float, from unsnapped positions): the
+// ray cast's own test. Inside the tolerance band both faces of an edge may claim a pixel;
+// the depth test then keeps the nearer (or, coplanar, the first drawn).
+const char* kFragmentShader = R"glsl(
+#version 330
+in vec2 square;
+flat in uint faceId;
+layout(location = 0) out vec4 colour;
+void main() {
+  // The tolerance closes cracks where two faces meet: their interpolations round
+  // independently, so a centre on the shared edge could fall outside both.
+  const float eps = 2e-5;
+  if (any(lessThan(square, vec2(-eps))) || any(greaterThanEqual(square, vec2(1.0 + eps))))
+    discard;
+  colour = vec4(uvec4(faceId & 255u, (faceId >> 8) & 255u, (faceId >> 16) & 255u,
+                      faceId >> 24)) / 255.0;
+}
+)glsl";
+
+unsigned compileProgram(const GLFunctions& gl, const char* backend) {
+  auto compile = [&](GLenum type, const char* source, const char* what) {
+    const GLuint shader = gl.glCreateShader(type);
+    gl.glShaderSource(shader, 1, &source, nullptr);
+    gl.glCompileShader(shader);
+    GLint ok = 0;
+    gl.glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
+    if (!ok) {
+      char log[2048] = {0};
+      gl.glGetShaderInfoLog(shader, sizeof(log) - 1, nullptr, log);
+      gl.glDeleteShader(shader);
+      throw std::runtime_error(concat(backend, ": the ", what, " shader does not compile: ", log));
+    }
+    return shader;
+  };
+  const GLuint vs = compile(GL_VERTEX_SHADER, kVertexShader, "vertex");
+  const GLuint fs = compile(GL_FRAGMENT_SHADER, kFragmentShader, "fragment");
+  const GLuint program = gl.glCreateProgram();
+  gl.glAttachShader(program, vs);
+  gl.glAttachShader(program, fs);
+  gl.glLinkProgram(program);
+  gl.glDeleteShader(vs);
+  gl.glDeleteShader(fs);
+  GLint ok = 0;
+  gl.glGetProgramiv(program, GL_LINK_STATUS, &ok);
+  if (!ok) {
+    char log[2048] = {0};
+    gl.glGetProgramInfoLog(program, sizeof(log) - 1, nullptr, log);
+    gl.glDeleteProgram(program);
+    throw std::runtime_error(concat(backend, ": the shader program does not link: ", log));
+  }
+  return program;
+}
+
+/// HNBV_GL_EXACT=0 turns the exact per-fragment test off (plain rasterisation), to measure its
+/// cost; default on.
+bool exactFromEnv() {
+  const char* env = std::getenv("HNBV_GL_EXACT");
+  return !(env && std::string(env) == "0");
+}
+
+}  // namespace
+
+GLVisibilityCounter::GLVisibilityCounter(const GridSnapshot& snapshot,
+                                         const std::vector<Landmark>& landmarks,
+                                         const CameraIntrinsics& intrinsics, RenderOptions options,
+                                         GLBackend backend)
+    : intrinsics_(options.renderIntrinsics(intrinsics)),
+      options_(options),
+      mesh_(snapshot, landmarks) {
+  context_ = std::make_unique<GLContext>(backend, intrinsics_.width, intrinsics_.height);
+  tally_.reset(&mesh_.ids);
+  context_->makeCurrent();
+  const GLFunctions& gl = context_->gl();
+  gl.glViewport(0, 0, intrinsics_.width, intrinsics_.height);
+  gl.glClearColor(0.f, 0.f, 0.f, 0.f);
+  gl.glClearDepth(1.0);
+  gl.glEnable(GL_DEPTH_TEST);
+  gl.glDepthFunc(GL_LESS);
+  gl.glDepthMask(GL_TRUE);
+  // No GL_CULL_FACE: the vertex stage drops back faces exactly; the rasteriser would decide
+  // from snapped positions and could drop an almost edge-on front face.
+  gl.glDisable(GL_CULL_FACE);
+  gl.glDisable(GL_DITHER);
+  gl.glDisable(GL_BLEND);
+  gl.glDisable(GL_MULTISAMPLE);
+  gl.glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  program_ = compileProgram(gl, toString(backend));
+  gl.glUseProgram(program_);
+  uLatticeToClip_ = gl.glGetUniformLocation(program_, "latticeToClip");
+  uEye_ = gl.glGetUniformLocation(program_, "eye");
+  exact_ = exactFromEnv();
+  frontToBack_ =
+      !(std::getenv("HNBV_GL_ORDER") && std::string(std::getenv("HNBV_GL_ORDER")) == "0");
+  gl.glUniform1f(gl.glGetUniformLocation(program_, "margin"), exact_ ? kMargin : 0.0f);
+  gl.glGenVertexArrays(1, &vertexArray_);
+  gl.glBindVertexArray(vertexArray_);
+  gl.glGenBuffers(1, &vertexBuffer_);
+  gl.glBindBuffer(GL_ARRAY_BUFFER, vertexBuffer_);
+  gl.glBufferData(GL_ARRAY_BUFFER,
+                  static_cast<GLsizeiptr>(mesh_.vertices.size() * sizeof(VoxelFaceMesh::Vertex)),
+                  mesh_.vertices.empty() ? nullptr : mesh_.vertices.data(), GL_STATIC_DRAW);
+  gl.glEnableVertexAttribArray(0);
+  gl.glVertexAttribIPointer(0, 4, GL_SHORT, sizeof(VoxelFaceMesh::Vertex), nullptr);
+  gl.glEnableVertexAttribArray(1);
+  gl.glVertexAttribIPointer(1, 1, GL_UNSIGNED_INT, sizeof(VoxelFaceMesh::Vertex),
+                            reinterpret_cast<const void*>(offsetof(VoxelFaceMesh::Vertex, id)));
+  const GLenum error = gl.glGetError();
+  if (error != GL_NO_ERROR)
+    throw std::runtime_error(concat(toString(backend), ": GL error 0x", std::hex, error,
+                                    " while uploading the face mesh"));
+  firsts_.reserve(mesh_.blocks.size() * VoxelFaceMesh::kDirections);
+  counts_.reserve(mesh_.blocks.size() * VoxelFaceMesh::kDirections);
+}
+
+GLVisibilityCounter::~GLVisibilityCounter() {
+  if (context_ && vertexBuffer_) {
+    try {
+      context_->makeCurrent();
+      context_->gl().glDeleteBuffers(1, &vertexBuffer_);
+      context_->gl().glDeleteVertexArrays(1, &vertexArray_);
+      context_->gl().glDeleteProgram(program_);
+    } catch (...) {  // the context goes away anyway
+    }
+  }
+}
+
+const char* GLVisibilityCounter::backendName() const { return toString(context_->backend()); }
+
+const std::uint32_t* GLVisibilityCounter::render(const CameraPose& pose) {
+  const detail::ViewGeometry view =
+      detail::makeViewGeometry(mesh_.origin, mesh_.resolution, mesh_.dims, pose, options_);
+  lastSubmittedFaces_ = 0;
+  if (view.empty || mesh_.blocks.empty()) return nullptr;
+  context_->makeCurrent();
+  const GLFunctions& gl = context_->gl();
+
+  // Lattice → eye: p_eye = E·Rᵀ·(origin + r·g − C).
+  const Eigen::Matrix3d er = headToEye() * view.rotation.transpose();
+  Matrix4dCol modelView = Matrix4dCol::Identity();
+  modelView.topLeftCorner<3, 3>() = mesh_.resolution * er;
+  modelView.topRightCorner<3, 1>() = er * (mesh_.origin - pose.position());
+  const Matrix4dCol proj = projection(intrinsics_, view.nearPlane, view.farPlane);
+
+  // Frustum planes in lattice coordinates (Gribb–Hartmann): a block is skipped when its box
+  // is wholly outside one plane.
+  const Matrix4dCol clip = proj * modelView;
+  Eigen::Vector4d planes[6];
+  for (int a = 0; a < 3; ++a) {
+    planes[2 * a] = (clip.row(3) + clip.row(a)).transpose();
+    planes[2 * a + 1] = (clip.row(3) - clip.row(a)).transpose();
+  }
+  firsts_.clear();
+  counts_.clear();
+  order_.clear();
+  const Eigen::Vector3d& eye = view.eye;
+  for (std::size_t n = 0; n < mesh_.blocks.size(); ++n) {
+    const VoxelFaceMesh::Block& b = mesh_.blocks[n];
+    bool outside = false;
+    for (const Eigen::Vector4d& p : planes) {
+      const double x = p.x() > 0 ? b.hi[0] : b.lo[0];
+      const double y = p.y() > 0 ? b.hi[1] : b.lo[1];
+      const double z = p.z() > 0 ? b.hi[2] : b.lo[2];
+      if (p.x() * x + p.y() * y + p.z() * z + p.w() < 0.0) {
+        outside = true;
+        break;
+      }
+    }
+    if (outside) continue;
+    double d2 = 0.0;  // squared distance from the eye to the block's box
+    for (int a = 0; a < 3; ++a) {
+      const double gap = std::max({b.lo[a] - eye[a], eye[a] - b.hi[a], 0.0});
+      d2 += gap * gap;
+    }
+    order_.emplace_back(static_cast<float>(d2), static_cast<int>(n));
+  }
+  // Front to back: the depth test then rejects hidden fragments before they are shaded.
+  if (frontToBack_) std::sort(order_.begin(), order_.end());
+  for (const auto& entry : order_) {
+    const VoxelFaceMesh::Block& b = mesh_.blocks[entry.second];
+    for (int d = 0; d < VoxelFaceMesh::kDirections; ++d) {
+      const int first = b.first[d], n = b.first[d + 1] - first;
+      if (n == 0) continue;
+      // Faces of direction +a lie on planes lo+1 … hi and face the eye only if it is beyond
+      // the lowest; faces −a lie on lo … hi−1.
+      const int a = d / 2;
+      if (d % 2 == 0 ? eye[a] <= b.lo[a] + 1 : eye[a] >= b.hi[a] - 1) continue;
+      if (!firsts_.empty() && firsts_.back() + counts_.back() == first) {
+        counts_.back() += n;  // contiguous with the previous group: one draw range
+      } else {
+        firsts_.push_back(first);
+        counts_.push_back(n);
+      }
+      lastSubmittedFaces_ += n / 4;
+    }
+  }
+
+  gl.glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  if (!firsts_.empty()) {
+    const Eigen::Matrix4f clipF = clip.cast<float>();
+    gl.glUniformMatrix4fv(uLatticeToClip_, 1, GL_FALSE, clipF.data());
+    const Eigen::Vector3f eyeF = view.eye.cast<float>();
+    gl.glUniform3f(uEye_, eyeF.x(), eyeF.y(), eyeF.z());
+    gl.glMultiDrawArrays(GL_QUADS, firsts_.data(), counts_.data(),
+                         static_cast<GLsizei>(firsts_.size()));
+  }
+  return context_->readPixels();
+}
+
+void GLVisibilityCounter::tally(const std::uint32_t* pixels) {
+  tally_.begin();
+  if (!pixels) return;
+  const std::size_t n = static_cast<std::size_t>(intrinsics_.width) * intrinsics_.height;
+  for (std::size_t i = 0; i < n; ++i) tally_.add(pixels[i]);
+}
+
+VisibilityCounts GLVisibilityCounter::count(const CameraPose& pose) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  tally(render(pose));
+  return tally_.result();
+}
+
+std::vector<std::int64_t> GLVisibilityCounter::visibleUnknownIds(const CameraPose& pose) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  tally(render(pose));
+  return tally_.visibleUnknownIds();
+}
+
+IdImage GLVisibilityCounter::renderIds(const CameraPose& pose) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  const std::uint32_t* pixels = render(pose);
+  IdImage image;
+  image.width = intrinsics_.width;
+  image.height = intrinsics_.height;
+  image.ids.assign(static_cast<std::size_t>(image.width) * image.height, 0u);
+  if (pixels) {
+    for (int v = 0; v < image.height; ++v)  // GL rows are bottom-up
+      std::memcpy(&image.ids[static_cast<std::size_t>(v) * image.width],
+                  pixels + static_cast<std::size_t>(image.height - 1 - v) * image.width,
+                  sizeof(std::uint32_t) * image.width);
+  }
+  return image;
+}
+
+}  // namespace hnbv
