@@ -59,8 +59,12 @@ void bind_posture(py::module_ m) {
 CameraPose with both soles flat on the ground, the centre of mass inside the support polygon,
 joint limits, no self-collision and no collision with obstacles or the grid's non-free voxels.)doc";
 
-  py::class_<PostureOptions>(m, "PostureOptions", "Tolerances, margins and solver limits.")
-      .def(py::init<>())
+  py::class_<PostureOptions> options(m, "PostureOptions", "Tolerances, margins and solver limits.");
+  py::enum_<PostureOptions::Hessian>(options, "Hessian", "Ipopt's Hessian of the Lagrangian.")
+      .value("LIMITED_MEMORY", PostureOptions::Hessian::LimitedMemory)
+      .value("OBJECTIVE", PostureOptions::Hessian::Objective);
+  options.def(py::init<>())
+      .def_readwrite("hessian", &PostureOptions::hessian)
       .def_readwrite("position_tolerance", &PostureOptions::positionTolerance, "m")
       .def_readwrite("orientation_tolerance", &PostureOptions::orientationTolerance, "rad")
       .def_readwrite("support_margin", &PostureOptions::supportMargin, "m")
@@ -182,6 +186,14 @@ half-sitting posture moved to the target position and yaw (paper §II-F).)doc")
           py::arg("target"), py::arg("start") = py::none(),
           "Solve for a target CameraPose (optionally from a start q (nq,)); a failure is a "
           "PostureResult with success False and a reason.")
+      .def(
+          "presolve",
+          [](const PostureGenerator& g, const CameraPose& target, const ArrayLike& q0,
+             int maxSteps) {
+            return g.presolve(target, toVectorN(q0, g.model().nq(), "q0"), maxSteps);
+          },
+          py::arg("target"), py::arg("q0"), py::arg("max_steps") = 40,
+          "The damped least-squares refinement of a start q0 (nq,) used before Ipopt.")
       .def("problem", &PostureGenerator::problem, py::arg("target"), py::keep_alive<0, 1>(),
            "The NLP for a target with every constraint row (no active set).")
       .def(

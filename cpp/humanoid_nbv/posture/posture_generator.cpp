@@ -140,7 +140,7 @@ class PostureTnlp : public Ipopt::TNLP {
     return true;
   }
   bool useObjectiveHessian_ = false;
-  double hessianRegularisation_ = 1e-2;
+  double hessianRegularisation_ = 0.1;
 
   const Eigen::VectorXd& solution() const { return x_; }
   int iterations() const { return iterations_; }
@@ -319,35 +319,26 @@ void PostureGenerator::configure(Ipopt::IpoptApplication& app, PostureTnlp& tnlp
   auto opts = app.Options();
   opts->SetIntegerValue("print_level", 0);
   opts->SetStringValue("sb", "yes");
-  if (std::getenv("HNBV_OBJ_HESSIAN")) {
+  if (options_.hessian == PostureOptions::Hessian::Objective) {
     tnlp.useObjectiveHessian_ = true;
-    tnlp.hessianRegularisation_ = std::atof(std::getenv("HNBV_OBJ_HESSIAN"));
     opts->SetStringValue("hessian_approximation", "exact");
   } else {
     opts->SetStringValue("hessian_approximation", "limited-memory");
+    opts->SetIntegerValue("limited_memory_max_history", 3);
   }
-  opts->SetStringValue("mu_strategy", std::getenv("HNBV_MU") ? std::getenv("HNBV_MU") : "adaptive");
+  // The presolved start is close to feasible: a small, monotone barrier parameter keeps Ipopt
+  // near it. Optimality (the distance to the reference) is only a preference, so its
+  // tolerances are loose; feasibility is held to constraintTolerance.
+  opts->SetStringValue("mu_strategy", "monotone");
+  opts->SetNumericValue("mu_init", 1e-4);
   opts->SetIntegerValue("max_iter", options_.maxIterations);
   opts->SetNumericValue("max_cpu_time", timeLimit);
   opts->SetNumericValue("tol", options_.solverTolerance);
+  opts->SetNumericValue("compl_inf_tol", 1e-3);
   opts->SetNumericValue("constr_viol_tol", options_.constraintTolerance);
-  opts->SetNumericValue("acceptable_tol", 1e-2);
-  opts->SetNumericValue("acceptable_constr_viol_tol", 10 * options_.constraintTolerance);
+  opts->SetNumericValue("acceptable_tol", 1e-1);
+  opts->SetNumericValue("acceptable_constr_viol_tol", options_.constraintTolerance);
   opts->SetIntegerValue("acceptable_iter", 5);
-  if (const char* extra = std::getenv("HNBV_IPOPT_INT")) {  // "name=value" experiment hook
-    std::string e(extra);
-    opts->SetIntegerValue(e.substr(0, e.find('=')), std::stoi(e.substr(e.find('=') + 1)));
-  }
-  for (const char* var : {"HNBV_IPOPT_NUM", "HNBV_IPOPT_NUM2", "HNBV_IPOPT_NUM3"}) {
-    if (const char* extra = std::getenv(var)) {
-      std::string e(extra);
-      opts->SetNumericValue(e.substr(0, e.find('=')), std::stod(e.substr(e.find('=') + 1)));
-    }
-  }
-  if (const char* extra = std::getenv("HNBV_IPOPT_STR")) {
-    std::string e(extra);
-    opts->SetStringValue(e.substr(0, e.find('=')), e.substr(e.find('=') + 1));
-  }
   if (const char* debugFile = std::getenv("HNBV_IPOPT_OUTPUT_FILE")) {
     // Debugging aid: Ipopt's full log and timing statistics into a file (never stdout).
     opts->SetStringValue("output_file", debugFile);
@@ -385,6 +376,8 @@ PostureResult PostureGenerator::run(const CameraPose& target, const Eigen::Vecto
     result.reason = "camera inside an obstacle";
     return finish(result);
   }
+
+  x0.head(model_.nq()) = presolve(target, x0.head(model_.nq()));
 
   // Active-set passes: collision rows for the items near the start (and near each earlier
   // pass's solution); repeat while a converged pass violates an item left out.
@@ -429,6 +422,104 @@ PostureResult PostureGenerator::run(const CameraPose& target, const Eigen::Vecto
   result.reason = reason;
   if (result.success && reason != "converged") result.reason = concat("converged (", reason, ")");
   return result;
+}
+
+Eigen::VectorXd PostureGenerator::presolve(const CameraPose& target, const Eigen::VectorXd& q0,
+                                           int maxSteps) const {
+  const RobotModel& m = model_;
+  const int nq = m.nq();
+  const Eigen::Matrix3d rt = target.rotation();
+  const Eigen::VectorXd& ref = m.halfSitting();
+  Eigen::VectorXd lo = m.lowerLimits(), hi = m.upperLimits();
+  lo[2] = 0.0;
+  lo.segment<2>(3).setConstant(-options_.maxBaseTilt);
+  hi.segment<2>(3).setConstant(options_.maxBaseTilt);
+  // Regularisation towards the reference on the joints and the base tilt (the objective).
+  Eigen::VectorXd w = Eigen::VectorXd::Zero(nq);
+  w.tail(nq - 6).setOnes();
+  w[3] = w[4] = options_.tiltWeight;
+  const bool withCom = true;  // the CoM over the middle of the soles
+  auto residual = [&](const Eigen::VectorXd& q, Eigen::VectorXd& r, Eigen::MatrixXd* jac) {
+    const RobotState s = m.state(q);
+    r.resize(withCom ? 14 : 12);
+    if (jac) jac->setZero(r.size(), nq);
+    const Eigen::Isometry3d& cam = s.linkPoses[m.cameraFrame()];
+    r.segment<3>(0) = cam.translation() - target.position();
+    Eigen::Vector3d e = Eigen::Vector3d::Zero();
+    Eigen::Matrix3d de = Eigen::Matrix3d::Zero();
+    for (int i = 0; i < 3; ++i) {
+      const Eigen::Vector3d a = cam.linear().col(i), b = rt.col(i);
+      e += 0.5 * a.cross(b);
+      Eigen::Matrix3d sa, sb;
+      sa << 0, -a.z(), a.y(), a.z(), 0, -a.x(), -a.y(), a.x(), 0;
+      sb << 0, -b.z(), b.y(), b.z(), 0, -b.x(), -b.y(), b.x(), 0;
+      de += 0.5 * sb * sa;
+    }
+    r.segment<3>(3) = e;
+    if (jac) {
+      const auto jc = m.pointJacobian(s, m.cameraFrame(), cam.translation());
+      jac->block(0, 0, 3, nq) = jc.topRows<3>();
+      jac->block(3, 0, 3, nq) = de * jc.bottomRows<3>();
+    }
+    Eigen::Vector2d mid = Eigen::Vector2d::Zero();
+    int row = 6;
+    Eigen::MatrixXd midJac = Eigen::MatrixXd::Zero(2, nq);
+    for (int frame : {m.leftSoleFrame(), m.rightSoleFrame()}) {
+      const Eigen::Isometry3d& t = s.linkPoses[frame];
+      r[row] = t.translation().z();
+      r[row + 1] = t.linear()(2, 0);
+      r[row + 2] = t.linear()(2, 1);
+      mid += 0.5 * t.translation().head<2>();
+      if (jac) {
+        const auto js = m.pointJacobian(s, frame, t.translation());
+        jac->row(row) = js.row(2);
+        for (int k = 0; k < 2; ++k)
+          jac->row(row + 1 + k) =
+              t.linear().col(k).cross(Eigen::Vector3d::UnitZ()).transpose() * js.bottomRows<3>();
+        midJac += 0.5 * js.topRows<2>();
+      }
+      row += 3;
+    }
+    if (withCom) {
+      r.segment<2>(12) = m.centerOfMass(s).head<2>() - mid;
+      if (jac) jac->block(12, 0, 2, nq) = m.centerOfMassJacobian(s).topRows<2>() - midJac;
+    }
+  };
+  // Damped Gauss–Newton SQP on  min ½|x − q_ref|²_W  s.t.  r(x) = 0: each step minimises
+  // ½|x − q_ref|²_W + ½μ|x − q|² subject to the linearised constraints r + J(x − q) = 0, a
+  // 14 × 14 solve because W + μI is diagonal; μ adapts like Levenberg–Marquardt on the merit
+  // ½|x − q_ref|²_W + ρ|r|. The result is projected on the bounds.
+  Eigen::VectorXd wd = w.array() + 1e-3;
+  auto objective = [&](const Eigen::VectorXd& x) {
+    return 0.5 * (wd.array() * (x - ref).array().square()).sum();
+  };
+  const double rho = 100.0;
+  Eigen::VectorXd q = q0.cwiseMax(lo).cwiseMin(hi), r, rNew;
+  Eigen::MatrixXd jac;
+  residual(q, r, &jac);
+  double merit = objective(q) + rho * r.norm(), mu = 1.0;
+  for (int step = 0; step < maxSteps; ++step) {
+    const Eigen::VectorXd ainv = (wd.array() + mu).inverse();
+    const Eigen::VectorXd base = ainv.cwiseProduct(wd.cwiseProduct(ref) + mu * q);
+    const Eigen::MatrixXd s = jac * ainv.asDiagonal() * jac.transpose();
+    const Eigen::VectorXd nu = s.ldlt().solve(r + jac * (base - q));
+    const Eigen::VectorXd qNew =
+        (base - ainv.cwiseProduct(jac.transpose() * nu)).cwiseMax(lo).cwiseMin(hi);
+    residual(qNew, rNew, nullptr);
+    const double meritNew = objective(qNew) + rho * rNew.norm();
+    if (meritNew < merit) {
+      const bool done = (qNew - q).lpNorm<Eigen::Infinity>() < 1e-7 && rNew.norm() < 1e-9;
+      q = qNew;
+      residual(q, r, &jac);
+      merit = meritNew;
+      mu = std::max(0.3 * mu, 1e-6);
+      if (done) break;
+    } else {
+      mu *= 10.0;
+      if (mu > 1e8) break;
+    }
+  }
+  return q;
 }
 
 std::map<std::string, double> PostureGenerator::residuals(const CameraPose& target,

@@ -79,6 +79,13 @@ class PostureGenerator {
                                           const Eigen::VectorXd& q) const;
   bool feasible(const std::map<std::string, double>& residuals) const;
 
+  /// The start refined by damped least squares (Levenberg–Marquardt, projected on the joint
+  /// limits) on the equality part of the problem: the camera pose, both soles flat on z = 0 and
+  /// the CoM over the middle of the soles, regularised towards the reference posture. Cheap
+  /// (tens of microseconds per step); Ipopt then starts near the feasible set.
+  Eigen::VectorXd presolve(const CameraPose& target, const Eigen::VectorXd& q0,
+                           int maxSteps = 40) const;
+
   /// Highest camera z (m) that any posture with a sole on z = 0 could reach: the summed link
   /// offsets along the chain from a sole to the camera (an upper bound used as a pre-check).
   double maxCameraHeight() const { return maxCameraHeight_; }

@@ -64,8 +64,14 @@ struct PostureOptions {
   double tiltWeight = 1.0;                          ///< objective weight of base roll/pitch
   int maxIterations = 300;                          ///< Ipopt max_iter
   double timeLimit = 0.4;                           ///< s, Ipopt max_cpu_time and a wall clock
-  double solverTolerance = 1e-4;                    ///< Ipopt tol (optimality, scaled)
-  double constraintTolerance = 1e-7;                ///< Ipopt constr_viol_tol (m, rad)
+  double solverTolerance = 1e-2;                    ///< Ipopt tol (optimality, scaled)
+  /// Ipopt's Hessian of the Lagrangian: limited-memory BFGS (default), or the objective's own
+  /// diagonal Hessian given as exact (constraint curvature ignored; fewer linear solves per
+  /// iteration, about twice as fast per solve, but about 1% more failures on the 200-target
+  /// benchmark).
+  enum class Hessian { LimitedMemory, Objective };
+  Hessian hessian = Hessian::LimitedMemory;
+  double constraintTolerance = 1e-6;                ///< Ipopt constr_viol_tol (m, rad)
   /// Active set: collision rows enter the problem only for items closer than this (m) in the
   /// start or an earlier pass's solution; a pass whose solution violates a left-out item is
   /// repeated with it, up to maxActiveSetPasses times. Keeps Ipopt's KKT system small.

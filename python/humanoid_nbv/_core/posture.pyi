@@ -15,7 +15,47 @@ class PostureOptions:
     """
     Tolerances, margins and solver limits.
     """
+    class Hessian:
+        """
+        Ipopt's Hessian of the Lagrangian.
+        
+        Members:
+        
+          LIMITED_MEMORY
+        
+          OBJECTIVE
+        """
+        LIMITED_MEMORY: typing.ClassVar[PostureOptions.Hessian]
+        OBJECTIVE: typing.ClassVar[PostureOptions.Hessian]
+        __members__: typing.ClassVar[dict[str, PostureOptions.Hessian]]
+        def __eq__(self, other: typing.Any) -> bool:
+            ...
+        def __getstate__(self) -> int:
+            ...
+        def __hash__(self) -> int:
+            ...
+        def __index__(self) -> int:
+            ...
+        def __init__(self, value: int) -> None:
+            ...
+        def __int__(self) -> int:
+            ...
+        def __ne__(self, other: typing.Any) -> bool:
+            ...
+        def __repr__(self) -> str:
+            ...
+        def __setstate__(self, state: int) -> None:
+            ...
+        def __str__(self) -> str:
+            ...
+        @property
+        def name(self) -> str:
+            ...
+        @property
+        def value(self) -> int:
+            ...
     constraint_tolerance: float
+    hessian: PostureOptions.Hessian
     max_active_set_passes: int
     max_iterations: int
     solver_tolerance: float
@@ -225,6 +265,10 @@ class PostureGenerator:
         ...
     def feasible(self, residuals: dict[str, float]) -> bool:
         ...
+    def presolve(self, target: humanoid_nbv._core.core.CameraPose, q0: numpy.typing.ArrayLike, max_steps: int = 40) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        The damped least-squares refinement of a start q0 (nq,) used before Ipopt.
+        """
     def problem(self, target: humanoid_nbv._core.core.CameraPose) -> PostureProblem:
         """
         The NLP for a target with every constraint row (no active set).
