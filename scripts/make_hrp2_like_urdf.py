@@ -54,8 +54,14 @@ def fmt(v) -> str:
 
 
 def rot_rpy(r: float, p: float, y: float) -> np.ndarray:
-    cr, sr, cp, sp, cy, sy = (math.cos(r), math.sin(r), math.cos(p), math.sin(p),
-                              math.cos(y), math.sin(y))
+    cr, sr, cp, sp, cy, sy = (
+        math.cos(r),
+        math.sin(r),
+        math.cos(p),
+        math.sin(p),
+        math.cos(y),
+        math.sin(y),
+    )
     rx = np.array([[1, 0, 0], [0, cr, -sr], [0, sr, cr]])
     ry = np.array([[cp, 0, sp], [0, 1, 0], [-sp, 0, cp]])
     rz = np.array([[cy, -sy, 0], [sy, cy, 0], [0, 0, 1]])
@@ -73,11 +79,13 @@ class Urdf:
         if mass > 0:
             if cyl is not None:
                 length, radius, xyz, rpy = cyl
-                d = np.diag([
-                    mass * (3 * radius**2 + length**2) / 12,
-                    mass * (3 * radius**2 + length**2) / 12,
-                    mass * radius**2 / 2,
-                ])
+                d = np.diag(
+                    [
+                        mass * (3 * radius**2 + length**2) / 12,
+                        mass * (3 * radius**2 + length**2) / 12,
+                        mass * radius**2 / 2,
+                    ]
+                )
                 r = rot_rpy(*rpy)
                 inertia = r @ d @ r.T
                 com = xyz
@@ -137,30 +145,71 @@ def build() -> str:
     u.link("waist", 10.0, cyl=(0.16, 0.11, (0, 0, 0.08), (half_pi, 0, 0)))
     for p, s in (("l_", 1.0), ("r_", -1.0)):
         mirror = (lambda lo, hi: (lo, hi)) if s > 0 else (lambda lo, hi: (-hi, -lo))
-        u.joint(f"{p}hip_yaw", "revolute", "waist", f"{p}hip_yaw_link", (0, s * 0.095, 0),
-                (0, 0, 1), mirror(-30, 45))
+        u.joint(
+            f"{p}hip_yaw",
+            "revolute",
+            "waist",
+            f"{p}hip_yaw_link",
+            (0, s * 0.095, 0),
+            (0, 0, 1),
+            mirror(-30, 45),
+        )
         u.link(f"{p}hip_yaw_link", 0.5)
-        u.joint(f"{p}hip_roll", "revolute", f"{p}hip_yaw_link", f"{p}hip_roll_link", (0, 0, 0),
-                (1, 0, 0), mirror(-20, 35))
+        u.joint(
+            f"{p}hip_roll",
+            "revolute",
+            f"{p}hip_yaw_link",
+            f"{p}hip_roll_link",
+            (0, 0, 0),
+            (1, 0, 0),
+            mirror(-20, 35),
+        )
         u.link(f"{p}hip_roll_link", 0.5)
-        u.joint(f"{p}hip_pitch", "revolute", f"{p}hip_roll_link", f"{p}thigh", (0, 0, 0),
-                (0, 1, 0), (-125, 42))
+        u.joint(
+            f"{p}hip_pitch",
+            "revolute",
+            f"{p}hip_roll_link",
+            f"{p}thigh",
+            (0, 0, 0),
+            (0, 1, 0),
+            (-125, 42),
+        )
         u.link(f"{p}thigh", 4.0, cyl=(0.20, 0.06, (0, 0, -0.15), (0, 0, 0)))
-        u.joint(f"{p}knee", "revolute", f"{p}thigh", f"{p}shank", (0, 0, -0.30), (0, 1, 0),
-                (-2, 150))
+        u.joint(
+            f"{p}knee", "revolute", f"{p}thigh", f"{p}shank", (0, 0, -0.30), (0, 1, 0), (-2, 150)
+        )
         u.link(f"{p}shank", 2.5, cyl=(0.22, 0.05, (0, 0, -0.15), (0, 0, 0)))
-        u.joint(f"{p}ankle_pitch", "revolute", f"{p}shank", f"{p}ankle_link", (0, 0, -0.30),
-                (0, 1, 0), (-75, 42))
+        u.joint(
+            f"{p}ankle_pitch",
+            "revolute",
+            f"{p}shank",
+            f"{p}ankle_link",
+            (0, 0, -0.30),
+            (0, 1, 0),
+            (-75, 42),
+        )
         u.link(f"{p}ankle_link", 0.4)
-        u.joint(f"{p}ankle_roll", "revolute", f"{p}ankle_link", f"{p}foot", (0, 0, 0),
-                (1, 0, 0), mirror(-35, 20))
-        u.link(f"{p}foot", 1.5, cyl=(0.14, 0.045, (0, 0, -0.06), (0, half_pi, 0)),
-               visual_box=((0.2172, 0.138, 0.02), (0, 0, -0.095)))
+        u.joint(
+            f"{p}ankle_roll",
+            "revolute",
+            f"{p}ankle_link",
+            f"{p}foot",
+            (0, 0, 0),
+            (1, 0, 0),
+            mirror(-35, 20),
+        )
+        u.link(
+            f"{p}foot",
+            1.5,
+            cyl=(0.14, 0.045, (0, 0, -0.06), (0, half_pi, 0)),
+            visual_box=((0.2172, 0.138, 0.02), (0, 0, -0.095)),
+        )
         u.joint(f"{p}sole_joint", "fixed", f"{p}foot", f"{p}sole", (0, 0, -0.105))
         u.link(f"{p}sole", 0.0)
     # Torso and head.
-    u.joint("chest_yaw", "revolute", "waist", "chest_yaw_link", (0.032, 0, 0.35), (0, 0, 1),
-            (-45, 45))
+    u.joint(
+        "chest_yaw", "revolute", "waist", "chest_yaw_link", (0.032, 0, 0.35), (0, 0, 1), (-45, 45)
+    )
     u.link("chest_yaw_link", 0.5)
     u.joint("chest_pitch", "revolute", "chest_yaw_link", "chest", (0, 0, 0), (0, 1, 0), (-5, 60))
     u.link("chest", 14.0, cyl=(0.20, 0.13, (-0.02, 0, 0.15), (0, 0, 0)))
@@ -177,26 +226,75 @@ def build() -> str:
     # Arms.
     for p, s in (("l_", 1.0), ("r_", -1.0)):
         mirror = (lambda lo, hi: (lo, hi)) if s > 0 else (lambda lo, hi: (-hi, -lo))
-        u.joint(f"{p}shoulder_pitch", "revolute", "chest", f"{p}shoulder_pitch_link",
-                (0, s * 0.21, 0.20), (0, 1, 0), (-180, 60))
+        u.joint(
+            f"{p}shoulder_pitch",
+            "revolute",
+            "chest",
+            f"{p}shoulder_pitch_link",
+            (0, s * 0.21, 0.20),
+            (0, 1, 0),
+            (-180, 60),
+        )
         u.link(f"{p}shoulder_pitch_link", 0.4)
-        u.joint(f"{p}shoulder_roll", "revolute", f"{p}shoulder_pitch_link",
-                f"{p}shoulder_roll_link", (0, 0, 0), (1, 0, 0), mirror(-10, 95))
+        u.joint(
+            f"{p}shoulder_roll",
+            "revolute",
+            f"{p}shoulder_pitch_link",
+            f"{p}shoulder_roll_link",
+            (0, 0, 0),
+            (1, 0, 0),
+            mirror(-10, 95),
+        )
         u.link(f"{p}shoulder_roll_link", 0.4)
-        u.joint(f"{p}shoulder_yaw", "revolute", f"{p}shoulder_roll_link", f"{p}upper_arm",
-                (0, 0, 0), (0, 0, 1), mirror(-90, 90))
+        u.joint(
+            f"{p}shoulder_yaw",
+            "revolute",
+            f"{p}shoulder_roll_link",
+            f"{p}upper_arm",
+            (0, 0, 0),
+            (0, 0, 1),
+            mirror(-90, 90),
+        )
         u.link(f"{p}upper_arm", 2.0, cyl=(0.17, 0.05, (0, 0, -0.125), (0, 0, 0)))
-        u.joint(f"{p}elbow", "revolute", f"{p}upper_arm", f"{p}forearm", (0, 0, -0.25),
-                (0, 1, 0), (-135, 0))
+        u.joint(
+            f"{p}elbow",
+            "revolute",
+            f"{p}upper_arm",
+            f"{p}forearm",
+            (0, 0, -0.25),
+            (0, 1, 0),
+            (-135, 0),
+        )
         u.link(f"{p}forearm", 1.2, cyl=(0.19, 0.04, (0, 0, -0.125), (0, 0, 0)))
-        u.joint(f"{p}wrist_yaw", "revolute", f"{p}forearm", f"{p}wrist_yaw_link",
-                (0, 0, -0.25), (0, 0, 1), mirror(-90, 90))
+        u.joint(
+            f"{p}wrist_yaw",
+            "revolute",
+            f"{p}forearm",
+            f"{p}wrist_yaw_link",
+            (0, 0, -0.25),
+            (0, 0, 1),
+            mirror(-90, 90),
+        )
         u.link(f"{p}wrist_yaw_link", 0.3)
-        u.joint(f"{p}wrist_pitch", "revolute", f"{p}wrist_yaw_link", f"{p}hand", (0, 0, 0),
-                (0, 1, 0), (-90, 90))
+        u.joint(
+            f"{p}wrist_pitch",
+            "revolute",
+            f"{p}wrist_yaw_link",
+            f"{p}hand",
+            (0, 0, 0),
+            (0, 1, 0),
+            (-90, 90),
+        )
         u.link(f"{p}hand", 0.5, cyl=(0.08, 0.04, (0, 0, -0.07), (0, 0, 0)))
-        u.joint(f"{p}gripper", "revolute", f"{p}hand", f"{p}finger", (0, s * 0.02, -0.05),
-                (1, 0, 0), mirror(-16, 60))
+        u.joint(
+            f"{p}gripper",
+            "revolute",
+            f"{p}hand",
+            f"{p}finger",
+            (0, s * 0.02, -0.05),
+            (1, 0, 0),
+            mirror(-16, 60),
+        )
         u.link(f"{p}finger", 0.2)
     body = "\n".join(u.parts)
     return (

@@ -13,8 +13,8 @@ namespace {
 
 Eigen::VectorXd toVectorN(const py::handle& object, Eigen::Index n, const char* what) {
   DoubleArray array = asDoubleArray(object, what);
-  requireArg(array.ndim() == 1 && array.shape(0) == n, what, " must have shape (", n,
-             ",), got ", shapeString(array));
+  requireArg(array.ndim() == 1 && array.shape(0) == n, what, " must have shape (", n, ",), got ",
+             shapeString(array));
   return Eigen::Map<const Eigen::VectorXd>(array.data(), n);
 }
 

@@ -16,8 +16,8 @@ namespace {
 /// Array-like of shape (n,) → Eigen vector (ValueError naming `what` otherwise).
 Eigen::VectorXd toVector(const py::handle& object, Eigen::Index n, const char* what) {
   DoubleArray array = asDoubleArray(object, what);
-  requireArg(array.ndim() == 1 && array.shape(0) == n, what, " must have shape (", n,
-             ",), got ", shapeString(array));
+  requireArg(array.ndim() == 1 && array.shape(0) == n, what, " must have shape (", n, ",), got ",
+             shapeString(array));
   return Eigen::Map<const Eigen::VectorXd>(array.data(), n);
 }
 
@@ -55,16 +55,17 @@ world-frame angular velocity per unit q̇.)doc";
       .def_readwrite("link", &Capsule::link)
       .def_property(
           "a", [](const Capsule& c) { return c.a; },
-          [](Capsule& c, const ArrayLike& v) { c.a = toFixed<3, 1>(v, "a"); }, "(3,), m, link frame")
+          [](Capsule& c, const ArrayLike& v) { c.a = toFixed<3, 1>(v, "a"); },
+          "(3,), m, link frame")
       .def_property(
           "b", [](const Capsule& c) { return c.b; },
-          [](Capsule& c, const ArrayLike& v) { c.b = toFixed<3, 1>(v, "b"); }, "(3,), m, link frame")
+          [](Capsule& c, const ArrayLike& v) { c.b = toFixed<3, 1>(v, "b"); },
+          "(3,), m, link frame")
       .def_readwrite("radius", &Capsule::radius, "m")
       .def_readonly("link_index", &Capsule::linkIndex, "frame index (set by RobotModel)")
       .def("__repr__", [](const Capsule& c) {
         return concat("Capsule(link='", c.link, "', a=[", c.a.x(), ", ", c.a.y(), ", ", c.a.z(),
-                      "], b=[", c.b.x(), ", ", c.b.y(), ", ", c.b.z(), "], radius=", c.radius,
-                      ")");
+                      "], b=[", c.b.x(), ", ", c.b.y(), ", ", c.b.z(), "], radius=", c.radius, ")");
       });
 
   py::class_<RobotFrames>(m, "RobotFrames", R"doc(
@@ -176,8 +177,8 @@ Jacobian convention). Frames are links, named or by index.)doc")
           "World corners (8, 3) of the left then right sole rectangles, inset by `inset` m.")
       .def("__repr__", [](const RobotModel& r) {
         return concat("RobotModel(name='", r.name(), "', nq=", r.nq(), ", mass=", r.totalMass(),
-                      ", capsules=", r.capsules().size(), ", self_collision_pairs=",
-                      r.selfCollisionPairs().size(), ")");
+                      ", capsules=", r.capsules().size(),
+                      ", self_collision_pairs=", r.selfCollisionPairs().size(), ")");
       });
 }
 

@@ -45,8 +45,12 @@ def _euler(r: np.ndarray) -> np.ndarray:
 
 
 def leg_ik(
-    hip: np.ndarray, base_rotation: np.ndarray, ankle: np.ndarray, foot_rotation: np.ndarray,
-    thigh: float, shank: float,
+    hip: np.ndarray,
+    base_rotation: np.ndarray,
+    ankle: np.ndarray,
+    foot_rotation: np.ndarray,
+    thigh: float,
+    shank: float,
 ) -> np.ndarray | None:
     """Joint angles (hip yaw, roll, pitch, knee, ankle pitch, roll) putting the ankle (world,
     m) with the foot orientation (3, 3) below a hip (world) on a base of rotation (3, 3); None
@@ -170,8 +174,9 @@ def check_posture(
     c.sole_height = max(abs(s[2, 3]) for s in soles)
     c.sole_tilt = max(math.acos(max(-1.0, min(1.0, s[2, 2]))) for s in soles)
     if c.sole_height > 1e-4 or c.sole_tilt > 1e-3:
-        c.failures.append(f"soles not flat on the ground ({c.sole_height:.3g} m, "
-                          f"{c.sole_tilt:.3g} rad)")
+        c.failures.append(
+            f"soles not flat on the ground ({c.sole_height:.3g} m, {c.sole_tilt:.3g} rad)"
+        )
     frames = model.frames
     hx, hy = frames.sole_length / 2, frames.sole_width / 2
     corners = []
@@ -223,8 +228,9 @@ def _support(model, frame: int) -> list[int]:
     return [int(i) for i in np.nonzero(np.any(jac != 0.0, axis=0))[0]]
 
 
-def sample_standing_postures(model, count: int, seed: int, *, options=None,
-                             max_tries: int = 200_000) -> list[np.ndarray]:
+def sample_standing_postures(
+    model, count: int, seed: int, *, options=None, max_tries: int = 200_000
+) -> list[np.ndarray]:
     """`count` random standing postures (nq,) of an HRP-2-like model, each accepted by
     check_posture with the generator's margins (PostureOptions `options`, default ones).
     Raises ValueError if the model's legs do not have the HRP-2 structure."""
@@ -290,8 +296,10 @@ def sample_standing_postures(model, count: int, seed: int, *, options=None,
             continue
         got = model.frame_pose(q, model.left_sole_frame)
         if np.linalg.norm(got[:3, 3] - sole_l) > 1e-6 or np.linalg.norm(got[:3, :3] - rl) > 1e-6:
-            raise ValueError("leg inverse kinematics does not fit this model's legs (it needs "
-                             "HRP-2-like legs: hip yaw-roll-pitch, knee, ankle pitch-roll)")
+            raise ValueError(
+                "leg inverse kinematics does not fit this model's legs (it needs "
+                "HRP-2-like legs: hip yaw-roll-pitch, knee, ankle pitch-roll)"
+            )
         # Upper body: uniform within the limits, around the reference, half the range.
         for i in range(6, model.nq):
             if i in leg_set:
@@ -299,7 +307,9 @@ def sample_standing_postures(model, count: int, seed: int, *, options=None,
             span = 0.5 * (hi[i] - lo[i])
             q[i] = np.clip(ref[i] + rng.uniform(-0.5, 0.5) * span, lo[i], hi[i])
         check = check_posture(
-            model, q, support_margin=opts.support_margin + 1e-3,
+            model,
+            q,
+            support_margin=opts.support_margin + 1e-3,
             self_collision_margin=opts.self_collision_margin + 1e-3,
         )
         if check.ok:
@@ -310,7 +320,10 @@ def sample_standing_postures(model, count: int, seed: int, *, options=None,
             s_ = -tl[:3, 1] @ d
             f_ = tl[:3, 0] @ d
             cy = tl[:3, 0] @ tr[:3, 0]
-            if (opts.min_foot_separation < s_ < opts.max_foot_separation
-                    and abs(f_) < opts.max_foot_stride and cy > math.cos(opts.max_foot_yaw)):
+            if (
+                opts.min_foot_separation < s_ < opts.max_foot_separation
+                and abs(f_) < opts.max_foot_stride
+                and cy > math.cos(opts.max_foot_yaw)
+            ):
                 out.append(q)
     return out

@@ -41,8 +41,16 @@ def test_every_gradient_block_equals_central_differences(model: robot.RobotModel
     problem = gen.problem(target)
     blocks = {name: (start, size) for name, start, size in problem.blocks}
     assert set(blocks) == {
-        "camera_position", "camera_orientation", "left_sole", "right_sole", "feet", "support",
-        "self_collision", "ground", "obstacles", "distance_field",
+        "camera_position",
+        "camera_orientation",
+        "left_sole",
+        "right_sole",
+        "feet",
+        "support",
+        "self_collision",
+        "ground",
+        "obstacles",
+        "distance_field",
     }
     assert all(size > 0 for _, size in blocks.values())
     rng = np.random.default_rng(3)
@@ -81,7 +89,10 @@ def test_200_targets_from_random_standing_postures(model, generator) -> None:
             continue
         successes += 1
         check = pt.check_posture(
-            model, result.q, target=target, support_margin=opts.support_margin,
+            model,
+            result.q,
+            target=target,
+            support_margin=opts.support_margin,
             self_collision_margin=opts.self_collision_margin,
         )
         assert check.ok, (result, check.failures)
@@ -102,8 +113,13 @@ def test_out_of_reach_targets_fail_with_a_reason(model, generator) -> None:
     unreachable = generator.solve(hn.CameraPose([0, 0, bound - 0.02], [0, 0, 0]))
     assert not unreachable.success
     assert unreachable.reason in {
-        "infeasible", "iteration limit", "time limit", "restoration failed",
-        "converged outside tolerance", "search direction too small", "diverging iterates",
+        "infeasible",
+        "iteration limit",
+        "time limit",
+        "restoration failed",
+        "converged outside tolerance",
+        "search direction too small",
+        "diverging iterates",
     }, unreachable.reason
 
 

@@ -141,8 +141,10 @@ def test_shipped_urdf_figures(model: robot.RobotModel) -> None:
         assert abs(t[2, 3]) < 1e-12 and t[2, 2] == pytest.approx(1.0)
     assert hs[model.joint_index("l_knee")] == pytest.approx(math.radians(50))
     assert len(model.capsules) == 15
-    pairs = {tuple(sorted((model.capsules[i].link, model.capsules[j].link)))
-             for i, j in model.self_collision_pairs}
+    pairs = {
+        tuple(sorted((model.capsules[i].link, model.capsules[j].link)))
+        for i, j in model.self_collision_pairs
+    }
     assert ("l_hand", "r_hand") in pairs and ("l_shank", "r_shank") in pairs
     assert ("l_shank", "l_thigh") not in pairs  # joined by the knee
 

@@ -57,9 +57,8 @@ class PostureTnlp : public Ipopt::TNLP {
     return true;
   }
 
-  bool get_starting_point(Ipopt::Index n, bool initX, Ipopt::Number* x, bool initZ,
-                          Ipopt::Number*, Ipopt::Number*, Ipopt::Index, bool initLambda,
-                          Ipopt::Number*) override {
+  bool get_starting_point(Ipopt::Index n, bool initX, Ipopt::Number* x, bool initZ, Ipopt::Number*,
+                          Ipopt::Number*, Ipopt::Index, bool initLambda, Ipopt::Number*) override {
     if (initZ || initLambda) return false;
     // Start inside the variable bounds (Ipopt pushes it further in anyway).
     for (int i = 0; i < n; ++i)
@@ -101,10 +100,10 @@ class PostureTnlp : public Ipopt::TNLP {
     return true;
   }
 
-  bool intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index iter, Ipopt::Number,
+  bool intermediate_callback(Ipopt::AlgorithmMode, Ipopt::Index iter, Ipopt::Number, Ipopt::Number,
                              Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Number,
-                             Ipopt::Number, Ipopt::Number, Ipopt::Number, Ipopt::Index,
-                             const Ipopt::IpoptData*, Ipopt::IpoptCalculatedQuantities*) override {
+                             Ipopt::Number, Ipopt::Number, Ipopt::Index, const Ipopt::IpoptData*,
+                             Ipopt::IpoptCalculatedQuantities*) override {
     iterations_ = iter;
     if (Clock::now() > deadline_) {
       wallTimeout_ = true;
@@ -529,8 +528,7 @@ std::map<std::string, double> PostureGenerator::residuals(const CameraPose& targ
   std::map<std::string, double> r;
   const Eigen::Isometry3d& cam = s.linkPoses[m.cameraFrame()];
   r["camera_position"] = (cam.translation() - target.position()).norm();
-  r["camera_orientation"] =
-      Eigen::AngleAxisd(target.rotation().transpose() * cam.linear()).angle();
+  r["camera_orientation"] = Eigen::AngleAxisd(target.rotation().transpose() * cam.linear()).angle();
   const Eigen::Isometry3d& tl = s.linkPoses[m.leftSoleFrame()];
   const Eigen::Isometry3d& tr = s.linkPoses[m.rightSoleFrame()];
   r["sole_height"] = std::max(std::abs(tl.translation().z()), std::abs(tr.translation().z()));
@@ -540,10 +538,11 @@ std::map<std::string, double> PostureGenerator::residuals(const CameraPose& targ
   r["sole_tilt"] = std::max(tilt(tl), tilt(tr));
   const Eigen::Vector3d d = tr.translation() - tl.translation();
   const double sep = -tl.linear().col(1).dot(d), stride = tl.linear().col(0).dot(d);
-  r["feet_separation"] = std::max({0.0, options_.minFootSeparation - sep,
-                                   sep - options_.maxFootSeparation});
+  r["feet_separation"] =
+      std::max({0.0, options_.minFootSeparation - sep, sep - options_.maxFootSeparation});
   r["feet_stride"] = std::max(0.0, std::abs(stride) - options_.maxFootStride);
-  const double relYaw = std::acos(std::clamp(tl.linear().col(0).dot(tr.linear().col(0)), -1.0, 1.0));
+  const double relYaw =
+      std::acos(std::clamp(tl.linear().col(0).dot(tr.linear().col(0)), -1.0, 1.0));
   r["feet_yaw"] = std::max(0.0, relYaw - options_.maxFootYaw);
   {
     std::vector<Eigen::Vector2d> corners;
@@ -563,8 +562,8 @@ std::map<std::string, double> PostureGenerator::residuals(const CameraPose& targ
   double limits = 0.0;
   for (int i = 0; i < m.nq(); ++i)
     limits = std::max({limits, m.lowerLimits()[i] - q[i], q[i] - m.upperLimits()[i]});
-  limits = std::max({limits, std::abs(q[3]) - options_.maxBaseTilt,
-                     std::abs(q[4]) - options_.maxBaseTilt});
+  limits = std::max(
+      {limits, std::abs(q[3]) - options_.maxBaseTilt, std::abs(q[4]) - options_.maxBaseTilt});
   r["joint_limits"] = limits;
   double ground = 0.0, obstacles = 0.0, fieldViolation = 0.0;
   const auto lsup = m.frameSupport(m.leftSoleFrame()), rsup = m.frameSupport(m.rightSoleFrame());

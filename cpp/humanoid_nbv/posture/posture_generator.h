@@ -75,8 +75,7 @@ class PostureGenerator {
   /// Residuals of q for the target (see PostureResult::residuals), computed from the model
   /// directly (exact capsule–box distances, fine sampling against the distance field, the exact
   /// convex hull of the soles), and whether all are within tolerance.
-  std::map<std::string, double> residuals(const CameraPose& target,
-                                          const Eigen::VectorXd& q) const;
+  std::map<std::string, double> residuals(const CameraPose& target, const Eigen::VectorXd& q) const;
   bool feasible(const std::map<std::string, double>& residuals) const;
 
   /// The start refined by damped least squares (Levenberg–Marquardt, projected on the joint

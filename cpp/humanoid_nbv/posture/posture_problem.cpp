@@ -99,7 +99,8 @@ PostureProblem::PostureProblem(const RobotModel& model, const PostureOptions& op
   double reach = 0.0;
   for (int c = 0; c < static_cast<int>(caps.size()); ++c) {
     const auto [a, b] = model.capsuleSegment(ref, c);
-    reach = std::max({reach, (a - cam0).norm() + caps[c].radius, (b - cam0).norm() + caps[c].radius});
+    reach =
+        std::max({reach, (a - cam0).norm() + caps[c].radius, (b - cam0).norm() + caps[c].radius});
   }
   for (int f : {model.leftSoleFrame(), model.rightSoleFrame()})
     reach = std::max(reach, (ref.linkPoses[f].translation() - cam0).norm());
@@ -155,8 +156,7 @@ PostureProblem::PostureProblem(const RobotModel& model, const PostureOptions& op
             }))
           envItems_.emplace_back(o, smp);
       }
-      if (field_ && !sole &&
-          active([&](const RobotState& st) {
+      if (field_ && !sole && active([&](const RobotState& st) {
             return field_->distance(sampleAt(st, smp)) - caps[c].radius;
           }))
         fieldSamples_.push_back(smp);

@@ -51,27 +51,27 @@
 namespace hnbv {
 
 struct PostureOptions {
-  double positionTolerance = 1e-3;                  ///< m, camera position success threshold
-  double orientationTolerance = 0.1 * M_PI / 180;   ///< rad, camera orientation threshold
-  double supportMargin = 0.02;                      ///< m, CoM inside the support polygon by it
-  double minFootSeparation = 0.16;                  ///< m, lateral distance between sole centres
-  double maxFootSeparation = 0.40;                  ///< m
-  double maxFootStride = 0.30;                      ///< m, fore-aft offset of the right sole
-  double maxFootYaw = 30.0 * M_PI / 180;            ///< rad, relative yaw of the soles
-  double selfCollisionMargin = 0.01;                ///< m
-  double environmentMargin = 0.02;                  ///< m, to obstacles and non-free voxels
-  double maxBaseTilt = 1.0;                         ///< rad, bound on base roll and pitch
-  double tiltWeight = 1.0;                          ///< objective weight of base roll/pitch
-  int maxIterations = 300;                          ///< Ipopt max_iter
-  double timeLimit = 0.4;                           ///< s, Ipopt max_cpu_time and a wall clock
-  double solverTolerance = 1e-2;                    ///< Ipopt tol (optimality, scaled)
+  double positionTolerance = 1e-3;                 ///< m, camera position success threshold
+  double orientationTolerance = 0.1 * M_PI / 180;  ///< rad, camera orientation threshold
+  double supportMargin = 0.02;                     ///< m, CoM inside the support polygon by it
+  double minFootSeparation = 0.16;                 ///< m, lateral distance between sole centres
+  double maxFootSeparation = 0.40;                 ///< m
+  double maxFootStride = 0.30;                     ///< m, fore-aft offset of the right sole
+  double maxFootYaw = 30.0 * M_PI / 180;           ///< rad, relative yaw of the soles
+  double selfCollisionMargin = 0.01;               ///< m
+  double environmentMargin = 0.02;                 ///< m, to obstacles and non-free voxels
+  double maxBaseTilt = 1.0;                        ///< rad, bound on base roll and pitch
+  double tiltWeight = 1.0;                         ///< objective weight of base roll/pitch
+  int maxIterations = 300;                         ///< Ipopt max_iter
+  double timeLimit = 0.4;                          ///< s, Ipopt max_cpu_time and a wall clock
+  double solverTolerance = 1e-2;                   ///< Ipopt tol (optimality, scaled)
   /// Ipopt's Hessian of the Lagrangian: limited-memory BFGS (default), or the objective's own
   /// diagonal Hessian given as exact (constraint curvature ignored; fewer linear solves per
   /// iteration, about twice as fast per solve, but about 1% more failures on the 200-target
   /// benchmark).
   enum class Hessian { LimitedMemory, Objective };
   Hessian hessian = Hessian::LimitedMemory;
-  double constraintTolerance = 1e-6;                ///< Ipopt constr_viol_tol (m, rad)
+  double constraintTolerance = 1e-6;  ///< Ipopt constr_viol_tol (m, rad)
   /// Active set: collision rows enter the problem only for items closer than this (m) in the
   /// start or an earlier pass's solution; a pass whose solution violates a left-out item is
   /// repeated with it, up to maxActiveSetPasses times. Keeps Ipopt's KKT system small.
@@ -139,10 +139,10 @@ class PostureProblem {
   PostureOptions options_;
   CameraPose target_;
   Eigen::Matrix3d targetRotation_;
-  std::vector<ObstacleBox> obstacles_;  // the ones within reach
-  std::shared_ptr<const DistanceField> field_;  // null when out of reach
-  std::vector<std::pair<int, int>> pairs_;  // capsule pairs
-  std::vector<Sample> groundPoints_;         // capsule endpoints (t = 0 or 1)
+  std::vector<ObstacleBox> obstacles_;            // the ones within reach
+  std::shared_ptr<const DistanceField> field_;    // null when out of reach
+  std::vector<std::pair<int, int>> pairs_;        // capsule pairs
+  std::vector<Sample> groundPoints_;              // capsule endpoints (t = 0 or 1)
   std::vector<std::pair<int, Sample>> envItems_;  // (obstacle, sample)
   std::vector<Sample> fieldSamples_;
   std::vector<ConstraintBlock> blocks_;

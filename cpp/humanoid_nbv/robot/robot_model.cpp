@@ -190,8 +190,7 @@ RobotModel RobotModel::fromUrdfString(const std::string& xml, const RobotFrames&
                    : joint->type == urdf::Joint::CONTINUOUS ? JointType::Continuous
                                                             : JointType::Prismatic;
           Eigen::Vector3d axis(joint->axis.x, joint->axis.y, joint->axis.z);
-          requireArg(axis.norm() > 1e-9, sourceName, ": joint '", joint->name,
-                     "' has a zero axis");
+          requireArg(axis.norm() > 1e-9, sourceName, ": joint '", joint->name, "' has a zero axis");
           j.axis = axis.normalized();
           j.link = static_cast<int>(m.links_.size());
           double lo = -kInf, hi = kInf;
@@ -200,8 +199,8 @@ RobotModel RobotModel::fromUrdfString(const std::string& xml, const RobotFrames&
                        "' has no <limit>");
             lo = joint->limits->lower;
             hi = joint->limits->upper;
-            requireArg(std::isfinite(lo) && std::isfinite(hi) && lo <= hi, sourceName,
-                       ": joint '", joint->name, "' has invalid limits [", lo, ", ", hi, "]");
+            requireArg(std::isfinite(lo) && std::isfinite(hi) && lo <= hi, sourceName, ": joint '",
+                       joint->name, "' has invalid limits [", lo, ", ", hi, "]");
           }
           l.joint = static_cast<int>(m.joints_.size());
           m.joints_.push_back(j);
@@ -442,9 +441,10 @@ Eigen::Matrix<double, 6, Eigen::Dynamic> RobotModel::frameJacobian(const Eigen::
   return pointJacobian(s, frame, s.linkPoses[frame].translation());
 }
 
-Eigen::Matrix<double, 6, Eigen::Dynamic> RobotModel::pointJacobian(
-    const RobotState& s, int frame, const Eigen::Vector3d& p) const {
-  Eigen::Matrix<double, 6, Eigen::Dynamic> jac = Eigen::Matrix<double, 6, Eigen::Dynamic>::Zero(6, nq());
+Eigen::Matrix<double, 6, Eigen::Dynamic> RobotModel::pointJacobian(const RobotState& s, int frame,
+                                                                   const Eigen::Vector3d& p) const {
+  Eigen::Matrix<double, 6, Eigen::Dynamic> jac =
+      Eigen::Matrix<double, 6, Eigen::Dynamic>::Zero(6, nq());
   jac.block<3, 3>(0, 0).setIdentity();
   const Eigen::Vector3d fromBase = p - s.q.head<3>();
   for (int k = 0; k < 3; ++k) {

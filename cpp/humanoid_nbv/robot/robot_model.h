@@ -64,10 +64,10 @@ struct RobotFrames {
 /// Forward kinematics of every link for one q, reused by Jacobian queries.
 struct RobotState {
   Eigen::VectorXd q;
-  std::vector<Eigen::Isometry3d> linkPoses;      ///< link → world
-  std::vector<Eigen::Vector3d> jointAxes;        ///< world-frame axis of each movable joint
-  std::vector<Eigen::Vector3d> jointOrigins;     ///< world-frame origin of each movable joint
-  Eigen::Matrix3d baseAngularColumns;            ///< ω per unit (roll, pitch, yaw) rate
+  std::vector<Eigen::Isometry3d> linkPoses;   ///< link → world
+  std::vector<Eigen::Vector3d> jointAxes;     ///< world-frame axis of each movable joint
+  std::vector<Eigen::Vector3d> jointOrigins;  ///< world-frame origin of each movable joint
+  Eigen::Matrix3d baseAngularColumns;         ///< ω per unit (roll, pitch, yaw) rate
 };
 
 class RobotModel {
@@ -128,8 +128,7 @@ class RobotModel {
   /// 6 × nq Jacobian of the frame's origin and orientation (see the file comment).
   Eigen::Matrix<double, 6, Eigen::Dynamic> frameJacobian(const Eigen::VectorXd& q,
                                                          const std::string& frame) const;
-  Eigen::Matrix<double, 6, Eigen::Dynamic> frameJacobian(const Eigen::VectorXd& q,
-                                                         int frame) const;
+  Eigen::Matrix<double, 6, Eigen::Dynamic> frameJacobian(const Eigen::VectorXd& q, int frame) const;
   /// 6 × nq Jacobian of a world point `point` rigidly attached to `frame` (rows 0-2: ∂point/∂q,
   /// rows 3-5: ω of the frame).
   Eigen::Matrix<double, 6, Eigen::Dynamic> pointJacobian(const RobotState& state, int frame,
