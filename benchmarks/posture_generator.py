@@ -36,7 +36,10 @@ def run(gen: posture.PostureGenerator, model, postures) -> dict:
         wall.append(r.seconds)
         iters.append(r.iterations)
         check = pt.check_posture(
-            model, r.q, target=target, support_margin=opts.support_margin,
+            model,
+            r.q,
+            target=target,
+            support_margin=opts.support_margin,
             self_collision_margin=opts.self_collision_margin,
         )
         ok += bool(r.success and check.ok)
@@ -44,14 +47,21 @@ def run(gen: posture.PostureGenerator, model, postures) -> dict:
 
     def stats(v):
         v = np.asarray(v) * 1e3
-        return {"median_ms": float(np.median(v)), "p95_ms": float(np.percentile(v, 95)),
-                "max_ms": float(v.max())}
+        return {
+            "median_ms": float(np.median(v)),
+            "p95_ms": float(np.percentile(v, 95)),
+            "max_ms": float(v.max()),
+        }
 
     return {
-        "targets": len(postures), "verified_successes": ok,
-        "success_rate": ok / len(postures), "wall": stats(wall), "cpu": stats(cpu),
+        "targets": len(postures),
+        "verified_successes": ok,
+        "success_rate": ok / len(postures),
+        "wall": stats(wall),
+        "cpu": stats(cpu),
         "iterations_median": float(np.median(iters)),
-        "iterations_p95": float(np.percentile(iters, 95)), "reasons": reasons,
+        "iterations_p95": float(np.percentile(iters, 95)),
+        "reasons": reasons,
     }
 
 
@@ -66,8 +76,10 @@ def main() -> None:
         "machine": f"{platform.machine()} {os.cpu_count()} cores",
         "load_average_at_start": os.getloadavg()[0],
     }
-    for name, hessian in (("limited_memory", posture.PostureOptions.Hessian.LIMITED_MEMORY),
-                          ("objective_hessian", posture.PostureOptions.Hessian.OBJECTIVE)):
+    for name, hessian in (
+        ("limited_memory", posture.PostureOptions.Hessian.LIMITED_MEMORY),
+        ("objective_hessian", posture.PostureOptions.Hessian.OBJECTIVE),
+    ):
         opts = posture.PostureOptions()
         opts.hessian = hessian
         gen = posture.PostureGenerator(model, opts)
@@ -78,7 +90,8 @@ def main() -> None:
     cases = {
         "camera 3 m high": hn.CameraPose([0, 0, 3.0], [0, 0, 0]),
         "camera 1.56 m high (past the pre-check)": hn.CameraPose(
-            [0, 0, gen.max_camera_height - 0.02], [0, 0, 0]),
+            [0, 0, gen.max_camera_height - 0.02], [0, 0, 0]
+        ),
     }
     for label, target in cases.items():
         r = gen.solve(target)
@@ -87,7 +100,10 @@ def main() -> None:
     boxed.set_obstacles([[[0.5, -0.5, 0.0], [1.5, 0.5, 2.0]]])
     r = boxed.solve(hn.CameraPose([1.0, 0.0, 1.2], [0, 0, 0]))
     failures["camera inside an obstacle box"] = {
-        "success": r.success, "reason": r.reason, "seconds": r.seconds}
+        "success": r.success,
+        "reason": r.reason,
+        "seconds": r.seconds,
+    }
     results["failures"] = failures
     results["load_average_at_end"] = os.getloadavg()[0]
     OUT.parent.mkdir(parents=True, exist_ok=True)
