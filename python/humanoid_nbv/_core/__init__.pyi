@@ -3,8 +3,10 @@ humanoid_nbv compiled engine (one submodule per pipeline stage)
 """
 from __future__ import annotations
 from . import core
+from . import scene
+from . import sensor
 from . import grid
 from . import nbv
-__all__: list[str] = ['core', 'grid', 'nbv']
+__all__: list[str] = ['core', 'grid', 'nbv', 'scene', 'sensor']
 __pybind11_version__: tuple[int, int, int]
 __version__: str = '0.1.0'
