@@ -65,7 +65,7 @@ def test_breakdown_terms_from_python() -> None:
     assert b.unknown_voxels == 1000 and b.unknown_pixels == 4000
     assert b.k_cz == pytest.approx(4.0)  # (0.2 / 0.1)²
     assert b.k_l == pytest.approx(1.0)  # no landmark: lv = −Nlm_min
-    assert b.f_e == pytest.approx(1000 * 4.0 + 100 * 1.0 - 1000)
+    assert b.f_e == pytest.approx(1000 * 4.0 + f.parameters.lambda_l * 1.0 - 1000)
     assert b.to_dict()["weighted_unknown"] == -1000
     assert f(hn.CameraPose([1.0, 1.0, 1e300], [0, 0, 0])) == nbv.EvaluationFunction.MAX_VALUE
     many = f.evaluate_many(np.array([[1.0, 1.0, 1.3, 0, 0, 0], [5.0, 1.0, 1.3, 0, 0, 0]]))

@@ -41,12 +41,14 @@ struct NbvParameters {
   // --- weights of eq. 13 -------------------------------------------------------------------
   // N_uv is a count (hundreds to thousands of voxels on the house at 0.1 m), the constraint
   // terms are squared normalised violations of order 1: the penalty weights are set so that a
-  // violation of one normalising scale costs as much as 1000 unknown voxels.
+  // violation of one normalising scale costs as much as 1000 unknown voxels; K_l ≤ 1 while
+  // lv ≤ 0, so losing every landmark costs up to λl = 1000 voxels (on the house after one view
+  // at 0.1 m, a good next view sees about 2000-3000 unknown voxels).
   double lambdaZ = 1000.0;  ///< λz: weight of K_Cz (height range, eq. 1)
   double lambdaX = 1000.0;  ///< λx: weight of K_Θx (roll range, eq. 3)
   double lambdaY = 1000.0;  ///< λy: weight of K_Θy (pitch range, eq. 4)
   double lambdaD = 1000.0;  ///< λd: weight of K_d (minimum distance, eq. 2)
-  double lambdaL = 100.0;   ///< λl: weight of K_l (landmarks, eq. 10-11)
+  double lambdaL = 1000.0;  ///< λl: weight of K_l (landmarks, eq. 10-11)
   double lambdaF = 1000.0;  ///< λf: weight of K_f (forbidden poses, eq. 12)
   double lambdaN = 1.0;     ///< λn: weight of N_uv (or of the unknown pixels)
   /// λp: smoothing, not in the paper (0 gives eq. 13 exactly): f_e also subtracts λp × the
@@ -74,8 +76,13 @@ struct NbvParameters {
   // --- landmarks (eq. 7-11) -------------------------------------------------------------------
   double beta = 10.0;   ///< β: slope of the normal sigmoid ln_i (eq. 8)
   double phi = 0.3;     ///< φ: ln_i = ½ where C_view·N_i = −φ (≈ 73° off the normal)
-  double eta = 0.05;    ///< η: reward per landmark beyond Nlm_min (eq. 10)
+  double eta = 0.01;    ///< η: reward per landmark beyond Nlm_min (eq. 10): λl·η = 10 voxels
   double nlmMin = 3.0;  ///< Nlm_min (eq. 9, 11), > 0
+  /// pmin_i is given in the pixels of the view where the landmark was found (the sensor's
+  /// resolution); the counter may render at another one. pv_i is compared with
+  /// pmin_i × landmarkPixelScale: set it to (render width·height)/(sensor width·height), e.g.
+  /// 0.25 for a 160×120 render of a 320×240 sensor.
+  double landmarkPixelScale = 1.0;
 
   // --- forbidden poses (eq. 12) ---------------------------------------------------------------
   double delta = 5.0;  ///< δ: sensitivity, 1/(m + rad); exp(−δ·D_fp)

@@ -100,9 +100,9 @@ TEST(EvaluationFunction, BreakdownMatchesHandComputedTerms) {
   EXPECT_EQ(t.unknownVoxels, 120);
   EXPECT_EQ(t.unknown, 120);
   EXPECT_NEAR(t.weightedCz, 1000 * 2.25, 1e-6);
-  EXPECT_NEAR(t.weightedL, 100 * t.kL, 1e-9);
+  EXPECT_NEAR(t.weightedL, p.lambdaL * t.kL, 1e-9);
   EXPECT_NEAR(t.weightedUnknown, -120.0, 1e-12);
-  const double fe = 1000 * (2.25 + 0.25 + 4.0) + 100 * t.kL + 1000 * t.kF - 120;
+  const double fe = 1000 * (2.25 + 0.25 + 4.0) + p.lambdaL * t.kL + 1000 * t.kF - 120;
   EXPECT_NEAR(t.fE, fe, 1e-6);
   EXPECT_NEAR(f(pose), fe, 1e-6);
   EXPECT_EQ(f.evaluations(), 2);
@@ -140,8 +140,16 @@ TEST(EvaluationFunction, LandmarkRewardAboveThreshold) {
   const double ln = 1 / (1 + std::exp(10 * (-1 + 0.3)));
   const double lv = 5 * ln / (1 + std::exp(2.0 - 50.0)) - 3.0;
   ASSERT_GT(lv, 0.0);
-  EXPECT_NEAR(t.kL, -0.05 * lv, 1e-12);
+  EXPECT_NEAR(t.kL, -p.eta * lv, 1e-12);
   EXPECT_LT(t.weightedL, 0.0);
+  // A render at a quarter of the sensor's pixels: pmin_i is scaled before the comparison.
+  p.landmarkPixelScale = 0.25;
+  p.nlmMin = 6.0;  // lv < 0 now: the penalty side
+  f.setParameters(p);
+  fx.counter.counts.landmarkPixels = {1, 1, 1, 1, 1};
+  const double ls = 1 / (1 + std::exp(2.0 * 0.25 - 1.0));
+  const double lv2 = 5 * ls * ln - 6.0;
+  EXPECT_NEAR(f.evaluate(CameraPose({3.0, 0.0, 1.3}, {0, 0, 0})).kL, (lv2 / 6) * (lv2 / 6), 1e-12);
 }
 
 TEST(EvaluationFunction, NonFiniteNeverLeavesTheGuard) {
