@@ -65,10 +65,15 @@ int main(int argc, char** argv) {
   const auto tSetup = std::chrono::steady_clock::now();
   const DistanceField field(snapshot);
   RenderOptions render;  // 160×120
+  // Nothing beyond the stereo range can be carved: do not count it as visible either.
+  render.farPlane = camera.maxRange;
   auto counter = makeVisibilityCounter(backend, snapshot, landmarks, camera.intrinsics, render);
   const double setupSeconds = seconds(tSetup);
 
   NbvParameters defaults;
+  // pmin_i was measured at the sensor's 320×240; the counter renders at 160×120.
+  defaults.landmarkPixelScale = double(render.width * render.height) /
+                                (camera.intrinsics.width * camera.intrinsics.height);
   EvaluationFunction f(*counter, field, landmarks, {}, defaults);
 
   // Counter speed alone on this problem.
@@ -111,6 +116,12 @@ int main(int argc, char** argv) {
   NbvParameters smooth = defaults;
   smooth.lambdaP = 0.01;
   rows.push_back({"newuoa_lambda_p_0.01", searchNextBestView(f, view, smooth)});
+  NbvParameters coarse = defaults;
+  coarse.finalRadius = 0.05;
+  rows.push_back({"newuoa_final_radius_0.05", searchNextBestView(f, view, coarse)});
+  NbvParameters fine = defaults;
+  fine.finalRadius = 0.002;
+  rows.push_back({"newuoa_final_radius_0.002", searchNextBestView(f, view, fine)});
 
   const std::vector<std::size_t> budgets = {50, 100, 200, 500, 1000, 2000, 5000};
   std::printf("\n%-22s %8s %7s %8s", "method", "evals", "N_uv", "seconds");
