@@ -7,6 +7,8 @@ from . import scene
 from . import sensor
 from . import grid
 from . import nbv
-__all__: list[str] = ['core', 'grid', 'nbv', 'scene', 'sensor']
+from . import robot
+from . import posture
+__all__: list[str] = ['core', 'grid', 'nbv', 'posture', 'robot', 'scene', 'sensor']
 __pybind11_version__: tuple[int, int, int]
 __version__: str = '0.1.0'
