@@ -6,6 +6,9 @@ from __future__ import annotations
 import multiprocessing as _mp
 from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor as _ProcessPoolExecutor
+from typing import Any
+
+import numpy as _np
 
 from ._core.nbv import *  # noqa: F403
 from ._core.nbv import (
@@ -17,6 +20,63 @@ from ._core.nbv import (
 )
 
 _WORKER_FUNCTION: EvaluationFunction | None = None
+
+
+class _LandmarkRecord:
+    """Picklable copy of a landmark (the fields EvaluationFunction reads)."""
+
+    def __init__(self, landmark: Any) -> None:
+        self.id = int(getattr(landmark, "id", 0))
+        self.position = [float(v) for v in landmark.position]
+        self.normal = [float(v) for v in landmark.normal]
+        self.min_pixels = float(landmark.min_pixels)
+        self.voxel = [int(v) for v in getattr(landmark, "voxel", (0, 0, 0))]
+
+
+class EvaluationFunctionRecipe:
+    """A picklable recipe for an :class:`EvaluationFunction` with a real visibility counter.
+
+    GL contexts cannot cross processes, so worker processes (e.g. of
+    :func:`compute_landscape_parallel`) rebuild the counter from the same snapshot, landmarks,
+    intrinsics and render options, and the distance field from the snapshot. Calling the recipe
+    builds one evaluation function (the counter and field are kept alive by it).
+    """
+
+    def __init__(
+        self,
+        snapshot: Any,
+        landmarks: Sequence[Any],
+        intrinsics: Any,
+        options: Any = None,
+        backend: str = "gl",
+        forbidden: Sequence[Any] = (),
+        parameters: NbvParameters | None = None,
+    ) -> None:
+        from . import render
+
+        options = options if options is not None else render.RenderOptions()
+        landmarks = list(landmarks)
+        self._packed = render._pack_counter_inputs(snapshot, landmarks, intrinsics, options)
+        self._snapshot = (
+            _np.array(snapshot.origin, dtype=float),
+            float(snapshot.resolution),
+            _np.array(snapshot.states, dtype=_np.uint8),
+        )
+        self._landmarks = [_LandmarkRecord(lm) for lm in landmarks]
+        self._forbidden = [
+            _np.asarray(p.vector() if hasattr(p, "vector") else p, dtype=float) for p in forbidden
+        ]
+        self._parameters = parameters if parameters is not None else NbvParameters()
+        self._backend = backend
+
+    def __call__(self) -> EvaluationFunction:
+        from . import grid, render
+
+        counter = render._counter_from_packed(self._packed, self._backend)
+        field = grid.DistanceField(grid.GridSnapshot(*self._snapshot))
+        return EvaluationFunction(
+            counter, field, self._landmarks, self._forbidden, self._parameters
+        )
 
 
 def _init_worker(make_function: Callable[[], EvaluationFunction]) -> None:
