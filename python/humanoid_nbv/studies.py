@@ -48,7 +48,7 @@ __all__ = [
     "fig3_landscapes",
     "make_evaluation_function",
     "parameter_grid",
-    "run_modeling",
+    "modeling_run",
     "run_task",
     "sweep",
     "task_key",
@@ -156,10 +156,17 @@ def carve_once(setup: CarvingSetup | None = None) -> CarvedScene:
     pose = _camera_pose(setup.carving_pose)
     cloud = sensor.capture(pose, setup.seed)
     stats = grid.carve(cloud)
-    landmarks = grid.pick_landmarks(
-        cloud, pose, camera.intrinsics, setup.landmarks, setup.seed, 0, 0
-    )
+    # pmin_i (eq. 7) in pixels of the visibility renders, not of the sensor's images.
+    render_k = _render_intrinsics(camera.intrinsics, setup.render_width, setup.render_height)
+    landmarks = grid.pick_landmarks(cloud, pose, render_k, setup.landmarks, setup.seed, 0, 0)
     return CarvedScene(setup, scene, grid, grid.snapshot(), list(landmarks), pose, camera, stats)
+
+
+def _render_intrinsics(sensor_intrinsics: Any, width: int, height: int):
+    """The intrinsics the visibility counter renders with (the sensor's, rescaled)."""
+    from .render import RenderOptions
+
+    return RenderOptions(width, height).render_intrinsics(sensor_intrinsics)
 
 
 def _make_counter(backend: str, snapshot: Any, landmarks: list, intrinsics: Any, w: int, h: int):
@@ -219,7 +226,7 @@ def compute_landscape(
 
         lo, hi = (np.asarray(b, float) for b in builtin_scene(setup.scene).object_bounds())
         look_at = 0.5 * (lo + hi)
-    processes = os.cpu_count() or 1 if processes is None else int(processes)
+    processes = (os.cpu_count() or 1) if processes is None else int(processes)
     options = LandscapeOptions([float(v) for v in look_at], int(yaw_starts))
     return compute_landscape_parallel(
         functools.partial(make_evaluation_function, setup),
@@ -336,7 +343,7 @@ class RunOptions:
 
 @dataclasses.dataclass
 class ModelingRun:
-    """What :func:`run_modeling` returns: the views taken and the final state."""
+    """What :func:`modeling_run` returns: the views taken and the final state."""
 
     scene: Any
     grid: Any
@@ -364,7 +371,7 @@ class ModelingRun:
         }
 
 
-def run_modeling(
+def modeling_run(
     scene: str,
     parameters: Mapping[str, Any] | None = None,
     seed: int = 0,
@@ -397,6 +404,7 @@ def run_modeling(
     pitch = math.atan2(opts.start_height - centre[2], centre[0] - x0)
     pose = CameraPose([x0, centre[1], opts.start_height], [0.0, pitch, 0.0])
     generator = _posture_generator() if opts.posture else None
+    render_k = _render_intrinsics(camera.intrinsics, opts.render_width, opts.render_height)
     forbidden: list[Any] = []
     poses: list[Any] = []
     postures: list[np.ndarray] = []
@@ -409,10 +417,10 @@ def run_modeling(
         view_seed = int(seed) * 1000 + view
         cloud = sensor.capture(pose, view_seed)
         grid.carve(cloud)
-        grid.pick_landmarks(
+        grid.pick_landmarks(  # pmin_i in pixels of the visibility renders
             cloud,
             pose,
-            camera.intrinsics,
+            render_k,
             opts.landmarks_per_view,
             view_seed,
             view,
@@ -478,10 +486,10 @@ def run_task(
     seed: int,
     options: Mapping[str, Any] | None = None,
 ) -> dict[str, Any]:
-    """The unit of work of :func:`sweep`: one :func:`run_modeling` run, as a dict of outcomes
+    """The unit of work of :func:`sweep`: one :func:`modeling_run` run, as a dict of outcomes
     (OUTCOME_COLUMNS and ``coverage_curve``, one value per view; ``views_to_coverage`` is None
     when the target was not reached). Module-level, so it pickles to worker processes."""
-    return run_modeling(scene, parameters, seed, options).outcomes()
+    return modeling_run(scene, parameters, seed, options).outcomes()
 
 
 @functools.lru_cache(maxsize=1)
@@ -564,6 +572,17 @@ def default_executor(max_workers: int | None = None) -> _cf.ProcessPoolExecutor:
     return _cf.ProcessPoolExecutor(
         max_workers=max_workers or os.cpu_count() or 1, mp_context=context
     )
+
+
+def _tqdm():
+    """tqdm's notebook bar where ipywidgets is installed (tqdm.auto would warn without it),
+    else the text bar."""
+    try:
+        import ipywidgets  # noqa: F401
+        from tqdm.auto import tqdm
+    except ImportError:
+        from tqdm import tqdm
+    return tqdm
 
 
 def _write_json(path: Path, record: dict[str, Any]) -> None:
@@ -651,9 +670,7 @@ def sweep(
         executor = default_executor(min(len(pending), os.cpu_count() or 1))
     bar = None
     if progress:
-        from tqdm.auto import tqdm
-
-        bar = tqdm(total=len(tasks), initial=len(tasks) - len(pending), desc="sweep", unit="run")
+        bar = _tqdm()(total=len(tasks), initial=len(tasks) - len(pending), desc="sweep", unit="run")
     try:
         futures = {
             executor.submit(task, p, s, seed, options): key  # type: ignore[union-attr]

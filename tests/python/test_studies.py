@@ -6,7 +6,6 @@ import concurrent.futures as cf
 import json
 import math
 import os
-import warnings
 
 import humanoid_nbv as hn
 import numpy as np
@@ -180,7 +179,7 @@ _RUN_PARAMETERS = {"max_restarts": 0, "max_evaluations_per_run": 25}
 
 
 def test_run_modeling_small() -> None:
-    run = studies.run_modeling("small", _RUN_PARAMETERS, 0, _RUN_OPTIONS)
+    run = studies.modeling_run("small", _RUN_PARAMETERS, 0, _RUN_OPTIONS)
     assert len(run.poses) == len(run.coverage_curve) == 2
     assert 0.0 < run.coverage_curve[0] <= run.coverage_curve[1] <= 1.0
     assert run.nbv_evaluations > 0 and run.stop_reason == "view budget"
@@ -199,25 +198,21 @@ def test_sweep_3x3_process_pool_equals_dask(tmp_path) -> None:
     sets = [{**_RUN_PARAMETERS, **s} for s in sets]
     with studies.default_executor(2) as pool:
         local = studies.sweep(sets, "small", [0], _RUN_OPTIONS, executor=pool, progress=False)
-    with warnings.catch_warnings():
-        # distributed warns (UserWarning) when its default dashboard port is taken by another
-        # process on this shared machine; harmless here, the dashboard is off anyway.
-        warnings.filterwarnings("ignore", message=".*[Pp]ort.*already in use", category=UserWarning)
-        with (
-            distributed.LocalCluster(
-                n_workers=1, threads_per_worker=2, processes=False, dashboard_address=None
-            ) as cluster,
-            distributed.Client(cluster) as client,
-        ):
-            remote = studies.sweep(
-                sets,
-                "small",
-                [0],
-                _RUN_OPTIONS,
-                executor=client.get_executor(),
-                cache_dir=tmp_path,
-                progress=False,
-            )
+    with (
+        distributed.LocalCluster(
+            n_workers=1, threads_per_worker=2, processes=False, dashboard_address=None
+        ) as cluster,
+        distributed.Client(cluster) as client,
+    ):
+        remote = studies.sweep(
+            sets,
+            "small",
+            [0],
+            _RUN_OPTIONS,
+            executor=client.get_executor(),
+            cache_dir=tmp_path,
+            progress=False,
+        )
     compare = [c for c in local.columns if c not in ("seconds", "cached")]
     assert len(local) == 9 and local["final_coverage"].between(0.0, 1.0).all()
     assert local[compare].equals(remote[compare])
