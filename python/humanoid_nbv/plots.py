@@ -435,7 +435,8 @@ def plot_fig2(
         ),
         fontsize=11,
     )
-    fig.tight_layout(rect=(0, 0, 1, 0.96))
+    # Fixed margins: tight_layout costs seconds with a 3D panel and six colour bars.
+    fig.subplots_adjust(left=0.05, right=0.96, bottom=0.06, top=0.91, wspace=0.28, hspace=0.28)
     return _finish(fig, path, dpi)
 
 
@@ -494,7 +495,7 @@ def plot_fig3(
     fig.suptitle(
         title or "Fig. 3: influence of a forbidden pose (eq. 12) on f_e and N_uv", fontsize=11
     )
-    fig.tight_layout(rect=(0, 0, 1, 0.96))
+    fig.subplots_adjust(left=0.07, right=0.95, bottom=0.06, top=0.92, wspace=0.25, hspace=0.22)
     return _finish(fig, path, dpi)
 
 
