@@ -166,6 +166,16 @@ def _corrupt(tmp_path, text: bytes):
     return str(p)
 
 
+def _truncated_ot(tmp_path) -> str:
+    g = grid.OccupancyGrid.for_scene(_sphere_scene(), resolution=0.1)
+    g.carve(_sensor(_sphere_scene()).capture(_axis_poses()[0]))
+    path = tmp_path / "grid.ot"
+    g.save(str(path))
+    data = path.read_bytes()
+    path.write_bytes(data[: len(data) * 3 // 4])
+    return str(path)
+
+
 BAD_INPUTS = {
     "degenerate mesh": lambda tmp: scene.TriangleMesh(
         [[0, 0, 0], [1, 1, 1], [2, 2, 2]], [[0, 1, 2]]
@@ -182,6 +192,7 @@ BAD_INPUTS = {
     "corrupt .bt": lambda tmp: grid.OccupancyGrid.load(
         _corrupt(tmp, b"# Octomap OcTree binary file\nid OcTree\nsize 5\nres 0.1\ndata\n\x03")
     ),
+    "truncated .ot": lambda tmp: grid.OccupancyGrid.load(_truncated_ot(tmp)),
     "not an octree file": lambda tmp: grid.OccupancyGrid.load(_corrupt(tmp, b"hello")),
     "bad save extension": lambda tmp: grid.OccupancyGrid([0, 0, 0], [1, 1, 1]).save(
         str(tmp / "grid.png")

@@ -493,17 +493,25 @@ std::unique_ptr<octomap::OcTree> readTree(const std::string& path) {
   std::string first;
   std::getline(in, first);
   in.close();
+  // OctoMap reports few read errors itself (a truncated .ot loads as a partial tree): a read
+  // that ran past the end of the file, or that left bytes unread, means a corrupt file.
+  auto consumedExactly = [](std::istream& s) {
+    if (s.fail()) return false;
+    s.peek();
+    return s.eof();
+  };
   if (first.rfind("# Octomap OcTree binary file", 0) == 0) {
     auto tree = std::make_unique<octomap::OcTree>(0.1);
     std::ifstream s(path, std::ios::binary);
-    if (!tree->readBinary(s) || s.bad())
+    if (!tree->readBinary(s) || !consumedExactly(s))
       throw std::invalid_argument(
           concat("'", path, "' is not a valid OctoMap .bt file (corrupt or truncated)"));
     return tree;
   }
   if (first.rfind("# Octomap OcTree file", 0) == 0) {
-    std::unique_ptr<octomap::AbstractOcTree> abstract(octomap::AbstractOcTree::read(path));
-    if (!abstract)
+    std::ifstream s(path, std::ios::binary);
+    std::unique_ptr<octomap::AbstractOcTree> abstract(octomap::AbstractOcTree::read(s));
+    if (!abstract || !consumedExactly(s))
       throw std::invalid_argument(
           concat("'", path, "' is not a valid OctoMap .ot file (corrupt or truncated)"));
     auto* tree = dynamic_cast<octomap::OcTree*>(abstract.get());
