@@ -231,3 +231,19 @@ def test_plot_grid_writes_a_png(carved, tmp_path, mode) -> None:
         plots.plot_grid(g, mode="movie")
     with pytest.raises(TypeError):
         plots.plot_grid(np.zeros((3, 3, 3)))
+
+
+def test_house_door_lets_the_camera_carve_the_inside() -> None:
+    house = scene.builtin_scene("house")
+    g = grid.OccupancyGrid.for_scene(house, resolution=0.1)
+    truth = grid.SurfaceGroundTruth(house.object, g)
+    pose = hn.CameraPose([0.0, -9.0, 1.1], [0.0, 0.0, math.pi / 2])  # facing the door
+    g.carve(_sensor(house).capture(pose))
+    pts = [
+        [0.0, -3.0, 1.1],  # in the doorway
+        [0.0, 0.0, 1.1],  # inside the house, through the door
+        [1.0, -3.05, 1.1],  # the front wall beside the door (its face y = −3.03)
+        [1.0, -2.0, 1.1],  # behind the front wall: never seen
+    ]
+    np.testing.assert_array_equal(g.state(pts), [0, 0, 2, 1])
+    assert 0 < truth.coverage(g) < 0.1
