@@ -146,6 +146,8 @@ class OccupancyGrid {
   static OccupancyGrid load(const std::string& path);
 
   /// The OctoMap octree holding the same log-odds (synced on each call; for castRay users).
+  /// octree() and save() write the mirror although const: do not call them from two threads on
+  /// the same grid at once (every other const method is safe to share).
   const octomap::OcTree& octree() const;
 
   std::int64_t index(int i, int j, int k) const {
