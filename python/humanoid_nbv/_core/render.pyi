@@ -6,92 +6,12 @@ Backends: 'osmesa' and 'egl' (GL renders of the faces bordering free space, ids 
 'gl' picks the GL default (environment variable HNBV_GL = osmesa | egl).
 """
 from __future__ import annotations
+import humanoid_nbv._core.core
 import humanoid_nbv._core.grid
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['CameraIntrinsics', 'GLBackend', 'GLVisibilityCounter', 'Landmark', 'OctomapVisibilityCounter', 'RaycastVisibilityCounter', 'RenderOptions', 'VisibilityCounter', 'VisibilityCounts', 'VoxelFaceMesh', 'VoxelIds', 'default_gl_backend', 'gl_backend_compiled', 'gl_renderer', 'make_visibility_counter', 'visibility_backend_names']
-class CameraIntrinsics:
-    """
-    Pinhole intrinsics: image (u, v) with u right, v down, (0, 0) the top-left pixel and pixel
-    centres at (u + 0.5, v + 0.5); in the head frame (x optical axis, y left, z up) the ray through
-    (u, v) is (1, −(u − cx)/fx, −(v − cy)/fy).
-    """
-    cx: float
-    cy: float
-    fx: float
-    fy: float
-    height: int
-    width: int
-    @staticmethod
-    def from_horizontal_fov(horizontal_fov_deg: float, width: int, height: int) -> CameraIntrinsics:
-        """
-        Square pixels, centred principal point, horizontal field of view (deg).
-        """
-    def __getstate__(self) -> tuple:
-        ...
-    def __init__(self, width: int, height: int, fx: float, fy: float, cx: float, cy: float) -> None:
-        """
-        Size in pixels, focal lengths and principal point in pixels.
-        """
-    def __repr__(self) -> str:
-        ...
-    def __setstate__(self, arg0: tuple) -> None:
-        ...
-    def horizontal_fov_deg(self) -> float:
-        ...
-    def ray_direction(self, u: float, v: float) -> numpy.typing.NDArray[numpy.float64]:
-        """
-        Head-frame ray (3,) with x = 1 through image point (u, v).
-        """
-    def scaled(self, width: int, height: int) -> CameraIntrinsics:
-        """
-        The same camera at another resolution.
-        """
-    def vertical_fov_deg(self) -> float:
-        ...
-class Landmark:
-    """
-    A known occupied voxel that later views must keep visible (eq. 7).
-    """
-    id: int
-    view_index: int
-    def __init__(self, id: int, voxel: numpy.typing.ArrayLike, position: numpy.typing.ArrayLike = ..., normal: numpy.typing.ArrayLike = ..., min_pixels: float = 1.0, view_index: int = 0) -> None:
-        """
-        id, voxel (i, j, k), position (3,) m, outward normal (3,), pmin (pixels), view.
-        """
-    @property
-    def min_pixels(self) -> float:
-        """
-        pmin_i of eq. 7, pixels.
-        """
-    @min_pixels.setter
-    def min_pixels(self, arg0: float) -> None:
-        ...
-    @property
-    def normal(self) -> numpy.typing.NDArray[numpy.float64]:
-        """
-        Outward unit normal (3,), world.
-        """
-    @normal.setter
-    def normal(self, arg0: numpy.typing.NDArray[numpy.float64]) -> None:
-        ...
-    @property
-    def position(self) -> numpy.typing.NDArray[numpy.float64]:
-        """
-        Voxel centre (3,), world, m.
-        """
-    @position.setter
-    def position(self, arg0: numpy.typing.NDArray[numpy.float64]) -> None:
-        ...
-    @property
-    def voxel(self) -> numpy.typing.NDArray[numpy.int32]:
-        """
-        Voxel coordinates (3,) in the snapshot.
-        """
-    @voxel.setter
-    def voxel(self, arg0: numpy.typing.NDArray[numpy.int32]) -> None:
-        ...
+__all__: list[str] = ['GLBackend', 'GLVisibilityCounter', 'OctomapVisibilityCounter', 'RaycastVisibilityCounter', 'RenderOptions', 'VisibilityCounter', 'VisibilityCounts', 'VoxelFaceMesh', 'VoxelIds', 'default_gl_backend', 'gl_backend_compiled', 'gl_renderer', 'make_visibility_counter', 'visibility_backend_names']
 class GLBackend:
     """
     Off-screen GL backend.
@@ -150,7 +70,7 @@ class RenderOptions:
         ...
     def __setstate__(self, arg0: tuple) -> None:
         ...
-    def render_intrinsics(self, sensor: CameraIntrinsics) -> CameraIntrinsics:
+    def render_intrinsics(self, sensor: humanoid_nbv._core.core.CameraIntrinsics) -> humanoid_nbv._core.core.CameraIntrinsics:
         """
         The intrinsics used for rendering: the sensor's, rescaled.
         """
@@ -209,7 +129,7 @@ class VoxelFaceMesh:
     Faces of the snapshot that border free space, one quad each with its voxel's id, grouped in 8³
     blocks: what the GL backends draw. Memory grows with the border, not with the volume.
     """
-    def __init__(self, snapshot: humanoid_nbv._core.grid.GridSnapshot, landmarks: list[Landmark] = []) -> None:
+    def __init__(self, snapshot: humanoid_nbv._core.grid.GridSnapshot, landmarks: list[humanoid_nbv._core.grid.Landmark] = []) -> None:
         ...
     @property
     def block_count(self) -> int:
@@ -265,7 +185,7 @@ class GLVisibilityCounter(VisibilityCounter):
     and counts distinct ids with a stamp array. One process renders on one core (llvmpipe): use
     ParallelCounter (processes) for both.
     """
-    def __init__(self, snapshot: humanoid_nbv._core.grid.GridSnapshot, landmarks: list[Landmark], intrinsics: CameraIntrinsics, options: RenderOptions = ..., backend: GLBackend | None = None) -> None:
+    def __init__(self, snapshot: humanoid_nbv._core.grid.GridSnapshot, landmarks: list[humanoid_nbv._core.grid.Landmark], intrinsics: humanoid_nbv._core.core.CameraIntrinsics, options: RenderOptions = ..., backend: GLBackend | None = None) -> None:
         """
         Builds the face mesh of `snapshot` and starts a context of `backend` (default: default_gl_backend()). `intrinsics`: the sensor's, rescaled to `options`.
         """
@@ -276,7 +196,7 @@ class GLVisibilityCounter(VisibilityCounter):
     def face_count(self) -> int:
         ...
     @property
-    def intrinsics(self) -> CameraIntrinsics:
+    def intrinsics(self) -> humanoid_nbv._core.core.CameraIntrinsics:
         """
         Render intrinsics (rescaled).
         """
@@ -298,17 +218,17 @@ class RaycastVisibilityCounter(VisibilityCounter):
     Exact reference: Amanatides–Woo through the snapshot at every pixel centre (ties at voxel edges
     and corners step x, then y, then z).
     """
-    def __init__(self, snapshot: humanoid_nbv._core.grid.GridSnapshot, landmarks: list[Landmark], intrinsics: CameraIntrinsics, options: RenderOptions = ...) -> None:
+    def __init__(self, snapshot: humanoid_nbv._core.grid.GridSnapshot, landmarks: list[humanoid_nbv._core.grid.Landmark], intrinsics: humanoid_nbv._core.core.CameraIntrinsics, options: RenderOptions = ...) -> None:
         ...
     @property
-    def intrinsics(self) -> CameraIntrinsics:
+    def intrinsics(self) -> humanoid_nbv._core.core.CameraIntrinsics:
         ...
 class OctomapVisibilityCounter(VisibilityCounter):
     """
     Baseline: octomap.OcTree.castRay (ignoreUnknown = False) per pixel through a tree built from the
     snapshot (unknown voxels absent).
     """
-    def __init__(self, snapshot: humanoid_nbv._core.grid.GridSnapshot, landmarks: list[Landmark], intrinsics: CameraIntrinsics, options: RenderOptions = ...) -> None:
+    def __init__(self, snapshot: humanoid_nbv._core.grid.GridSnapshot, landmarks: list[humanoid_nbv._core.grid.Landmark], intrinsics: humanoid_nbv._core.core.CameraIntrinsics, options: RenderOptions = ...) -> None:
         ...
     @property
     def tree_bytes(self) -> int:
@@ -317,7 +237,7 @@ def _counter_from_packed(data: bytes, backend: str) -> VisibilityCounter:
     """
     A counter from _pack_counter_inputs() bytes.
     """
-def _pack_counter_inputs(snapshot: humanoid_nbv._core.grid.GridSnapshot, landmarks: list[Landmark], intrinsics: CameraIntrinsics, options: RenderOptions) -> bytes:
+def _pack_counter_inputs(snapshot: humanoid_nbv._core.grid.GridSnapshot, landmarks: list[humanoid_nbv._core.grid.Landmark], intrinsics: humanoid_nbv._core.core.CameraIntrinsics, options: RenderOptions) -> bytes:
     """
     Serialised inputs of a counter, for worker processes.
     """
@@ -333,7 +253,7 @@ def gl_renderer(backend: GLBackend) -> str:
     """
     Start a 1×1 context of `backend` and return its 'vendor / renderer / version' string (RuntimeError saying why if it cannot start).
     """
-def make_visibility_counter(backend: str, snapshot: humanoid_nbv._core.grid.GridSnapshot, landmarks: list[Landmark], intrinsics: CameraIntrinsics, options: RenderOptions = ...) -> VisibilityCounter:
+def make_visibility_counter(backend: str, snapshot: humanoid_nbv._core.grid.GridSnapshot, landmarks: list[humanoid_nbv._core.grid.Landmark], intrinsics: humanoid_nbv._core.core.CameraIntrinsics, options: RenderOptions = ...) -> VisibilityCounter:
     """
     A counter of the named backend: 'gl' (default GL, falling back to the other), 'osmesa', 'egl', 'raycast', 'octomap'. ValueError for another name, RuntimeError when GL cannot start (saying what was tried).
     """
