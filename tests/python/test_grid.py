@@ -166,6 +166,16 @@ def _corrupt(tmp_path, text: bytes):
     return str(p)
 
 
+def _truncated_ot(tmp_path) -> str:
+    g = grid.OccupancyGrid.for_scene(_sphere_scene(), resolution=0.1)
+    g.carve(_sensor(_sphere_scene()).capture(_axis_poses()[0]))
+    path = tmp_path / "grid.ot"
+    g.save(str(path))
+    data = path.read_bytes()
+    path.write_bytes(data[: len(data) * 3 // 4])
+    return str(path)
+
+
 BAD_INPUTS = {
     "degenerate mesh": lambda tmp: scene.TriangleMesh(
         [[0, 0, 0], [1, 1, 1], [2, 2, 2]], [[0, 1, 2]]
@@ -182,6 +192,7 @@ BAD_INPUTS = {
     "corrupt .bt": lambda tmp: grid.OccupancyGrid.load(
         _corrupt(tmp, b"# Octomap OcTree binary file\nid OcTree\nsize 5\nres 0.1\ndata\n\x03")
     ),
+    "truncated .ot": lambda tmp: grid.OccupancyGrid.load(_truncated_ot(tmp)),
     "not an octree file": lambda tmp: grid.OccupancyGrid.load(_corrupt(tmp, b"hello")),
     "bad save extension": lambda tmp: grid.OccupancyGrid([0, 0, 0], [1, 1, 1]).save(
         str(tmp / "grid.png")
@@ -220,3 +231,19 @@ def test_plot_grid_writes_a_png(carved, tmp_path, mode) -> None:
         plots.plot_grid(g, mode="movie")
     with pytest.raises(TypeError):
         plots.plot_grid(np.zeros((3, 3, 3)))
+
+
+def test_house_door_lets_the_camera_carve_the_inside() -> None:
+    house = scene.builtin_scene("house")
+    g = grid.OccupancyGrid.for_scene(house, resolution=0.1)
+    truth = grid.SurfaceGroundTruth(house.object, g)
+    pose = hn.CameraPose([0.0, -9.0, 1.1], [0.0, 0.0, math.pi / 2])  # facing the door
+    g.carve(_sensor(house).capture(pose))
+    pts = [
+        [0.0, -3.0, 1.1],  # in the doorway
+        [0.0, 0.0, 1.1],  # inside the house, through the door
+        [1.0, -3.05, 1.1],  # the front wall beside the door (its face y = −3.03)
+        [1.0, -2.0, 1.1],  # behind the front wall: never seen
+    ]
+    np.testing.assert_array_equal(g.state(pts), [0, 0, 2, 1])
+    assert 0 < truth.coverage(g) < 0.1
