@@ -6,8 +6,8 @@ Fig. 2: the sculpture (3 m high) carved once by the HRP-2 stereo camera from (-6
 f_e with its terms over XY at a camera height of 1.3 m, the best orientation per position found
 by NEWUOA (humanoid_nbv.studies.compute_landscape, exact ray-cast visibility counter).
 Fig. 3: the same landscape before and after a forbidden pose (eq. 12) is added: the pose found
-initially at (4, 4) m. Writes docs/images/fig2_landscape.png and docs/images/fig3_forbidden_pose.png
-and the timings to benchmarks/results/figures.json.
+initially at (4, 4) m, δ = 1. Writes docs/images/fig2_landscape.png and
+docs/images/fig3_forbidden_pose.png and the timings to benchmarks/results/figures.json.
 """
 
 from __future__ import annotations
@@ -15,6 +15,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
+import pickle
 import platform
 import time
 from pathlib import Path
@@ -23,6 +24,22 @@ import numpy as np
 from humanoid_nbv import plots, studies
 
 ROOT = Path(__file__).resolve().parents[1]
+CACHED: set[str] = set()  # names read from --cache (their timings are not measured)
+
+
+def _cached(folder: Path | None, name: str, compute):
+    """compute(), or its pickle from `folder` (Landscapes pickle with their arrays). The cache
+    key is only the name: delete the folder after changing other settings."""
+    if folder is None:
+        return compute()
+    path = folder / f"{name}.pkl"
+    if path.is_file():
+        CACHED.add(name)
+        return pickle.loads(path.read_bytes())
+    value = compute()
+    folder.mkdir(parents=True, exist_ok=True)
+    path.write_bytes(pickle.dumps(value))
+    return value
 
 
 def main() -> None:
@@ -33,6 +50,13 @@ def main() -> None:
     parser.add_argument("--width", type=int, default=80, help="render width, px")
     parser.add_argument("--processes", type=int, default=os.cpu_count() or 1)
     parser.add_argument("--backend", default="raycast", help="visibility counter backend")
+    parser.add_argument("--delta", type=float, default=1.0, help="δ of eq. 12 (Fig. 3), 1/(m+rad)")
+    parser.add_argument(
+        "--cache",
+        type=Path,
+        default=None,
+        help="folder of pickled landscapes to reuse (written when missing)",
+    )
     parser.add_argument("--out", type=Path, default=ROOT / "docs" / "images")
     parser.add_argument("--results", type=Path, default=ROOT / "benchmarks" / "results")
     args = parser.parse_args()
@@ -51,7 +75,11 @@ def main() -> None:
     args.results.mkdir(parents=True, exist_ok=True)
 
     t0 = time.perf_counter()
-    fig2 = studies.compute_landscape(setup, xs, ys, args.height, processes=args.processes)
+    fig2 = _cached(
+        args.cache,
+        "fig2",
+        lambda: studies.compute_landscape(setup, xs, ys, args.height, processes=args.processes),
+    )
     t_fig2 = time.perf_counter() - t0
     carved = studies.carve_once(setup)
     plots.plot_fig2(
@@ -59,15 +87,19 @@ def main() -> None:
     )
 
     t0 = time.perf_counter()
-    before, after, forbidden = studies.fig3_landscapes(
-        setup,
-        xs,
-        ys,
-        args.height,
-        forbidden_xy=(4.0, 4.0),
-        delta=2.0,
-        before=fig2,
-        processes=args.processes,
+    before, after, forbidden = _cached(
+        args.cache,
+        f"fig3_delta{args.delta:g}",
+        lambda: studies.fig3_landscapes(
+            setup,
+            xs,
+            ys,
+            args.height,
+            forbidden_xy=(4.0, 4.0),
+            delta=args.delta,
+            before=fig2,
+            processes=args.processes,
+        ),
     )
     t_fig3 = time.perf_counter() - t0
     plots.plot_fig3(
@@ -85,6 +117,7 @@ def main() -> None:
         "render": f"{setup.render_width}x{setup.render_height} px, backend {args.backend}",
         "processes": args.processes,
         "fig2_landscape_seconds": round(t_fig2, 2),
+        "delta": args.delta,
         "fig2_evaluations": int(fig2.total_evaluations),
         "fig3_after_landscape_seconds": round(t_fig3, 2),
         "fig3_evaluations": int(after.total_evaluations),
@@ -93,8 +126,14 @@ def main() -> None:
         ),
         "forbidden_pose": [round(float(v), 4) for v in forbidden],
         "machine": f"{platform.machine()}, {os.cpu_count()} cores (shared)",
+        "load_average_1_5_15_min_at_end": [round(v, 1) for v in os.getloadavg()],
+        "date_utc": time.strftime("%Y-%m-%d %H:%M", time.gmtime()),
     }
-    (args.results / "figures.json").write_text(json.dumps(record, indent=2) + "\n")
+    if CACHED:
+        record["read_from_cache"] = sorted(CACHED)
+        print(f"not writing timings: {sorted(CACHED)} came from {args.cache}")
+    else:
+        (args.results / "figures.json").write_text(json.dumps(record, indent=2) + "\n")
     print(json.dumps(record, indent=2))
 
 

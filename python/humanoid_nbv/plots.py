@@ -448,13 +448,16 @@ def plot_fig3(
     *,
     carving_pose: Any = None,
     object_bounds: Any = None,
+    difference: bool = True,
     title: str | None = None,
     dpi: int = 100,
 ):
-    """The paper's Fig. 3: f_e (top) and N_uv (bottom) before (left) and after (right) a
-    forbidden pose is added (eq. 12). Each row shares one colour scale, so the two columns
-    compare directly. The forbidden pose's XY is a white square on f_e and a grey square on
-    N_uv, as in the paper.
+    """The paper's Fig. 3: f_e (top) and N_uv (bottom) before (left) and after (centre) a
+    forbidden pose is added (eq. 12); each row shares one colour scale, so the two columns
+    compare directly. With ``difference`` (default) a third column shows after − before on a
+    diverging scale centred on 0, where the constraint's reach is plain to see (not in the
+    paper). The forbidden pose's XY is a white square on f_e and a grey square on N_uv, as in
+    the paper.
 
     Args:
         before, after: humanoid_nbv.nbv.Landscape on the same axes and height.
@@ -464,7 +467,8 @@ def plot_fig3(
 
     Raises ValueError when the two landscapes' axes or heights differ.
     """
-    from matplotlib.colors import Normalize
+    from matplotlib import colormaps
+    from matplotlib.colors import Normalize, TwoSlopeNorm
     from matplotlib.figure import Figure
 
     if (
@@ -473,7 +477,8 @@ def plot_fig3(
         or before.height != after.height
     ):
         raise ValueError("plot_fig3 needs two landscapes over the same xs, ys and height")
-    fig = Figure(figsize=(11, 9))
+    columns = 3 if difference else 2
+    fig = Figure(figsize=(5.4 * columns, 9))
     for row, (quantity, colour) in enumerate((("f_e", "white"), ("N_uv", "0.55"))):
         a, b = _landscape_array(before, quantity), _landscape_array(after, quantity)
         both = np.concatenate([a[np.isfinite(a)], b[np.isfinite(b)]])
@@ -484,7 +489,7 @@ def plot_fig3(
             plot_landscape(
                 land,
                 quantity,
-                fig.add_subplot(2, 2, 2 * row + column + 1),
+                fig.add_subplot(2, columns, columns * row + column + 1),
                 norm=norm,
                 carving_pose=carving_pose,
                 forbidden=[forbidden_pose],
@@ -492,10 +497,29 @@ def plot_fig3(
                 object_bounds=object_bounds,
                 title=f"{quantity}, {when} (z = {land.height:.2f} m)",
             )
+        if difference:
+            ax = fig.add_subplot(2, columns, columns * row + 3)
+            change = b - a
+            bound = float(np.nanmax(np.abs(change))) if np.any(np.isfinite(change)) else 0.0
+            bound = bound if bound > 0 else 1.0
+            image = ax.imshow(
+                np.ma.masked_invalid(change),
+                origin="lower",
+                extent=_landscape_extent(before),
+                cmap=colormaps["RdBu_r"].with_extremes(bad="0.85"),
+                norm=TwoSlopeNorm(0.0, -bound, bound),
+                interpolation="nearest",
+            )
+            _mark_xy(ax, _pose_vector(forbidden_pose)[:2], "s", "black", 9, None)
+            ax.set_xlabel("x (m)")
+            ax.set_ylabel("y (m)")
+            ax.set_title(f"{quantity}: with forbidden pose − initial", fontsize=9)
+            bar = fig.colorbar(image, ax=ax, shrink=0.85)
+            bar.set_label(f"change of {LANDSCAPE_STYLES[quantity][1]}", fontsize=8)
     fig.suptitle(
         title or "Fig. 3: influence of a forbidden pose (eq. 12) on f_e and N_uv", fontsize=11
     )
-    fig.subplots_adjust(left=0.07, right=0.95, bottom=0.06, top=0.92, wspace=0.25, hspace=0.22)
+    fig.subplots_adjust(left=0.05, right=0.96, bottom=0.06, top=0.92, wspace=0.3, hspace=0.22)
     return _finish(fig, path, dpi)
 
 
