@@ -493,9 +493,10 @@ The counter and the distance field are kept alive by this object. The value give
       },
       py::arg("f"), py::arg("current"), py::arg("parameters") = py::none(),
       py::arg("progress") = py::none(),
-      "Minimise f_e from the pattern of starts around `current` (§II-E). `parameters` gives "
-      "the search settings (default: f.parameters); progress(SearchProgress) is called after "
-      "every local run.");
+      "Minimise f_e from the pattern of starts around `current` (§II-E). `parameters` (default: "
+      "f.parameters) is the whole parameter set of the step: f is evaluated with it during the "
+      "call (its own are restored after) and it gives the search settings. "
+      "progress(SearchProgress) is called after every local run. Releases the GIL.");
 
   py::class_<LandscapeOptions>(m, "LandscapeOptions", "Starts of each position's search.")
       .def(py::init([](const ArrayLike& lookAt, int yawStarts) {
@@ -601,7 +602,9 @@ Every array has shape (ny, nx) (row iy, column ix); positions not computed hold 
       py::arg("begin") = 0, py::arg("end") = -1,
       "Landscape over xs (nx,) × ys (ny,) at `height` (m), for flattened positions "
       "[begin, end) (iy·nx + ix; end = -1: all): best orientation by NEWUOA over (θx, θy, θz) "
-      "at each. Split a landscape across processes with begin/end and Landscape.merge.");
+      "at each; f is evaluated with `parameters` (default f.parameters) during the call. Split "
+      "a landscape across processes with begin/end and Landscape.merge "
+      "(compute_landscape_parallel does it). Releases the GIL.");
 }
 
 }  // namespace hnbv::python

@@ -132,6 +132,7 @@ Landscape computeLandscape(EvaluationFunction& f, const std::vector<double>& xs,
   if (end < 0) end = n;
   requireArg(begin >= 0 && begin <= end && end <= n, "landscape range [", begin, ", ", end,
              ") is not inside [0, ", n, ")");
+  const ScopedParameters scoped(f, parameters);
   const auto t0 = std::chrono::steady_clock::now();
   Landscape l;
   l.allocate(xs, ys, height);

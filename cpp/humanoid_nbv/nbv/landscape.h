@@ -47,8 +47,9 @@ struct Landscape {
 };
 
 /// Positions [begin, end) (flattened iy·nx + ix; end = −1: all) of the landscape over xs × ys
-/// at `height`, with f's terms and the search settings of `parameters` (NEWUOA-family method
-/// required; its initial radius etc. apply to the orientation). Throws std::invalid_argument
+/// at `height`, f evaluated with `parameters` for the duration of the call (as in
+/// searchNextBestView), whose search settings apply to the orientation search (a local method
+/// is required). Throws std::invalid_argument
 /// on empty or non-finite axes, a bad range, or RandomSampling as method.
 Landscape computeLandscape(EvaluationFunction& f, const std::vector<double>& xs,
                            const std::vector<double>& ys, double height,

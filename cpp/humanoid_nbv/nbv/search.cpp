@@ -257,12 +257,14 @@ NbvSearchResult randomSearch(EvaluationFunction& f, const CameraPose& current,
 
 NbvSearchResult searchNextBestView(EvaluationFunction& f, const CameraPose& current,
                                    const SearchProgressCallback& progress) {
-  return searchNextBestView(f, current, f.parameters(), progress);
+  const NbvParameters p = f.parameters();
+  return searchNextBestView(f, current, p, progress);
 }
 
 NbvSearchResult searchNextBestView(EvaluationFunction& f, const CameraPose& current,
                                    const NbvParameters& p, const SearchProgressCallback& progress) {
   p.validate();
+  const ScopedParameters scoped(f, p);
   const auto t0 = Clock::now();
   const std::int64_t evaluations0 = f.evaluations();
   const std::int64_t nonFinite0 = f.nonFiniteEvaluations();

@@ -57,18 +57,23 @@ using SearchProgressCallback = std::function<void(const SearchProgress&)>;
 /// by the current yaw (see NbvParameters::startOffsets).
 std::vector<CameraPose> startingPoses(const CameraPose& current, const NbvParameters& parameters);
 
-/// Minimises f (its own term parameters) with the search settings of `parameters` (method,
-/// scales, radii, restarts, starts, budget, seed). Throws std::invalid_argument on invalid
-/// parameters; exceptions from the counter propagate (after NLopt has been stopped cleanly).
+/// Minimises f_e from the pattern of starts around `current`. `parameters` is the whole
+/// parameter set of the step: f is evaluated with it (the terms' weights and shapes) for the
+/// duration of the call — f's own parameters are restored afterwards, also on an exception —
+/// and it gives the search settings (method, scales, radii, restarts, starts, budget, seed).
+/// Throws std::invalid_argument on invalid parameters; exceptions from the counter propagate
+/// (after NLopt has been stopped cleanly).
 NbvSearchResult searchNextBestView(EvaluationFunction& f, const CameraPose& current,
                                    const NbvParameters& parameters,
                                    const SearchProgressCallback& progress = {});
-/// The same with f.parameters() as search settings.
+/// The same with f.parameters().
 NbvSearchResult searchNextBestView(EvaluationFunction& f, const CameraPose& current,
                                    const SearchProgressCallback& progress = {});
 
 /// One local run of a NLopt method (not RandomSampling) from `start`, over the variables
-/// whose `freeVariables` flag is set (at least 2), scaled as in the search. The result is the
+/// whose `freeVariables` flag is set (at least 2), scaled as in the search, with the search
+/// settings of `parameters` and f's own term parameters (a building block: the search and the
+/// landscapes install their parameters in f first). The result is the
 /// best point the objective saw — so a run ending in NLopt's roundoff_limited (or maxeval,
 /// or any other stop) keeps its x and f.
 struct LocalRunResult {
@@ -83,6 +88,22 @@ LocalRunResult runLocalSearch(EvaluationFunction& f, const CameraPose& start,
                               const std::array<bool, 6>& freeVariables = {true, true, true, true,
                                                                           true, true},
                               std::vector<double>* history = nullptr);
+
+/// Installs `parameters` in an evaluation function for a scope, restoring its own after.
+class ScopedParameters {
+ public:
+  ScopedParameters(EvaluationFunction& f, const NbvParameters& parameters)
+      : f_(f), saved_(f.parameters()) {
+    f_.setParameters(parameters);
+  }
+  ~ScopedParameters() { f_.setParameters(saved_); }
+  ScopedParameters(const ScopedParameters&) = delete;
+  ScopedParameters& operator=(const ScopedParameters&) = delete;
+
+ private:
+  EvaluationFunction& f_;
+  NbvParameters saved_;
+};
 
 /// Whether two poses agree within the search's tolerances (positions per axis, wrapped angles).
 bool posesAgree(const CameraPose& a, const CameraPose& b, const NbvParameters& parameters);

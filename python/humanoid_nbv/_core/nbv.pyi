@@ -857,11 +857,11 @@ class Landscape:
         ...
 def compute_landscape(f: EvaluationFunction, xs: list[float], ys: list[float], height: float, parameters: typing.Any = None, options: LandscapeOptions = ..., begin: int = 0, end: int = -1) -> Landscape:
     """
-    Landscape over xs (nx,) × ys (ny,) at `height` (m), for flattened positions [begin, end) (iy·nx + ix; end = -1: all): best orientation by NEWUOA over (θx, θy, θz) at each. Split a landscape across processes with begin/end and Landscape.merge.
+    Landscape over xs (nx,) × ys (ny,) at `height` (m), for flattened positions [begin, end) (iy·nx + ix; end = -1: all): best orientation by NEWUOA over (θx, θy, θz) at each; f is evaluated with `parameters` (default f.parameters) during the call. Split a landscape across processes with begin/end and Landscape.merge (compute_landscape_parallel does it). Releases the GIL.
     """
 def search_next_best_view(f: EvaluationFunction, current: humanoid_nbv._core.core.CameraPose, parameters: typing.Any = None, progress: typing.Any = None) -> NbvSearchResult:
     """
-    Minimise f_e from the pattern of starts around `current` (§II-E). `parameters` gives the search settings (default: f.parameters); progress(SearchProgress) is called after every local run.
+    Minimise f_e from the pattern of starts around `current` (§II-E). `parameters` (default: f.parameters) is the whole parameter set of the step: f is evaluated with it during the call (its own are restored after) and it gives the search settings. progress(SearchProgress) is called after every local run. Releases the GIL.
     """
 def starting_poses(current: humanoid_nbv._core.core.CameraPose, parameters: NbvParameters) -> list[humanoid_nbv._core.core.CameraPose]:
     """

@@ -141,7 +141,9 @@ TEST(Search, ForbiddenPoseAtTheOptimumMovesTheResultAway) {
   EXPECT_LE(plain(kept.best), plain(first.best) + 1e-6);
   // The same local search with the large δ does move away.
   EvaluationFunction strong(pr.counter, pr.field, {}, {first.best}, pr.parameters);
-  const NbvSearchResult away = searchNextBestView(strong, first.best, local);
+  NbvParameters localStrong = pr.parameters;
+  localStrong.startOffsets = {Vector6d::Zero()};
+  const NbvSearchResult away = searchNextBestView(strong, first.best, localStrong);
   EXPECT_GT(poseL1Distance(away.best, first.best), 0.5);
   EXPECT_LT(away.breakdown.weightedF, 5.0);
 }
@@ -291,6 +293,27 @@ TEST(Search, StartingPatternTurnsWithTheCurrentYaw) {
   turn[5] = 0.5;
   p.startOffsets = {turn};
   EXPECT_NEAR(startingPoses(current, p)[0].yaw(), kPi / 2 + 0.5, 1e-12);
+}
+
+TEST(Search, UsesItsParametersAndRestoresTheFunctions) {
+  testing::FixedCounter counter;
+  counter.counts.unknownVoxels = 10;
+  counter.counts.unknownPixels = 100;
+  DistanceField none;
+  NbvParameters own;
+  EvaluationFunction f(counter, none, {}, {}, own);
+  NbvParameters p = own;
+  p.lambdaP = 0.5;  // a term parameter: must act during the search
+  p.startOffsets = {Vector6d::Zero()};
+  p.maxRestarts = 0;
+  const NbvSearchResult r = searchNextBestView(f, CameraPose({0, 0, 1.3}, {0, 0, 0}), p);
+  EXPECT_NEAR(r.breakdown.weightedPixels, -50.0, 1e-12);
+  EXPECT_EQ(f.parameters().lambdaP, 0.0);  // restored
+  NbvParameters bad = p;
+  bad.zMin = 5.0;
+  EXPECT_THROW(searchNextBestView(f, CameraPose({0, 0, 1.3}, {0, 0, 0}), bad),
+               std::invalid_argument);
+  EXPECT_EQ(f.parameters().zMin, own.zMin);
 }
 
 TEST(Search, AgreementTolerances) {
