@@ -132,7 +132,7 @@ NbvMethod methodFromString(const std::string& name) {
 
 std::vector<Vector6d> NbvParameters::defaultStartOffsets() {
   std::vector<Vector6d> out;
-  const double step = 1.5;
+  const double step = 3.0;
   const double xy[5][2] = {{0, 0}, {step, 0}, {-step, 0}, {0, step}, {0, -step}};
   for (const auto& p : xy) {
     Vector6d v = Vector6d::Zero();

@@ -91,18 +91,20 @@ struct NbvParameters {
 
   // --- search (§II-E) -------------------------------------------------------------------------
   NbvMethod method = NbvMethod::NEWUOA;
-  double positionScale = 1.0;       ///< m per scaled unit
-  double angleScale = 0.5;          ///< rad per scaled unit
-  double initialRadius = 0.5;       ///< initial trust radius / simplex step, scaled units
-  double finalRadius = 0.01;        ///< final radius (NLopt xtol_abs), scaled units (1 cm, 5 mrad)
+  double positionScale = 1.0;  ///< m per scaled unit
+  double angleScale = 0.5;     ///< rad per scaled unit
+  double initialRadius = 1.0;  ///< initial trust radius / simplex step, scaled units (1 m, 0.5 rad)
+  /// Final radius (NLopt xtol_abs), scaled units (5 cm, 25 mrad): N_uv is piecewise constant,
+  /// smaller radii spend evaluations on plateaus (see BENCHMARKS.md, nbv_step).
+  double finalRadius = 0.05;
   double functionTolerance = 1e-6;  ///< NLopt ftol_abs on f_e (absolute; 0 disables)
   int maxEvaluationsPerRun = 300;   ///< NLopt maxeval of one local run
   int maxRestarts = 4;  ///< runs per start after the first, restarting from the last optimum
-  double positionAgreement = 0.02;  ///< two successive runs agree: every |Δx,y,z| ≤ this, m
-  double angleAgreement = 0.01;     ///< ... and every wrapped |Δθ| ≤ this, rad
+  double positionAgreement = 0.05;  ///< two successive runs agree: every |Δx,y,z| ≤ this, m
+  double angleAgreement = 0.025;    ///< ... and every wrapped |Δθ| ≤ this, rad
   /// Starting poses: offsets (dx, dy, dz, dθx, dθy, dθz) added to the current camera pose, the
   /// position offset expressed in the current camera's yaw frame (dx along the horizontal view
-  /// direction, dy to its left, dz up). Default: the current pose, 1.5 m forward/back/left/right.
+  /// direction, dy to its left, dz up). Default: the current pose, 3 m forward/back/left/right.
   std::vector<Vector6d> startOffsets = defaultStartOffsets();
   // Random sampling (method RandomSampling): uniform x, y within ± radius of the current
   // position, z in [zMin, zMax], θx, θy in their ranges, θz in [−π, π).
@@ -110,7 +112,7 @@ struct NbvParameters {
   double randomPositionRadius = 3.0;  ///< m
   std::uint64_t seed = 1;             ///< random sampling seed
 
-  /// The default pattern (5 starts): zero and ±1.5 m along the yaw frame's x and y.
+  /// The default pattern (5 starts): zero and ±3 m along the yaw frame's x and y.
   static std::vector<Vector6d> defaultStartOffsets();
 
   /// Throws std::invalid_argument naming the first bad field (non-finite, a range with

@@ -29,6 +29,9 @@ struct Problem {
       : landmarks(withLandmarks ? scene.landmarks : std::vector<Landmark>{}),
         counter(scene.snapshot, landmarks, scene.intrinsics) {
     parameters.nlmMin = 1.0;
+    // The starting pattern is set for the object's size (§II-E: starting poses are chosen
+    // manually): the default ring of ±3 m suits the 8 m house; this scene is 2.5 times smaller.
+    for (Vector6d& o : parameters.startOffsets) o.head<2>() *= 0.5;
   }
 };
 
@@ -285,9 +288,9 @@ TEST(Search, StartingPatternTurnsWithTheCurrentYaw) {
   const std::vector<CameraPose> starts = startingPoses(current, p);
   ASSERT_EQ(starts.size(), 5u);
   EXPECT_TRUE(starts[0].vector().isApprox(current.vector()));
-  // Offset (1.5, 0) = 1.5 m forward = +y in the world.
-  EXPECT_TRUE(starts[1].position().isApprox(Eigen::Vector3d(1.0, 3.5, 1.3), 1e-12));
-  EXPECT_TRUE(starts[3].position().isApprox(Eigen::Vector3d(-0.5, 2.0, 1.3), 1e-12));  // left
+  // Offset (3, 0) = 3 m forward = +y in the world.
+  EXPECT_TRUE(starts[1].position().isApprox(Eigen::Vector3d(1.0, 5.0, 1.3), 1e-12));
+  EXPECT_TRUE(starts[3].position().isApprox(Eigen::Vector3d(-2.0, 2.0, 1.3), 1e-12));  // left
   EXPECT_NEAR(starts[1].yaw(), kPi / 2, 1e-12);
   Vector6d turn = Vector6d::Zero();
   turn[5] = 0.5;
@@ -319,6 +322,8 @@ TEST(Search, UsesItsParametersAndRestoresTheFunctions) {
 TEST(Search, AgreementTolerances) {
   NbvParameters p;
   const CameraPose a({0, 0, 1.3}, {0, 0, kPi - 0.001});
+  p.positionAgreement = 0.02;
+  p.angleAgreement = 0.01;
   EXPECT_TRUE(posesAgree(a, CameraPose({0.01, 0, 1.3}, {0, 0, -kPi + 0.001}), p));  // wrapped
   EXPECT_FALSE(posesAgree(a, CameraPose({0.03, 0, 1.3}, {0, 0, kPi - 0.001}), p));
   EXPECT_FALSE(posesAgree(a, CameraPose({0, 0, 1.3}, {0.02, 0, kPi - 0.001}), p));
