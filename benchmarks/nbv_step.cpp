@@ -3,6 +3,9 @@
 // N_uv — and the best f_e against evaluations for every method on the same problem.
 //
 //   build/dev/benchmarks/nbv_step [--backend gl] [--out benchmarks/results/nbv_step.json]
+#include <time.h>
+
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -23,6 +26,14 @@ using namespace hnbv;
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;
+
+// CPU time of the calling thread (s): llvmpipe with LP_NUM_THREADS=0 renders on it, so this is
+// the step's own work even when other processes load the machine.
+double threadCpuSeconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return t.tv_sec + 1e-9 * t.tv_nsec;
+}
 
 double seconds(std::chrono::steady_clock::time_point t0) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -78,23 +89,47 @@ int main(int argc, char** argv) {
 
   // Counter speed alone on this problem.
   const auto tCount = std::chrono::steady_clock::now();
+  const double cCount = threadCpuSeconds();
   for (int i = 0; i < 500; ++i) f(view);
   const double perEvaluation = seconds(tCount) / 500;
+  const double perEvaluationCpu = (threadCpuSeconds() - cCount) / 500;
 
   // One full NBV step with the default multi-start, repeated (best and median time).
-  std::vector<double> times;
+  std::vector<double> times, cpuTimes;
   NbvSearchResult step;
   for (int r = 0; r < repeats; ++r) {
+    const double c0 = threadCpuSeconds();
     step = searchNextBestView(f, view, defaults);
+    cpuTimes.push_back(threadCpuSeconds() - c0);
     times.push_back(step.seconds);
   }
   std::sort(times.begin(), times.end());
+  std::sort(cpuTimes.begin(), cpuTimes.end());
   const TermBreakdown& b = step.breakdown;
-  std::printf("backend %s: %.3f ms per evaluation; setup %.3f s\n", counter->backendName(),
-              1e3 * perEvaluation, setupSeconds);
-  std::printf("NBV step: %.3f s (median of %d), %ld evaluations, N_uv %ld, f_e %.2f\n  best %s\n",
-              times[times.size() / 2], repeats, long(step.evaluations), long(b.unknownVoxels),
-              b.fE, step.best.toString().c_str());
+  std::printf("backend %s: %.3f ms per evaluation at the first view (%.3f ms CPU); setup %.3f s\n",
+              counter->backendName(), 1e3 * perEvaluation, 1e3 * perEvaluationCpu, setupSeconds);
+  std::printf(
+      "NBV step: %.3f s wall, %.3f s CPU (medians of %d), %ld evaluations, N_uv %ld, f_e %.2f\n"
+      "  best %s\n",
+      times[times.size() / 2], cpuTimes[cpuTimes.size() / 2], repeats, long(step.evaluations),
+      long(b.unknownVoxels), b.fE, step.best.toString().c_str());
+
+  // The same step on a 80×60 render (4× fewer pixels), its result re-evaluated at 160×120.
+  RenderOptions small = render;
+  small.width = 80;
+  small.height = 60;
+  auto smallCounter =
+      makeVisibilityCounter(backend, snapshot, landmarks, camera.intrinsics, small);
+  NbvParameters smallParameters = defaults;
+  smallParameters.landmarkPixelScale = defaults.landmarkPixelScale / 4;
+  EvaluationFunction fSmall(*smallCounter, field, landmarks, {}, smallParameters);
+  const double cSmall = threadCpuSeconds();
+  const NbvSearchResult stepSmall = searchNextBestView(fSmall, view, smallParameters);
+  const double cpuSmall = threadCpuSeconds() - cSmall;
+  const TermBreakdown bSmall = f.evaluate(stepSmall.best);
+  std::printf("NBV step at 80x60: %.3f s wall, %.3f s CPU, %ld evaluations, N_uv %ld at 160x120\n",
+              stepSmall.seconds, cpuSmall, long(stepSmall.evaluations),
+              long(bSmall.unknownVoxels));
 
   // Best f_e against evaluations, every method from the same starts.
   struct Row {
@@ -117,18 +152,21 @@ int main(int argc, char** argv) {
   smooth.lambdaP = 0.01;
   rows.push_back({"newuoa_lambda_p_0.01", searchNextBestView(f, view, smooth)});
   NbvParameters coarse = defaults;
-  coarse.finalRadius = 0.05;
-  rows.push_back({"newuoa_final_radius_0.05", searchNextBestView(f, view, coarse)});
+  coarse.finalRadius = 0.2;
+  rows.push_back({"newuoa_final_radius_0.2", searchNextBestView(f, view, coarse)});
+  NbvParameters older = defaults;
+  older.finalRadius = 0.01;
+  rows.push_back({"newuoa_final_radius_0.01", searchNextBestView(f, view, older)});
   NbvParameters fine = defaults;
   fine.finalRadius = 0.002;
   rows.push_back({"newuoa_final_radius_0.002", searchNextBestView(f, view, fine)});
 
   const std::vector<std::size_t> budgets = {50, 100, 200, 500, 1000, 2000, 5000};
-  std::printf("\n%-22s %8s %7s %8s", "method", "evals", "N_uv", "seconds");
+  std::printf("\n%-26s %8s %7s %8s", "method", "evals", "N_uv", "seconds");
   for (std::size_t k : budgets) std::printf(" %9s", ("f@" + std::to_string(k)).c_str());
   std::printf("\n");
   for (const Row& row : rows) {
-    std::printf("%-22s %8ld %7ld %8.3f", row.method.c_str(), long(row.r.evaluations),
+    std::printf("%-26s %8ld %7ld %8.3f", row.method.c_str(), long(row.r.evaluations),
                 long(row.r.breakdown.unknownVoxels), row.r.seconds);
     for (std::size_t k : budgets) std::printf(" %9.1f", bestAt(row.r, k));
     std::printf("\n");
@@ -140,10 +178,16 @@ int main(int argc, char** argv) {
     << "x" << render.height << "\",\n  \"landmarks\": " << landmarks.size()
     << ",\n  \"unknown_voxels_in_grid\": " << c[1] << ",\n  \"setup_seconds\": "
     << setupSeconds << ",\n  \"seconds_per_evaluation\": " << perEvaluation
+    << ",\n  \"cpu_seconds_per_evaluation\": " << perEvaluationCpu
     << ",\n  \"step\": {\"seconds_median\": " << times[times.size() / 2]
+    << ", \"cpu_seconds_median\": " << cpuTimes[cpuTimes.size() / 2]
     << ", \"seconds_min\": " << times.front() << ", \"evaluations\": " << step.evaluations
     << ", \"best_unknown_voxels\": " << b.unknownVoxels << ", \"best_f_e\": " << b.fE
-    << ", \"starts\": " << step.starts.size() << "},\n  \"methods\": [\n";
+    << ", \"starts\": " << step.starts.size() << "},\n  \"step_80x60\": {\"seconds\": "
+    << stepSmall.seconds << ", \"cpu_seconds\": " << cpuSmall
+    << ", \"evaluations\": " << stepSmall.evaluations
+    << ", \"best_unknown_voxels_at_160x120\": " << bSmall.unknownVoxels
+    << "},\n  \"methods\": [\n";
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const Row& row = rows[i];
     o << "    {\"method\": \"" << row.method << "\", \"evaluations\": " << row.r.evaluations

@@ -1,0 +1,13 @@
+# C++ benchmark programs (HNBV_BUILD_BENCHMARKS=ON); results under benchmarks/results/, figures
+# and how to rerun them in BENCHMARKS.md. Each program is built only when its stages exist.
+
+# nbv: one NBV step and landscapes on the house after one view (needs the render stage's
+# counter factory and the perception stages).
+if(TARGET hnbv::nbv AND TARGET hnbv::scene AND TARGET hnbv::sensor
+   AND EXISTS ${PROJECT_SOURCE_DIR}/cpp/humanoid_nbv/render/factory.cpp)
+  foreach(_bench nbv_step nbv_landscape)
+    add_executable(${_bench} ${_bench}.cpp)
+    target_link_libraries(${_bench} PRIVATE hnbv::nbv hnbv::render hnbv::sensor hnbv::scene
+                                            hnbv::grid hnbv::core)
+  endforeach()
+endif()
