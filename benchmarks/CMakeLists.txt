@@ -1,5 +1,8 @@
-# C++ benchmark programs (HNBV_BUILD_BENCHMARKS=ON); results under benchmarks/results/, figures
-# and how to rerun them in BENCHMARKS.md. Each program is built only when its stages exist.
+# C++ benchmark programs (HNBV_BUILD_BENCHMARKS=ON); each guarded by the stage it needs.
+if(TARGET hnbv::grid)
+  add_executable(carve_benchmark carve_benchmark.cpp)
+  target_link_libraries(carve_benchmark PRIVATE hnbv::grid)
+endif()
 
 # nbv: one NBV step and landscapes on the house after one view (needs the render stage's
 # counter factory and the perception stages).
