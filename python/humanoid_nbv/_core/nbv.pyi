@@ -4,18 +4,12 @@ Next-best-view step: the evaluation function f_e (eq. 1-13), the NEWUOA multi-st
 from __future__ import annotations
 import humanoid_nbv._core.core
 import humanoid_nbv._core.grid
+import humanoid_nbv._core.render
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['CallbackCounter', 'Criterion', 'EvaluationFunction', 'Landscape', 'LandscapeOptions', 'Method', 'NbvParameters', 'NbvSearchResult', 'SearchProgress', 'StartResult', 'TermBreakdown', 'VisibilityCounter', 'compute_landscape', 'search_next_best_view', 'starting_poses']
-class VisibilityCounter:
-    """
-    Interface of the visibility backends (render stage).
-    """
-    @property
-    def backend_name(self) -> str:
-        ...
-class CallbackCounter(VisibilityCounter):
+__all__: list[str] = ['CallbackCounter', 'Criterion', 'EvaluationFunction', 'Landscape', 'LandscapeOptions', 'Method', 'NbvParameters', 'NbvSearchResult', 'SearchProgress', 'StartResult', 'TermBreakdown', 'compute_landscape', 'search_next_best_view', 'starting_poses']
+class CallbackCounter(humanoid_nbv._core.render.VisibilityCounter):
     """
     Visibility counter implemented in Python: `fn(pose: CameraPose)` returns
     (unknown_voxels, unknown_pixels, landmark_pixels) with landmark_pixels a sequence of ints
@@ -607,7 +601,7 @@ class EvaluationFunction:
         """
         Guarded f_e at `pose`.
         """
-    def __init__(self, counter: VisibilityCounter, distance_field: humanoid_nbv._core.grid.DistanceField, landmarks: typing.Any = None, forbidden: typing.Any = None, parameters: NbvParameters = ...) -> None:
+    def __init__(self, counter: humanoid_nbv._core.render.VisibilityCounter, distance_field: humanoid_nbv._core.grid.DistanceField, landmarks: typing.Any = None, forbidden: typing.Any = None, parameters: NbvParameters = ...) -> None:
         """
         landmarks: sequence of objects with position (3,), normal (3,), min_pixels; forbidden: sequence of CameraPose or (6,) vectors.
         """
