@@ -7,6 +7,7 @@
 
 #include "humanoid_nbv/nbv/landscape.h"
 #include "humanoid_nbv/nbv/search.h"
+#include "humanoid_nbv/render/visibility_counter.h"
 #include "raymarch_counter.h"
 #include "window_scene.h"
 
@@ -15,19 +16,31 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// The window scene seen by the exact ray-march counter. Landmarks on (withLandmarks) or off:
+// The render stage's exact CPU ray cast at the scene's 32×24 (cross-checked against this
+// stage's own ray march below).
+std::unique_ptr<VisibilityCounter> raycast(const testing::WindowScene& scene,
+                                           const std::vector<Landmark>& landmarks) {
+  RenderOptions o;
+  o.width = scene.intrinsics.width;
+  o.height = scene.intrinsics.height;
+  return makeVisibilityCounter("raycast", scene.snapshot, landmarks, scene.intrinsics, o);
+}
+
+// The window scene seen by the ray-cast counter. Landmarks on (withLandmarks) or off:
 // without them K_l is constant, so the best f_e is the best N_uv among feasible views.
 struct Problem {
   testing::WindowScene scene;
   DistanceField field{scene.snapshot};
   std::vector<Landmark> landmarks;
-  testing::RayMarchCounter counter;
+  std::unique_ptr<VisibilityCounter> counterPtr;
+  VisibilityCounter& counter;
   NbvParameters parameters;
   // The robot's last view: in front of the wall, off to the side, the window out of view.
   CameraPose current{{-3.0, 1.5, 1.3}, {0.0, 0.0, 0.0}};
   explicit Problem(bool withLandmarks = true)
       : landmarks(withLandmarks ? scene.landmarks : std::vector<Landmark>{}),
-        counter(scene.snapshot, landmarks, scene.intrinsics) {
+        counterPtr(raycast(scene, landmarks)),
+        counter(*counterPtr) {
     parameters.nlmMin = 1.0;
     // The starting pattern is set for the object's size (§II-E: starting poses are chosen
     // manually): the default ring of ±3 m suits the 8 m house; this scene is 2.5 times smaller.
@@ -42,7 +55,8 @@ std::int64_t denseBest(const testing::WindowScene& scene, const DistanceField& f
   std::int64_t best[2] = {0, 0};
   CameraPose poses[2];
   auto work = [&](int t) {
-    testing::RayMarchCounter counter(scene.snapshot, {}, scene.intrinsics);
+    auto counterPtr = raycast(scene, {});
+    VisibilityCounter& counter = *counterPtr;
     std::mt19937_64 rng(1234 + t);
     std::uniform_real_distribution<double> x(-5.0, -0.7), y(-3.0, 3.0), z(p.zMin, p.zMax),
         pitch(p.pitchMin, p.pitchMax), yaw(-kPi / 2, kPi / 2);
@@ -66,6 +80,25 @@ std::int64_t denseBest(const testing::WindowScene& scene, const DistanceField& f
   return best[w];
 }
 
+TEST(Search, RenderRaycastAgreesWithThisStagesRayMarch) {
+  testing::WindowScene scene;
+  testing::RayMarchCounter march(scene.snapshot, scene.landmarks, scene.intrinsics);
+  auto cast = raycast(scene, scene.landmarks);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> x(-5.0, -0.7), y(-3.0, 3.0), z(1.0, 1.6), pitch(-0.4, 0.8),
+      yaw(-1.0, 1.0);
+  int same = 0, seeing = 0;
+  for (int n = 0; n < 200; ++n) {
+    const CameraPose pose({x(rng), y(rng), z(rng)}, {0.0, pitch(rng), yaw(rng)});
+    const VisibilityCounts a = march.count(pose), b = cast->count(pose);
+    seeing += a.unknownVoxels > 0;
+    same += a.unknownVoxels == b.unknownVoxels && a.unknownPixels == b.unknownPixels &&
+            a.landmarkPixels == b.landmarkPixels;
+  }
+  EXPECT_GT(seeing, 20);
+  EXPECT_GE(same, 196);  // pixel-centre ties on voxel edges may differ
+}
+
 TEST(Search, FindsNinetyPercentOfDenseBestWithFivePercentOfEvaluations) {
   Problem pr(/*withLandmarks=*/false);
   CameraPose densePose;
@@ -85,7 +118,7 @@ TEST(Search, FindsNinetyPercentOfDenseBestWithFivePercentOfEvaluations) {
   EXPECT_LT(b.pose.position().x(), 0.0);  // in front of the wall, looking through the window
   EXPECT_EQ(r.starts.size(), pr.parameters.startOffsets.size());
   EXPECT_EQ(r.nonFiniteEvaluations, 0);
-  EXPECT_EQ(r.evaluations, pr.counter.calls() - 1);  // all but the check of the start above
+  EXPECT_EQ(r.evaluations, f.evaluations() - 1);  // all but the check of the start above
   EXPECT_EQ(static_cast<std::int64_t>(r.history.size()) + 1, r.evaluations);
   for (const StartResult& s : r.starts) EXPECT_GE(s.runs, 1);
 }
@@ -265,12 +298,9 @@ TEST(Landscape, OrientationSearchPerPositionAndRanges) {
   EXPECT_EQ(merged.fE, all.fE);
   EXPECT_EQ(merged.yaw, all.yaw);
   // Threads with a counter each give the same arrays.
-  const Landscape threaded = computeLandscapeThreads(
-      [&] {
-        return std::make_unique<testing::RayMarchCounter>(pr.scene.snapshot, pr.scene.landmarks,
-                                                          pr.scene.intrinsics);
-      },
-      pr.field, pr.scene.landmarks, {}, p, xs, ys, 1.3, o, 2);
+  const Landscape threaded =
+      computeLandscapeThreads([&] { return raycast(pr.scene, pr.scene.landmarks); }, pr.field,
+                              pr.scene.landmarks, {}, p, xs, ys, 1.3, o, 2);
   EXPECT_EQ(threaded.fE, all.fE);
   EXPECT_THROW(computeLandscape(f, xs, ys, 1.3, p, o, 4, 9), std::invalid_argument);
   EXPECT_THROW(computeLandscape(f, {}, ys, 1.3, p, o), std::invalid_argument);
