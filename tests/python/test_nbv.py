@@ -179,3 +179,39 @@ def test_an_exception_in_a_python_counter_propagates_from_the_search() -> None:
         nbv.search_next_best_view(f, hn.CameraPose([0.0, 0.0, 1.3], [0, 0, 0]))
     with pytest.raises(KeyError):
         nbv.compute_landscape(f, [0.0], [0.0], 1.3)
+
+
+def _window_snapshot():
+    """A wall with a window (known occupied) hiding an unknown block (see the C++ tests)."""
+    states = np.full((16, 16, 16), 2, np.uint8)
+    states[1:11, 2:14, 1:14] = 0  # free gap behind the wall
+    states[11:15, 2:14, 1:14] = 1  # unknown block
+    states[0, 6:10, 5:8] = 0  # the window
+    return grid.GridSnapshot([0.0, -1.6, 0.0], 0.2, states)
+
+
+def test_search_with_the_render_stage_counter_and_a_recipe_for_worker_processes() -> None:
+    render = pytest.importorskip("humanoid_nbv.render")
+    snapshot = _window_snapshot()
+    intrinsics = hn.core.CameraIntrinsics.from_horizontal_fov(25.0, 32, 24)
+    options = render.RenderOptions(32, 24)
+    counter = render.make_visibility_counter("raycast", snapshot, [], intrinsics, options)
+    params = nbv.NbvParameters(nlm_min=1.0)
+    params.start_offsets = params.start_offsets * np.array([0.5, 0.5, 1, 1, 1, 1])
+    f = nbv.EvaluationFunction(counter, grid.DistanceField(snapshot), [], [], params)
+    current = hn.CameraPose([-3.0, 1.5, 1.3], [0.0, 0.0, 0.0])
+    assert f.evaluate(current).unknown_voxels == 0
+    result = nbv.search_next_best_view(f, current)
+    assert result.breakdown.unknown_voxels >= 55  # the C++ test's dense best is 63
+    assert result.best.position[0] < 0.0
+    # The recipe rebuilds the same function (e.g. in a worker process): same values.
+    recipe = nbv.EvaluationFunctionRecipe(snapshot, [], intrinsics, options, "raycast", [], params)
+    again = pickle.loads(pickle.dumps(recipe))()
+    assert again(result.best) == pytest.approx(f(result.best))
+    land = nbv.compute_landscape_parallel(
+        recipe, [-3.0, -2.0], [0.0, 1.0], 1.3, nbv.NbvParameters(max_restarts=0), processes=2
+    )
+    serial = nbv.compute_landscape(
+        f, [-3.0, -2.0], [0.0, 1.0], 1.3, nbv.NbvParameters(max_restarts=0)
+    )
+    np.testing.assert_array_equal(land.unknown_voxels, serial.unknown_voxels)
