@@ -42,8 +42,8 @@ int main(int argc, char** argv) {
   RenderOptions render;
   render.farPlane = camera.maxRange;
   NbvParameters p;
-  p.landmarkPixelScale = double(render.width * render.height) /
-                         (camera.intrinsics.width * camera.intrinsics.height);
+  p.landmarkPixelScale =
+      double(render.width * render.height) / (camera.intrinsics.width * camera.intrinsics.height);
   p.maxRestarts = 1;
   LandscapeOptions o;  // look at the house centre
   o.lookAt = {0.0, 0.0, 2.0};
@@ -75,8 +75,8 @@ int main(int argc, char** argv) {
     rows.push_back({"raycast", threads, l.seconds, l.totalEvaluations});
   }
   std::ofstream f(out);
-  f << "{\n  \"benchmark\": \"nbv_landscape\",\n  \"positions\": " << n * n
-    << ",\n  \"render\": \"" << render.width << "x" << render.height << "\",\n  \"rows\": [\n";
+  f << "{\n  \"benchmark\": \"nbv_landscape\",\n  \"positions\": " << n * n << ",\n  \"render\": \""
+    << render.width << "x" << render.height << "\",\n  \"rows\": [\n";
   std::printf("%-10s %7s %9s %11s %13s\n", "backend", "threads", "seconds", "evaluations",
               "positions/s");
   for (std::size_t i = 0; i < rows.size(); ++i) {

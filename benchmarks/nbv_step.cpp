@@ -83,8 +83,8 @@ int main(int argc, char** argv) {
 
   NbvParameters defaults;
   // pmin_i was measured at the sensor's 320×240; the counter renders at 160×120.
-  defaults.landmarkPixelScale = double(render.width * render.height) /
-                                (camera.intrinsics.width * camera.intrinsics.height);
+  defaults.landmarkPixelScale =
+      double(render.width * render.height) / (camera.intrinsics.width * camera.intrinsics.height);
   EvaluationFunction f(*counter, field, landmarks, {}, defaults);
 
   // Counter speed alone on this problem.
@@ -118,8 +118,7 @@ int main(int argc, char** argv) {
   RenderOptions small = render;
   small.width = 80;
   small.height = 60;
-  auto smallCounter =
-      makeVisibilityCounter(backend, snapshot, landmarks, camera.intrinsics, small);
+  auto smallCounter = makeVisibilityCounter(backend, snapshot, landmarks, camera.intrinsics, small);
   NbvParameters smallParameters = defaults;
   smallParameters.landmarkPixelScale = defaults.landmarkPixelScale / 4;
   EvaluationFunction fSmall(*smallCounter, field, landmarks, {}, smallParameters);
@@ -128,8 +127,7 @@ int main(int argc, char** argv) {
   const double cpuSmall = threadCpuSeconds() - cSmall;
   const TermBreakdown bSmall = f.evaluate(stepSmall.best);
   std::printf("NBV step at 80x60: %.3f s wall, %.3f s CPU, %ld evaluations, N_uv %ld at 160x120\n",
-              stepSmall.seconds, cpuSmall, long(stepSmall.evaluations),
-              long(bSmall.unknownVoxels));
+              stepSmall.seconds, cpuSmall, long(stepSmall.evaluations), long(bSmall.unknownVoxels));
 
   // Best f_e against evaluations, every method from the same starts.
   struct Row {
@@ -176,24 +174,22 @@ int main(int argc, char** argv) {
   o << "{\n  \"benchmark\": \"nbv_step\",\n  \"scene\": \"house after one view, 0.1 m\",\n"
     << "  \"backend\": \"" << counter->backendName() << "\",\n  \"render\": \"" << render.width
     << "x" << render.height << "\",\n  \"landmarks\": " << landmarks.size()
-    << ",\n  \"unknown_voxels_in_grid\": " << c[1] << ",\n  \"setup_seconds\": "
-    << setupSeconds << ",\n  \"seconds_per_evaluation\": " << perEvaluation
+    << ",\n  \"unknown_voxels_in_grid\": " << c[1] << ",\n  \"setup_seconds\": " << setupSeconds
+    << ",\n  \"seconds_per_evaluation\": " << perEvaluation
     << ",\n  \"cpu_seconds_per_evaluation\": " << perEvaluationCpu
     << ",\n  \"step\": {\"seconds_median\": " << times[times.size() / 2]
     << ", \"cpu_seconds_median\": " << cpuTimes[cpuTimes.size() / 2]
     << ", \"seconds_min\": " << times.front() << ", \"evaluations\": " << step.evaluations
     << ", \"best_unknown_voxels\": " << b.unknownVoxels << ", \"best_f_e\": " << b.fE
-    << ", \"starts\": " << step.starts.size() << "},\n  \"step_80x60\": {\"seconds\": "
-    << stepSmall.seconds << ", \"cpu_seconds\": " << cpuSmall
-    << ", \"evaluations\": " << stepSmall.evaluations
-    << ", \"best_unknown_voxels_at_160x120\": " << bSmall.unknownVoxels
-    << "},\n  \"methods\": [\n";
+    << ", \"starts\": " << step.starts.size()
+    << "},\n  \"step_80x60\": {\"seconds\": " << stepSmall.seconds
+    << ", \"cpu_seconds\": " << cpuSmall << ", \"evaluations\": " << stepSmall.evaluations
+    << ", \"best_unknown_voxels_at_160x120\": " << bSmall.unknownVoxels << "},\n  \"methods\": [\n";
   for (std::size_t i = 0; i < rows.size(); ++i) {
     const Row& row = rows[i];
     o << "    {\"method\": \"" << row.method << "\", \"evaluations\": " << row.r.evaluations
       << ", \"seconds\": " << row.r.seconds << ", \"best_f_e\": " << json(row.r.breakdown.fE)
-      << ", \"best_unknown_voxels\": " << row.r.breakdown.unknownVoxels
-      << ", \"best_f_e_at\": {";
+      << ", \"best_unknown_voxels\": " << row.r.breakdown.unknownVoxels << ", \"best_f_e_at\": {";
     for (std::size_t j = 0; j < budgets.size(); ++j)
       o << (j ? ", " : "") << "\"" << budgets[j] << "\": " << json(bestAt(row.r, budgets[j]));
     o << "}}" << (i + 1 < rows.size() ? "," : "") << "\n";
