@@ -25,17 +25,15 @@ std::vector<int> unite(const std::vector<int>& a, const std::vector<int>& b) {
   return out;
 }
 
-/// The body (link carrying a movable joint) of a frame: capsules on it move with the sole.
+/// Whether a link moves rigidly with a sole: the set of coordinates that move a frame (its
+/// support) identifies its rigid body.
 bool onSoleBody(const RobotModel& m, int link) {
-  auto bodyOf = [&](int l) {
-    // The support of a frame identifies its rigid body: same support ⇒ same chain.
-    return m.frameSupport(l);
-  };
-  return bodyOf(link) == bodyOf(m.leftSoleFrame()) || bodyOf(link) == bodyOf(m.rightSoleFrame());
+  const auto& s = m.frameSupport(link);
+  return s == m.frameSupport(m.leftSoleFrame()) || s == m.frameSupport(m.rightSoleFrame());
 }
 
 double distanceToBox(const Eigen::AlignedBox3d& box, const Eigen::Vector3d& p) {
-  return box.exteriorDistance(p);
+  return box.exteriorDistance(p);  // 0 inside
 }
 
 }  // namespace
@@ -175,9 +173,8 @@ PostureProblem::PostureProblem(const RobotModel& model, const PostureOptions& op
   xUpper_.tail<8>().setOnes();
 
   // Rows.
-  std::vector<int> all(n), qOnly(nq), lambdas(8);
+  std::vector<int> all(n), lambdas(8);
   for (int i = 0; i < n; ++i) all[i] = i;
-  for (int i = 0; i < nq; ++i) qOnly[i] = i;
   for (int i = 0; i < 8; ++i) lambdas[i] = nq + i;
   std::vector<double> lo, hi;
   auto addBlock = [&](const std::string& name, int size) {
@@ -224,7 +221,6 @@ PostureProblem::PostureProblem(const RobotModel& model, const PostureOptions& op
   addBlock("distance_field", static_cast<int>(fieldSamples_.size()));
   for (const Sample& s : fieldSamples_)
     addRow(options_.environmentMargin, kInf, model.frameSupport(caps[s.capsule].linkIndex));
-  (void)qOnly;
   gLower_ = Eigen::Map<Eigen::VectorXd>(lo.data(), lo.size());
   gUpper_ = Eigen::Map<Eigen::VectorXd>(hi.data(), hi.size());
 }
