@@ -163,8 +163,9 @@ half-sitting posture moved to the target position and yaw (paper §II-F).)doc")
           "set_obstacles",
           [](PostureGenerator& g, const py::object& boxes) { g.setObstacles(toObstacles(boxes)); },
           py::arg("boxes"),
-          "Obstacle boxes: an (N, 2, 3) array of (min, max) world corners, m, or a sequence of "
-          "(2, 3) pairs.")
+          "Obstacle boxes (world, m): a sequence of ObstacleBox, or an (N, 2, 3) array of "
+          "(min, max) corners, or a sequence of (2, 3) pairs. Every box blocks the robot, "
+          "whether or not it occludes the view.")
       .def(
           "set_distance_field",
           [](PostureGenerator& g, const DistanceField* field) {

@@ -8,6 +8,7 @@ import humanoid_nbv as hn
 import numpy as np
 import pytest
 from humanoid_nbv import grid, posture, robot
+from humanoid_nbv.core import ObstacleBox
 from humanoid_nbv import posture_targets as pt
 
 
@@ -125,7 +126,7 @@ def test_out_of_reach_targets_fail_with_a_reason(model, generator) -> None:
 
 def test_camera_inside_an_obstacle(model) -> None:
     gen = posture.PostureGenerator(model)
-    gen.set_obstacles([[[0.5, -0.5, 0.0], [1.5, 0.5, 2.0]]])
+    gen.set_obstacles([ObstacleBox([0.5, -0.5, 0.0], [1.5, 0.5, 2.0], occludes_view=False)])
     inside = gen.solve(hn.CameraPose([1.0, 0.0, 1.2], [0, 0, 0]))
     assert not inside.success and inside.reason == "camera inside an obstacle"
     # Next to the box the robot must keep its capsules out of it.

@@ -283,7 +283,7 @@ class PostureGenerator:
         """
     def set_obstacles(self, boxes: typing.Any) -> None:
         """
-        Obstacle boxes: an (N, 2, 3) array of (min, max) world corners, m, or a sequence of (2, 3) pairs.
+        Obstacle boxes (world, m): a sequence of ObstacleBox, or an (N, 2, 3) array of (min, max) corners, or a sequence of (2, 3) pairs. Every box blocks the robot, whether or not it occludes the view.
         """
     def solve(self, target: humanoid_nbv._core.core.CameraPose, start: typing.Any = None) -> PostureResult:
         """
