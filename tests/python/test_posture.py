@@ -8,8 +8,8 @@ import humanoid_nbv as hn
 import numpy as np
 import pytest
 from humanoid_nbv import grid, posture, robot
-from humanoid_nbv.core import ObstacleBox
 from humanoid_nbv import posture_targets as pt
+from humanoid_nbv.core import ObstacleBox
 
 
 @pytest.fixture(scope="module")
