@@ -66,9 +66,9 @@ struct PostureOptions {
   double timeLimit = 0.4;                          ///< s, Ipopt max_cpu_time and a wall clock
   double solverTolerance = 1e-2;                   ///< Ipopt tol (optimality, scaled)
   /// Ipopt's Hessian of the Lagrangian: limited-memory BFGS (default), or the objective's own
-  /// diagonal Hessian given as exact (constraint curvature ignored; fewer linear solves per
-  /// iteration, about twice as fast per solve, but about 1% more failures on the 200-target
-  /// benchmark).
+  /// diagonal Hessian given as exact (constraint curvature ignored: fewer linear solves per
+  /// iteration and a lower median time, but 4-5% failures on the 200-target benchmark against
+  /// none, see BENCHMARKS.md).
   enum class Hessian { LimitedMemory, Objective };
   Hessian hessian = Hessian::LimitedMemory;
   double constraintTolerance = 1e-6;  ///< Ipopt constr_viol_tol (m, rad)
