@@ -10,7 +10,10 @@ import numpy as np
 import pytest
 from humanoid_nbv import robot
 
-pin = pytest.importorskip("pinocchio")
+try:
+    import pinocchio as pin  # PyPI `pin`, a test-only dependency
+except ImportError:  # pragma: no cover - only the Pinocchio comparison needs it
+    pin = None
 
 
 @pytest.fixture(scope="module")
@@ -76,6 +79,8 @@ def _random_configurations(model: robot.RobotModel, count: int, seed: int):
 
 
 def test_kinematics_equal_pinocchio(model: robot.RobotModel) -> None:
+    if pin is None:
+        pytest.skip("pinocchio (PyPI `pin`) is not installed")
     ref = PinocchioReference(model)
     frames = [ref.model.getFrameId(name) for name in model.link_names]
     assert all(f < ref.model.nframes for f in frames)
