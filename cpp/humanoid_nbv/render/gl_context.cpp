@@ -190,33 +190,25 @@ GLBackend defaultGLBackend() {
           concat("environment variable HNBV_GL='", env, "': valid values are 'osmesa' and 'egl'"));
     }
   }
-  // Probe once per process: a 1×1 OSMesa context costs about a millisecond.
+  // Probe once per process (a 1×1 OSMesa context costs about a millisecond); only a success is
+  // remembered, and only while HNBV_GL_DISABLE does not exclude it.
   static std::mutex mutex;
   static int cached = -1;
-  static std::string cachedWhy;
   std::lock_guard<std::mutex> lock(mutex);
-  if (cached < 0) {
-    std::string why;
-    for (GLBackend b : {GLBackend::OSMesa, GLBackend::EGL}) {
-      try {
-        GLContext probe(b, 1, 1);
-        cached = static_cast<int>(b);
-        break;
-      } catch (const std::exception& e) {
-        why += concat(toString(b), ": ", e.what(), "; ");
-      }
-    }
-    if (cached < 0) {
-      cachedWhy = why;
-      cached = 2;
+  if (cached >= 0 && !disabledByEnv(static_cast<GLBackend>(cached)))
+    return static_cast<GLBackend>(cached);
+  std::string why;
+  for (GLBackend b : {GLBackend::OSMesa, GLBackend::EGL}) {
+    try {
+      GLContext probe(b, 1, 1);
+      cached = static_cast<int>(b);
+      return b;
+    } catch (const std::exception& e) {
+      why += concat(toString(b), ": ", e.what(), "; ");
     }
   }
-  if (cached == 2)
-    throw std::runtime_error(
-        concat("no off-screen GL context could be created (tried OSMesa, "
-               "then EGL): ",
-               cachedWhy));
-  return static_cast<GLBackend>(cached);
+  throw std::runtime_error(
+      concat("no off-screen GL context could be created (tried OSMesa, then EGL): ", why));
 }
 
 struct GLContext::Impl {
@@ -384,6 +376,11 @@ void GLContext::makeCurrent() {
 #endif
 #ifdef HNBV_HAVE_EGL
   if (impl_->context != EGL_NO_CONTEXT) {
+    // EGL may still believe this context current (an OSMesa context of this thread took the
+    // shared libglapi dispatch since): eglMakeCurrent would then return early without restoring
+    // the dispatch. Release first when EGL's idea of the current context is this one.
+    if (eglGetCurrentContext() == impl_->context)
+      eglMakeCurrent(impl_->display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
     if (!eglMakeCurrent(impl_->display, EGL_NO_SURFACE, EGL_NO_SURFACE, impl_->context))
       throw std::runtime_error(
           concat("EGL: eglMakeCurrent failed (", eglError(),

@@ -7,7 +7,10 @@
 #include "humanoid_nbv/core/camera_intrinsics.h"
 #include "humanoid_nbv/core/pose.h"
 #include "humanoid_nbv/grid/landmark.h"
+#include "humanoid_nbv/grid/occupancy_grid.h"
 #include "humanoid_nbv/grid/snapshot.h"
+#include "humanoid_nbv/scene/scene.h"
+#include "humanoid_nbv/sensor/stereo.h"
 
 namespace hnbv::test {
 
@@ -80,6 +83,55 @@ inline std::vector<CameraPose> randomPoses(const GridSnapshot& s, int n, unsigne
     if (s.stateAt(c) != VoxelState::Free) continue;
     const double yaw = std::atan2(-c.y(), -c.x()) + jitter(rng);
     out.emplace_back(c, Eigen::Vector3d(roll(rng), pitch(rng), yaw));
+  }
+  return out;
+}
+
+/// The built-in house after one carving: the HRP-2 stereo camera 6 m in front of the door
+/// (0, −9, 1.3) looking at it, one capture carved into an OccupancyGrid at resolution r, ten
+/// landmarks picked from that view.
+struct CarvedHouse {
+  GridSnapshot snapshot;
+  std::vector<Landmark> landmarks;
+  CameraIntrinsics intrinsics;  // the sensor's (320×240, 25° horizontal field of view)
+};
+
+inline CarvedHouse carvedHouse(double r = 0.1) {
+  const Scene scene = builtinScene("house");
+  const StereoCamera camera = StereoCamera::hrp2Default();
+  const StereoSensor sensor(scene, camera);
+  OccupancyGrid grid(OccupancyGrid::regionAround(scene), r);
+  const CameraPose view({0.0, -9.0, 1.3}, {0.0, -0.05, 1.5707963267948966});
+  const PointCloud cloud = sensor.capture(view, 1);
+  grid.carve(cloud);
+  CarvedHouse h;
+  h.landmarks = grid.pickLandmarks(cloud, view, camera.intrinsics, 10, 1, 0, 0);
+  h.snapshot = grid.snapshot();
+  h.intrinsics = camera.intrinsics;
+  return h;
+}
+
+/// Seeded random poses in free space around the snapshot box: 1–7 m outside its footprint at
+/// humanoid head heights (0.8–1.8 m), looking at the box centre give or take 0.25 rad of yaw
+/// and pitch and 0.2 rad of roll, so that the house fills part of the narrow (25°) view.
+inline std::vector<CameraPose> posesAroundBox(const GridSnapshot& s, int n, unsigned seed) {
+  std::mt19937 rng(seed);
+  const Eigen::Vector3d lo = s.origin(), hi = s.upperCorner(), mid = 0.5 * (lo + hi);
+  std::uniform_real_distribution<double> angle(-3.14159265358979, 3.14159265358979), dist(1.0, 7.0),
+      height(0.8, 1.8), jitter(-0.25, 0.25), roll(-0.2, 0.2);
+  std::vector<CameraPose> out;
+  while (static_cast<int>(out.size()) < n) {
+    const double a = angle(rng), d = dist(rng);
+    // A point on the footprint's boundary in direction a, pushed d metres further out.
+    const Eigen::Vector2d half = 0.5 * (hi - lo).head<2>();
+    const Eigen::Vector2d dir(std::cos(a), std::sin(a));
+    const double t = std::min(half.x() / std::max(1e-9, std::abs(dir.x())),
+                              half.y() / std::max(1e-9, std::abs(dir.y())));
+    const Eigen::Vector3d c(mid.x() + (t + d) * dir.x(), mid.y() + (t + d) * dir.y(), height(rng));
+    const Eigen::Vector3d to = Eigen::Vector3d(mid.x(), mid.y(), 2.0) - c;
+    const double yaw = std::atan2(to.y(), to.x()) + jitter(rng);
+    const double pitch = -std::atan2(to.z(), to.head<2>().norm()) + jitter(rng);
+    out.emplace_back(c, Eigen::Vector3d(roll(rng), pitch, yaw));
   }
   return out;
 }
