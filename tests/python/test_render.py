@@ -1,0 +1,182 @@
+"""The visibility counter from Python (issue 4): backends, batch API, id images, errors, and
+several worker processes at once (ParallelCounter)."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+from humanoid_nbv import core, grid, render
+
+
+def _hand_built():
+    """The hand-built grid of tests/cpp/render/test_render.cpp (1 m voxels): unknown A behind
+    the wall W, B in plain view, C partly hidden by O; the camera at the origin looking along
+    +x sees N_uv = 2, 40 unknown pixels and 25 pixels of the landmark (a voxel of W)."""
+    states = np.zeros((20, 20, 20), np.uint8)
+    states[10, 6:10, 7:13] = 2  # W: y ∈ [−4, 0), z ∈ [−3, 3)
+    states[12, 8, 10] = 1  # A
+    states[10, 11, 11] = 1  # B
+    states[12, 14, 11] = 1  # C
+    states[10, 14, 11] = 2  # O
+    snapshot = grid.GridSnapshot([0.0, -10.0, -10.0], 1.0, states)
+    landmark = grid.Landmark(0, [10, 9, 10], [10.5, -0.5, 0.5], [-1.0, 0.0, 0.0])
+    intrinsics = core.CameraIntrinsics(100, 100, 50.0, 50.0, 50.0, 50.0)
+    return snapshot, [landmark], intrinsics, render.RenderOptions(100, 100)
+
+
+def _counters(gl: bool):
+    snapshot, landmarks, intrinsics, options = _hand_built()
+    names = ["raycast", "octomap"]
+    if gl:
+        names += [b for b in ("osmesa", "egl") if render.gl_available(b)]
+    return [
+        render.make_visibility_counter(n, snapshot, landmarks, intrinsics, options) for n in names
+    ]
+
+
+ORIGIN = core.CameraPose([0.0, 0.0, 0.0], [0.0, 0.0, 0.0])
+
+
+def _check_hand_built(counter) -> None:
+    counts = counter.count(ORIGIN)
+    assert counts.unknown_voxels == 2
+    assert counts.unknown_pixels == 40
+    np.testing.assert_array_equal(counts.landmark_pixels, [25])
+    voxels = counter.visible_unknown_voxels(ORIGIN)
+    assert sorted(map(tuple, voxels)) == [(10, 11, 11), (12, 14, 11)]
+    image = counter.render_ids(ORIGIN)
+    assert image.shape == (100, 100) and image.dtype == np.uint32
+    ids = counter.visible_unknown_ids(ORIGIN)
+    unknown_in_image = np.unique(image[image > counter.voxel_ids.landmark_id_count])
+    np.testing.assert_array_equal(unknown_in_image, ids)
+    assert (image == counter.voxel_ids.id_of_landmark(0)).sum() == 25
+    assert image[42, 42] == ids[0]  # row v = 42, column u = 42: B's front face
+
+
+def test_cpu_backends_exact_counts() -> None:
+    for counter in _counters(gl=False):
+        _check_hand_built(counter)
+
+
+@pytest.mark.gl
+def test_gl_backends_exact_counts() -> None:
+    if not render.gl_available():
+        pytest.skip("no off-screen GL context starts here")
+    counters = [c for c in _counters(gl=True) if isinstance(c, render.GLVisibilityCounter)]
+    assert counters
+    for counter in counters:
+        assert counter.backend_name in ("osmesa", "egl")
+        assert "/" in counter.renderer
+        assert counter.face_count > 0 and counter.mesh_bytes > 0
+        _check_hand_built(counter)
+
+
+def _random_poses(n: int, seed: int) -> np.ndarray:
+    rng = np.random.default_rng(seed)
+    poses = np.zeros((n, 6))
+    poses[:, 0] = rng.uniform(-2.0, 2.0, n)
+    poses[:, 1] = rng.uniform(-2.0, 2.0, n)
+    poses[:, 2] = rng.uniform(-1.0, 1.0, n)
+    poses[:, 3] = rng.uniform(-0.2, 0.2, n)
+    poses[:, 4] = rng.uniform(-0.3, 0.3, n)
+    poses[:, 5] = rng.uniform(-0.4, 0.4, n)
+    return poses
+
+
+def test_count_batch_matches_count() -> None:
+    poses = _random_poses(20, 1)
+    for counter in _counters(gl=render.gl_available()):
+        batch = counter.count_batch(poses)
+        assert set(batch) == {"unknown_voxels", "unknown_pixels", "landmark_pixels"}
+        assert batch["unknown_voxels"].shape == (20,)
+        assert batch["landmark_pixels"].shape == (20, 1)
+        assert batch["landmark_pixels"].dtype == np.int32
+        for k in (0, 7, 19):
+            one = counter.count(poses[k])
+            assert batch["unknown_voxels"][k] == one.unknown_voxels
+            assert batch["unknown_pixels"][k] == one.unknown_pixels
+            np.testing.assert_array_equal(batch["landmark_pixels"][k], one.landmark_pixels)
+        assert batch["unknown_voxels"].max() > 0
+        empty = counter.count_batch(np.zeros((0, 6)))
+        assert empty["unknown_voxels"].shape == (0,)
+
+
+@pytest.mark.gl
+def test_gl_agrees_with_raycast_on_random_poses() -> None:
+    if not render.gl_available():
+        pytest.skip("no off-screen GL context starts here")
+    counters = _counters(gl=True)
+    ray = counters[0]
+    poses = _random_poses(30, 2)
+    for gl in counters[2:]:
+        same = sum(
+            np.array_equal(gl.visible_unknown_ids(p), ray.visible_unknown_ids(p)) for p in poses
+        )
+        assert same >= 29, gl.backend_name
+
+
+def test_bad_input_is_a_value_error() -> None:
+    snapshot, landmarks, intrinsics, options = _hand_built()
+    with pytest.raises(ValueError, match="'raycast'.*'octomap'"):
+        render.make_visibility_counter("vulkan", snapshot, landmarks, intrinsics, options)
+    counter = render.RaycastVisibilityCounter(snapshot, landmarks, intrinsics, options)
+    with pytest.raises(ValueError, match=r"poses must have shape \(N, 6\)"):
+        counter.count_batch(np.zeros((3, 5)))
+    with pytest.raises(ValueError, match="near"):
+        render.RenderOptions(near_plane=-1.0)
+    outside = grid.Landmark(0, [50, 0, 0], [0.0, 0.0, 0.0], [1.0, 0.0, 0.0])
+    with pytest.raises(ValueError, match="outside the snapshot"):
+        render.RaycastVisibilityCounter(snapshot, [outside], intrinsics, options)
+
+
+def test_no_gl_is_a_runtime_error_naming_what_was_tried(monkeypatch) -> None:
+    snapshot, landmarks, intrinsics, options = _hand_built()
+    monkeypatch.setenv("HNBV_GL_DISABLE", "osmesa,egl")
+    with pytest.raises(RuntimeError, match="osmesa.*egl"):
+        render.make_visibility_counter("gl", snapshot, landmarks, intrinsics, options)
+    with pytest.raises(RuntimeError, match="HNBV_GL_DISABLE"):
+        render.GLVisibilityCounter(snapshot, landmarks, intrinsics, options, render.GLBackend.EGL)
+    assert not render.gl_available()
+    monkeypatch.delenv("HNBV_GL_DISABLE")
+    monkeypatch.setenv("HNBV_GL", "directx")
+    with pytest.raises(ValueError, match="HNBV_GL"):
+        render.default_gl_backend()
+
+
+def test_mesh_and_ids() -> None:
+    snapshot, landmarks, _, _ = _hand_built()
+    mesh = render.VoxelFaceMesh(snapshot, landmarks)
+    # Free 6-neighbours of every non-free voxel.
+    states = snapshot.states
+    padded = np.pad(states, 1)
+    faces = 0
+    for axis in range(3):
+        for shift in (1, -1):
+            neighbour = np.roll(padded, shift, axis)[1:-1, 1:-1, 1:-1]
+            faces += int(((states != 0) & (neighbour == 0)).sum())
+    assert mesh.face_count == faces
+    ids = mesh.ids
+    assert ids.landmark_id_count == 1
+    assert ids.unknown_count == 3  # A, B and C all touch free space
+    voxels = ids.voxels_of_ids(np.arange(1, ids.id_count))
+    np.testing.assert_array_equal(
+        ids.ids_of_voxels(snapshot, voxels), np.arange(1, ids.id_count, dtype=np.uint32)
+    )
+
+
+@pytest.mark.gl
+@pytest.mark.slow
+def test_parallel_counter_matches_one_counter() -> None:
+    if not render.gl_available():
+        pytest.skip("no off-screen GL context starts here")
+    snapshot, landmarks, intrinsics, options = _hand_built()
+    poses = _random_poses(64, 3)
+    single = render.make_visibility_counter("gl", snapshot, landmarks, intrinsics, options)
+    expected = single.count_batch(poses)
+    with render.ParallelCounter(snapshot, landmarks, intrinsics, options, workers=2) as pool:
+        assert pool.backend_name in ("osmesa", "egl")
+        got = pool.count_batch(poses)
+        for key, value in expected.items():
+            np.testing.assert_array_equal(got[key], value)
+        one = pool.count(poses[5])
+        assert one["unknown_voxels"][0] == expected["unknown_voxels"][5]
