@@ -329,13 +329,14 @@ Backends: 'osmesa' and 'egl' (GL renders of the faces bordering free space, ids 
 
   py::class_<VoxelIds>(m, "VoxelIds", R"doc(
 Id numbering of one snapshot, shared by every backend: 0 = nothing / known occupied; 1 … L =
-landmark voxels (landmarks sharing a voxel share an id); then one id per unknown voxel bordering
-free space, in C order of its linear index.
+landmark voxels (landmarks sharing a voxel share an id); an unknown voxel with linear index n
+(C order, GridSnapshot) has id L + 1 + n.
 )doc")
       .def_property_readonly("id_count", &VoxelIds::idCount, "Largest id + 1.")
       .def_property_readonly("landmark_id_count", &VoxelIds::landmarkIdCount)
-      .def_property_readonly("unknown_count", &VoxelIds::unknownCount,
-                             "Border unknown voxels (ids landmark_id_count + 1 …).")
+      .def_property_readonly("unknown_id_base", &VoxelIds::unknownIdBase,
+                             "Id of unknown voxel 0: unknown voxel with linear index n has id "
+                             "unknown_id_base + n.")
       .def("id_of_landmark", &VoxelIds::idOfLandmark, py::arg("landmark"))
       .def(
           "voxels_of_ids",
@@ -351,7 +352,7 @@ free space, in C order of its linear index.
             auto w = out.mutable_unchecked<1>();
             for (Eigen::Index n = 0; n < rows.rows(); ++n) {
               const int i = int(rows(n, 0)), j = int(rows(n, 1)), k = int(rows(n, 2));
-              w(n) = s.contains(i, j, k) ? ids.idOfVoxel(s.index(i, j, k)) : 0u;
+              w(n) = s.contains(i, j, k) ? ids.idOfVoxel(s.index(i, j, k), s.state(i, j, k)) : 0u;
             }
             return out;
           },
@@ -364,7 +365,9 @@ blocks: what the GL backends draw. Memory grows with the border, not with the vo
 )doc")
       .def(py::init<const GridSnapshot&, const std::vector<Landmark>&>(), py::arg("snapshot"),
            py::arg("landmarks") = std::vector<Landmark>{})
-      .def_property_readonly("face_count", &VoxelFaceMesh::faceCount)
+      .def_property_readonly("face_count", &VoxelFaceMesh::faceCount, "Quads (merged).")
+      .def_readonly("voxel_faces", &VoxelFaceMesh::voxelFaces,
+                    "Voxel faces bordering free space (before merging).")
       .def_property_readonly("block_count",
                              [](const VoxelFaceMesh& mesh) { return mesh.blocks.size(); })
       .def_property_readonly("byte_size", &VoxelFaceMesh::byteSize, "Bytes held.")

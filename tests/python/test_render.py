@@ -154,14 +154,15 @@ def test_mesh_and_ids() -> None:
         for shift in (1, -1):
             neighbour = np.roll(padded, shift, axis)[1:-1, 1:-1, 1:-1]
             faces += int(((states != 0) & (neighbour == 0)).sum())
-    assert mesh.face_count == faces
     ids = mesh.ids
     assert ids.landmark_id_count == 1
-    assert ids.unknown_count == 3  # A, B and C all touch free space
-    voxels = ids.voxels_of_ids(np.arange(1, ids.id_count))
-    np.testing.assert_array_equal(
-        ids.ids_of_voxels(snapshot, voxels), np.arange(1, ids.id_count, dtype=np.uint32)
-    )
+    assert mesh.voxel_faces == faces and mesh.face_count <= faces
+    assert ids.id_count == 2 + states.size
+    unknown = np.argwhere(states == 1)
+    got = ids.ids_of_voxels(snapshot, unknown)
+    flat = np.ravel_multi_index(unknown.T, states.shape)
+    np.testing.assert_array_equal(got, ids.unknown_id_base + flat)
+    np.testing.assert_array_equal(ids.voxels_of_ids(got.astype(np.int64)), unknown)
 
 
 @pytest.mark.gl

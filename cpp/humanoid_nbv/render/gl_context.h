@@ -49,7 +49,7 @@ GLBackend defaultGLBackend();
   X(glCreateShader) X(glShaderSource) X(glCompileShader) X(glGetShaderiv)                    \
   X(glGetShaderInfoLog) X(glDeleteShader) X(glCreateProgram) X(glAttachShader)               \
   X(glLinkProgram) X(glGetProgramiv) X(glGetProgramInfoLog) X(glUseProgram)                  \
-  X(glDeleteProgram) X(glGetUniformLocation) X(glUniform1f) X(glUniform1i) X(glUniform3f)                 \
+  X(glDeleteProgram) X(glGetUniformLocation) X(glUniform1f) X(glUniform1i) X(glUniform3i) X(glUniform3f)                 \
   X(glUniformMatrix3fv) X(glUniformMatrix4fv) X(glVertexAttribIPointer)                      \
   X(glEnableVertexAttribArray) X(glGenVertexArrays) X(glBindVertexArray)                     \
   X(glDeleteVertexArrays)

@@ -39,52 +39,64 @@ Matrix4dCol projection(const CameraIntrinsics& k, double n, double f) {
   return p;
 }
 
-// Vertex stage: drops back faces exactly (the eye must lie on the free side of the face's
+// Vertex stage: drops back faces exactly (the eye must lie on the free side of the quad's
 // plane), grows each quad by `margin` lattice units in its plane, so that the rasteriser's
 // sub-pixel vertex snapping (1/256 pixel in llvmpipe) cannot lose a pixel centre that the true
-// face covers, and passes the in-plane coordinates relative to the face's square on.
+// rectangle covers, and passes on the in-plane coordinates in voxels from the rectangle's
+// first voxel, the rectangle's extents, and how ids advance across it.
 const char* kVertexShader = R"glsl(
 #version 330
-layout(location = 0) in ivec4 corner;  // lattice corner xyz, w = direction | (corner - voxel) << 3
+layout(location = 0) in ivec4 corner;  // lattice xyz, w = info (voxel_face_mesh.h)
 layout(location = 1) in uint id;
 uniform mat4 latticeToClip;
 uniform vec3 eye;  // lattice units
 uniform float margin;
-out vec2 square;  // (0, 0)-(1, 1) on the true face, perspective-correct
+uniform ivec3 linearStride;  // id step per voxel along x, y, z (unknown rectangles)
+out vec2 square;  // voxels from the rectangle's corner, perspective-correct
 flat out uint faceId;
+flat out ivec2 extent;
+flat out ivec2 stride;  // id steps along the two in-plane axes, 0 for a single-id quad
 void main() {
-  int d = corner.w & 7;
+  int info = corner.w;
+  int d = info & 7;
   int a = d >> 1;
-  ivec3 c = ivec3((corner.w >> 3) & 1, (corner.w >> 4) & 1, (corner.w >> 5) & 1);
+  int b = a == 0 ? 1 : (a == 1 ? 2 : 0);
+  int c = a == 0 ? 2 : (a == 1 ? 0 : 1);
+  ivec3 bits = ivec3((info >> 3) & 1, (info >> 4) & 1, (info >> 5) & 1);
+  extent = ivec2(((info >> 7) & 15) + 1, ((info >> 11) & 15) + 1);
+  stride = ((info >> 6) & 1) != 0 ? ivec2(linearStride[b], linearStride[c]) : ivec2(0);
   float plane = float(corner[a]);
   bool front = (d & 1) == 0 ? eye[a] > plane : eye[a] < plane;
-  vec3 grow = margin * vec3(2 * c - 1);
+  vec3 grow = margin * vec3(2 * bits - 1);
   grow[a] = 0.0;
-  vec3 s = vec3(c) + grow;  // position in the voxel's unit cube
-  square = a == 0 ? s.yz : (a == 1 ? s.zx : s.xy);
+  square = vec2(float(bits[b] * extent.x) + grow[b], float(bits[c] * extent.y) + grow[c]);
   faceId = id;
   gl_Position = front ? latticeToClip * vec4(vec3(corner.xyz) + grow, 1.0)
                       : vec4(2.0, 2.0, 2.0, 1.0);  // outside the clip volume: dropped
 }
 )glsl";
 
-// Fragment stage: keeps the pixel only if its centre lies on the true unit square (within
+// Fragment stage: keeps the pixel only if its centre lies on the true rectangle (within
 // 2e-5 voxel), from the interpolated plane coordinates (float, from unsnapped positions): the
-// ray cast's own test. Inside the tolerance band both faces of an edge may claim a pixel;
-// the depth test then keeps the nearer (or, coplanar, the first drawn).
+// ray cast's own test; the voxel under the centre gives the id. Inside the tolerance band both
+// faces of an edge may claim a pixel; the depth test keeps the nearer (or, coplanar, the first
+// drawn).
 const char* kFragmentShader = R"glsl(
 #version 330
 in vec2 square;
 flat in uint faceId;
+flat in ivec2 extent;
+flat in ivec2 stride;
 layout(location = 0) out vec4 colour;
 void main() {
-  // The tolerance closes cracks where two faces meet: their interpolations round
+  // The tolerance closes cracks where two quads meet: their interpolations round
   // independently, so a centre on the shared edge could fall outside both.
   const float eps = 2e-5;
-  if (any(lessThan(square, vec2(-eps))) || any(greaterThanEqual(square, vec2(1.0 + eps))))
+  if (any(lessThan(square, vec2(-eps))) || any(greaterThanEqual(square, vec2(extent) + eps)))
     discard;
-  colour = vec4(uvec4(faceId & 255u, (faceId >> 8) & 255u, (faceId >> 16) & 255u,
-                      faceId >> 24)) / 255.0;
+  ivec2 cell = clamp(ivec2(floor(square)), ivec2(0), extent - 1);
+  uint id = faceId + uint(cell.x * stride.x + cell.y * stride.y);
+  colour = vec4(uvec4(id & 255u, (id >> 8) & 255u, (id >> 16) & 255u, id >> 24)) / 255.0;
 }
 )glsl";
 
@@ -163,6 +175,8 @@ GLVisibilityCounter::GLVisibilityCounter(const GridSnapshot& snapshot,
   frontToBack_ =
       !(std::getenv("HNBV_GL_ORDER") && std::string(std::getenv("HNBV_GL_ORDER")) == "0");
   gl.glUniform1f(gl.glGetUniformLocation(program_, "margin"), exact_ ? kMargin : 0.0f);
+  gl.glUniform3i(gl.glGetUniformLocation(program_, "linearStride"), mesh_.dims.y() * mesh_.dims.z(),
+                 mesh_.dims.z(), 1);
   gl.glGenVertexArrays(1, &vertexArray_);
   gl.glBindVertexArray(vertexArray_);
   gl.glGenBuffers(1, &vertexBuffer_);

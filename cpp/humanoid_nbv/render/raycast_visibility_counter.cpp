@@ -132,7 +132,7 @@ std::int64_t RaycastVisibilityCounter::castPixel(const CameraPose& pose, double 
 VisibilityCounts RaycastVisibilityCounter::count(const CameraPose& pose) {
   tally_.begin();
   castAll(pose, [&](int, int, std::int64_t index) {
-    if (index >= 0) tally_.add(ids_.idOfVoxel(index));
+    if (index >= 0) tally_.add(ids_.idOfVoxel(index, stateOf(index)));
   });
   return tally_.result();
 }
@@ -149,7 +149,8 @@ IdImage RaycastVisibilityCounter::renderIds(const CameraPose& pose) {
   image.ids.assign(static_cast<std::size_t>(image.width) * image.height, 0u);
   castAll(pose, [&](int u, int v, std::int64_t index) {
     if (index >= 0)
-      image.ids[static_cast<std::size_t>(v) * image.width + u] = ids_.idOfVoxel(index);
+      image.ids[static_cast<std::size_t>(v) * image.width + u] =
+          ids_.idOfVoxel(index, stateOf(index));
   });
   return image;
 }
@@ -239,7 +240,7 @@ void OctomapVisibilityCounter::castAll(const CameraPose& pose, Visit visit) cons
 VisibilityCounts OctomapVisibilityCounter::count(const CameraPose& pose) {
   tally_.begin();
   castAll(pose, [&](int, int, std::int64_t index) {
-    if (index >= 0) tally_.add(ids_.idOfVoxel(index));
+    if (index >= 0) tally_.add(ids_.idOfVoxel(index, stateOf(index)));
   });
   return tally_.result();
 }
@@ -256,7 +257,8 @@ IdImage OctomapVisibilityCounter::renderIds(const CameraPose& pose) {
   image.ids.assign(static_cast<std::size_t>(image.width) * image.height, 0u);
   castAll(pose, [&](int u, int v, std::int64_t index) {
     if (index >= 0)
-      image.ids[static_cast<std::size_t>(v) * image.width + u] = ids_.idOfVoxel(index);
+      image.ids[static_cast<std::size_t>(v) * image.width + u] =
+          ids_.idOfVoxel(index, stateOf(index));
   });
   return image;
 }

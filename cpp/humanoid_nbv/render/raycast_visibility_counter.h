@@ -48,6 +48,7 @@ class RaycastVisibilityCounter : public VisibilityCounter {
   std::int64_t cast(const Eigen::Vector3d& eye, const Eigen::Vector3d& direction, double tNear,
                     double tFar) const;
 
+  VoxelState stateOf(std::int64_t index) const { return snapshot_.states()[index]; }
   GridSnapshot snapshot_;
   CameraIntrinsics intrinsics_;
   RenderOptions options_;
@@ -89,6 +90,7 @@ class OctomapVisibilityCounter : public VisibilityCounter {
   template <typename Visit>
   void castAll(const CameraPose& pose, Visit visit) const;
 
+  VoxelState stateOf(std::int64_t index) const { return states_[index]; }
   Eigen::Vector3d origin_;
   double resolution_;
   Eigen::Vector3i dims_;

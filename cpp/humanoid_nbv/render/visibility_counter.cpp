@@ -52,33 +52,14 @@ VoxelIds::VoxelIds(const GridSnapshot& snapshot, const std::vector<Landmark>& la
       landmarkIds_.push_back(static_cast<std::uint32_t>(it - landmarkIdVoxels_.begin()) + 1);
     }
   }
-  std::vector<std::int64_t> sortedLandmarks = landmarkIdVoxels_;
-  std::sort(sortedLandmarks.begin(), sortedLandmarks.end());
-  const Eigen::Vector3i n = snapshot.dims();
-  const auto& states = snapshot.states();
-  for (int i = 0; i < n.x(); ++i)
-    for (int j = 0; j < n.y(); ++j)
-      for (int k = 0; k < n.z(); ++k) {
-        const std::int64_t index = snapshot.index(i, j, k);
-        if (states[index] != VoxelState::Unknown || !snapshot.isBorder(i, j, k)) continue;
-        if (std::binary_search(sortedLandmarks.begin(), sortedLandmarks.end(), index)) continue;
-        unknownVoxels_.push_back(index);
-      }
-  requireArg(unknownVoxels_.size() + landmarkIdVoxels_.size() < 0xFFFFFFF0u,
-             "too many border unknown voxels for 32-bit ids: ", unknownVoxels_.size());
-}
-
-std::uint32_t VoxelIds::idOfVoxel(std::int64_t index) const {
-  for (std::size_t n = 0; n < landmarkIdVoxels_.size(); ++n)
-    if (landmarkIdVoxels_[n] == index) return static_cast<std::uint32_t>(n + 1);
-  auto it = std::lower_bound(unknownVoxels_.begin(), unknownVoxels_.end(), index);
-  if (it == unknownVoxels_.end() || *it != index) return 0;
-  return 1 + landmarkIdCount() + static_cast<std::uint32_t>(it - unknownVoxels_.begin());
+  requireArg(snapshot.size() + static_cast<std::int64_t>(landmarks.size()) < 0xFFFFFFF0ll,
+             "snapshot too large for 32-bit voxel ids: ", snapshot.size(), " voxels");
+  voxelCount_ = static_cast<std::uint32_t>(snapshot.size());
 }
 
 std::int64_t VoxelIds::voxelOfId(std::uint32_t id) const {
   if (isLandmarkId(id)) return landmarkIdVoxels_[id - 1];
-  if (isUnknownId(id)) return unknownVoxels_[id - 1 - landmarkIdCount()];
+  if (isUnknownId(id)) return static_cast<std::int64_t>(id - unknownIdBase());
   return -1;
 }
 
@@ -91,8 +72,7 @@ Eigen::Vector3i VoxelIds::voxelCoordsOfId(std::uint32_t id) const {
 }
 
 std::size_t VoxelIds::byteSize() const {
-  return sizeof(*this) + unknownVoxels_.capacity() * sizeof(std::int64_t) +
-         landmarkIdVoxels_.capacity() * sizeof(std::int64_t) +
+  return sizeof(*this) + landmarkIdVoxels_.capacity() * sizeof(std::int64_t) +
          landmarkIds_.capacity() * sizeof(std::uint32_t);
 }
 

@@ -54,45 +54,53 @@ struct IdImage {
 };
 
 /// The id numbering shared by every backend of one snapshot: landmark voxels first (one id per
-/// distinct voxel, landmarks sharing a voxel share it; a landmark takes precedence over the
-/// voxel's state), then every unknown voxel bordering free space in C order of its linear
-/// index. Memory grows with the border, not with the volume.
+/// distinct voxel, 1 … L; landmarks sharing a voxel share it; a landmark takes precedence over
+/// the voxel's state), then every unknown voxel: id = 1 + L + its linear index
+/// (GridSnapshot::index), an affine function of (i, j, k), so that the GL backend can draw a
+/// whole rectangle of unknown faces as one quad and compute each pixel's id in the shader.
 class VoxelIds {
  public:
   VoxelIds() = default;
-  /// Throws std::invalid_argument if a landmark's voxel is outside the snapshot.
+  /// Throws std::invalid_argument if a landmark's voxel is outside the snapshot or the ids do
+  /// not fit in 32 bits.
   VoxelIds(const GridSnapshot& snapshot, const std::vector<Landmark>& landmarks);
 
   /// Largest id + 1 (ids are 0 … idCount() − 1).
-  std::uint32_t idCount() const {
-    return 1 + landmarkIdCount() + static_cast<std::uint32_t>(unknownVoxels_.size());
-  }
+  std::uint32_t idCount() const { return 1 + landmarkIdCount() + voxelCount_; }
   std::uint32_t landmarkIdCount() const {
     return static_cast<std::uint32_t>(landmarkIdVoxels_.size());
   }
   std::size_t landmarkCount() const { return landmarkIds_.size(); }
-  std::size_t unknownCount() const { return unknownVoxels_.size(); }
   bool isLandmarkId(std::uint32_t id) const { return id >= 1 && id <= landmarkIdCount(); }
   bool isUnknownId(std::uint32_t id) const { return id > landmarkIdCount() && id < idCount(); }
   /// The id of landmark number `landmark` (index in the landmark list).
   std::uint32_t idOfLandmark(std::size_t landmark) const { return landmarkIds_[landmark]; }
-  /// Id of the voxel with linear index `index` (GridSnapshot::index): 0 when the voxel is
-  /// neither a landmark nor a border unknown voxel. O(log n).
-  std::uint32_t idOfVoxel(std::int64_t index) const;
+  /// Id of the voxel with linear index `index` and state `state`: its landmark id, else
+  /// 1 + L + index when unknown, else 0.
+  std::uint32_t idOfVoxel(std::int64_t index, VoxelState state) const {
+    for (std::size_t n = 0; n < landmarkIdVoxels_.size(); ++n)
+      if (landmarkIdVoxels_[n] == index) return static_cast<std::uint32_t>(n + 1);
+    return state == VoxelState::Unknown ? 1 + landmarkIdCount() + static_cast<std::uint32_t>(index)
+                                        : 0u;
+  }
+  /// The id that unknown voxel `index` gets when it is not a landmark.
+  std::uint32_t unknownIdBase() const { return 1 + landmarkIdCount(); }
   /// Linear voxel index of a non-zero id; −1 for 0 or an id out of range.
   std::int64_t voxelOfId(std::uint32_t id) const;
   /// Voxel coordinates (i, j, k) of a non-zero id (std::invalid_argument for 0 or out of range).
   Eigen::Vector3i voxelCoordsOfId(std::uint32_t id) const;
+  /// Linear index of landmark id `id` (1 … L).
+  std::int64_t landmarkVoxel(std::uint32_t id) const { return landmarkIdVoxels_[id - 1]; }
   /// Bytes held.
   std::size_t byteSize() const;
 
-  /// Adds landmark pixel counts from per-id counts (ids 1 … landmarkIdCount()).
+  /// Landmark pixel counts from per-id counts (ids 1 … landmarkIdCount()).
   void landmarkPixelsFromIdCounts(const std::vector<std::int32_t>& perId,
                                   std::vector<std::int32_t>& out) const;
 
  private:
   Eigen::Vector3i dims_ = Eigen::Vector3i::Zero();
-  std::vector<std::int64_t> unknownVoxels_;     // sorted linear indices, id = 1 + L + rank
+  std::uint32_t voxelCount_ = 0;
   std::vector<std::int64_t> landmarkIdVoxels_;  // linear index of landmark id (1 + n)
   std::vector<std::uint32_t> landmarkIds_;      // per landmark in the list: its id
 };

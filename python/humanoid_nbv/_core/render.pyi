@@ -98,8 +98,8 @@ class VisibilityCounts:
 class VoxelIds:
     """
     Id numbering of one snapshot, shared by every backend: 0 = nothing / known occupied; 1 … L =
-    landmark voxels (landmarks sharing a voxel share an id); then one id per unknown voxel bordering
-    free space, in C order of its linear index.
+    landmark voxels (landmarks sharing a voxel share an id); an unknown voxel with linear index n
+    (C order, GridSnapshot) has id L + 1 + n.
     """
     def id_of_landmark(self, landmark: int) -> int:
         ...
@@ -120,9 +120,9 @@ class VoxelIds:
     def landmark_id_count(self) -> int:
         ...
     @property
-    def unknown_count(self) -> int:
+    def unknown_id_base(self) -> int:
         """
-        Border unknown voxels (ids landmark_id_count + 1 …).
+        Id of unknown voxel 0: unknown voxel with linear index n has id unknown_id_base + n.
         """
 class VoxelFaceMesh:
     """
@@ -141,10 +141,17 @@ class VoxelFaceMesh:
         """
     @property
     def face_count(self) -> int:
-        ...
+        """
+        Quads (merged).
+        """
     @property
     def ids(self) -> VoxelIds:
         ...
+    @property
+    def voxel_faces(self) -> int:
+        """
+        Voxel faces bordering free space (before merging).
+        """
 class VisibilityCounter:
     """
     Interface of every backend, bound to one snapshot and its landmarks. Poses: CameraPose or

@@ -302,13 +302,19 @@ TEST(RenderIds, NumberingAndMesh) {
   const VoxelFaceMesh mesh(s, landmarks);
   const VoxelIds& ids = mesh.ids;
   EXPECT_EQ(ids.landmarkCount(), landmarks.size());
-  EXPECT_EQ(ids.unknownCount() + ids.landmarkIdCount(), s.borderVoxels(VoxelState::Unknown).size() +
-                                                            landmarks.size() -
-                                                            0 /* landmarks are occupied here */);
-  for (std::uint32_t id = 1; id < ids.idCount(); ++id)
-    ASSERT_EQ(ids.idOfVoxel(ids.voxelOfId(id)), id);
+  EXPECT_EQ(ids.idCount(), 1 + ids.landmarkIdCount() + s.size());
+  for (const Eigen::Vector3i& v : s.borderVoxels(VoxelState::Unknown)) {
+    const std::int64_t index = s.index(v.x(), v.y(), v.z());
+    const std::uint32_t id = ids.idOfVoxel(index, VoxelState::Unknown);
+    ASSERT_TRUE(ids.isUnknownId(id));
+    ASSERT_EQ(ids.voxelOfId(id), index);
+    ASSERT_EQ(ids.voxelCoordsOfId(id), v);
+  }
+  for (std::size_t n = 0; n < landmarks.size(); ++n)
+    EXPECT_EQ(ids.voxelCoordsOfId(ids.idOfLandmark(n)), landmarks[n].voxel);
   EXPECT_EQ(ids.voxelOfId(0), -1);
-  // Faces: one per (non-free voxel, free 6-neighbour) pair.
+  EXPECT_EQ(ids.idOfVoxel(0, VoxelState::Occupied), 0u);
+  // Faces: one per (non-free voxel, free 6-neighbour) pair, merged into fewer quads.
   std::size_t faces = 0;
   const int off[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
   for (int i = 0; i < s.dims().x(); ++i)
@@ -317,15 +323,19 @@ TEST(RenderIds, NumberingAndMesh) {
         if (s.state(i, j, k) != VoxelState::Free)
           for (const auto& o : off)
             faces += s.state(i + o[0], j + o[1], k + o[2]) == VoxelState::Free;
-  EXPECT_EQ(mesh.faceCount(), faces);
-  // Memory follows the border: a solid unknown block 8× the volume has 4× the faces.
+  EXPECT_EQ(mesh.voxelFaces, faces);
+  EXPECT_LT(mesh.faceCount(), faces / 4);
+  // Memory follows the border: a solid unknown block 8× the volume has 4× the faces, in 8 × 8
+  // rectangles per block side.
   const GridSnapshot small =
-      GridSnapshot::filled({0, 0, 1}, 0.1, {10, 10, 10}, VoxelState::Unknown);
+      GridSnapshot::filled({0, 0, 1}, 0.1, {16, 16, 16}, VoxelState::Unknown);
   const GridSnapshot large =
-      GridSnapshot::filled({0, 0, 1}, 0.1, {20, 20, 20}, VoxelState::Unknown);
+      GridSnapshot::filled({0, 0, 1}, 0.1, {32, 32, 32}, VoxelState::Unknown);
   const VoxelFaceMesh a(small, {}), b(large, {});
-  EXPECT_EQ(a.faceCount(), 600u);
-  EXPECT_EQ(b.faceCount(), 2400u);
+  EXPECT_EQ(a.voxelFaces, 6u * 16 * 16);
+  EXPECT_EQ(b.voxelFaces, 6u * 32 * 32);
+  EXPECT_EQ(a.faceCount(), 6u * 4);
+  EXPECT_EQ(b.faceCount(), 6u * 16);
   EXPECT_LT(double(b.byteSize()) / double(a.byteSize()), 4.5);
 }
 
