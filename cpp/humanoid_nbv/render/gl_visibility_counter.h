@@ -14,12 +14,20 @@ namespace hnbv {
 /// GL backend of VisibilityCounter. Builds the face mesh of `snapshot` once (snapshot and
 /// landmarks are not kept), owns one GL context of the render size and uploads the mesh to it.
 ///
-/// Rendering: lattice-unit short vertices, flat RGBA8 id colours, depth test (24 bits, near
-/// and far planes per pose: RenderOptions, far clamped to the box), back faces culled, no
-/// dithering/blending/multisampling, so every pixel holds exactly the id of the face whose
-/// interior covers its centre. Per pose, 8³ blocks outside the frustum and block/direction
-/// groups facing away are not submitted. Thread-safe (calls are serialised), but see
-/// GLContext about threads: for both cores use processes (ParallelCounter in Python).
+/// Rendering (GLSL 3.30, compatibility context): lattice-unit short vertices, 24-bit depth test
+/// with per-pose near/far planes (RenderOptions; far clamped to the box). Exactness: llvmpipe
+/// snaps vertices to 1/256 pixel, which alone made 3 % of random poses disagree with the ray
+/// cast by a voxel seen through one pixel; so the vertex stage drops back faces exactly (eye
+/// against the face plane) and grows every quad by 0.1 voxel, and the fragment stage keeps a
+/// pixel only if the interpolated (unsnapped) in-plane coordinates of its centre fall on the
+/// true rectangle (tolerance 2e-5 voxel, which closes cracks between quads) and computes the
+/// id of the voxel under it (unknown rectangles: VoxelIds' affine numbering). Measured: 99 and
+/// 100 of 100 house poses identical to the ray cast; the differing pixels lie within 1/4000
+/// pixel of a face edge (ties). HNBV_GL_EXACT=0 turns the test off (for measurements only).
+/// Per pose, 8³ blocks outside the frustum and block/direction groups facing away are not
+/// submitted, and blocks go front to back so that the depth test rejects hidden fragments
+/// early. Thread-safe (calls are serialised), but see GLContext about threads: for both cores
+/// use processes (ParallelCounter in Python).
 class GLVisibilityCounter : public VisibilityCounter {
  public:
   /// `intrinsics`: the full sensor intrinsics, rescaled to options' resolution.
