@@ -14,3 +14,8 @@ if(TARGET hnbv::nbv AND TARGET hnbv::scene AND TARGET hnbv::sensor
                                             hnbv::grid hnbv::core)
   endforeach()
 endif()
+
+if(TARGET hnbv::render)
+  add_executable(render_bench render_bench.cpp)
+  target_link_libraries(render_bench PRIVATE hnbv::render)
+endif()
