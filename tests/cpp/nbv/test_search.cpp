@@ -7,6 +7,7 @@
 
 #include "humanoid_nbv/nbv/landscape.h"
 #include "humanoid_nbv/nbv/search.h"
+#include "humanoid_nbv/render/visibility_counter.h"
 #include "raymarch_counter.h"
 #include "window_scene.h"
 
@@ -15,20 +16,35 @@ namespace {
 
 constexpr double kPi = 3.14159265358979323846;
 
-// The window scene seen by the exact ray-march counter. Landmarks on (withLandmarks) or off:
+// The render stage's exact CPU ray cast at the scene's 32×24 (cross-checked against this
+// stage's own ray march below).
+std::unique_ptr<VisibilityCounter> raycast(const testing::WindowScene& scene,
+                                           const std::vector<Landmark>& landmarks) {
+  RenderOptions o;
+  o.width = scene.intrinsics.width;
+  o.height = scene.intrinsics.height;
+  return makeVisibilityCounter("raycast", scene.snapshot, landmarks, scene.intrinsics, o);
+}
+
+// The window scene seen by the ray-cast counter. Landmarks on (withLandmarks) or off:
 // without them K_l is constant, so the best f_e is the best N_uv among feasible views.
 struct Problem {
   testing::WindowScene scene;
   DistanceField field{scene.snapshot};
   std::vector<Landmark> landmarks;
-  testing::RayMarchCounter counter;
+  std::unique_ptr<VisibilityCounter> counterPtr;
+  VisibilityCounter& counter;
   NbvParameters parameters;
   // The robot's last view: in front of the wall, off to the side, the window out of view.
   CameraPose current{{-3.0, 1.5, 1.3}, {0.0, 0.0, 0.0}};
   explicit Problem(bool withLandmarks = true)
       : landmarks(withLandmarks ? scene.landmarks : std::vector<Landmark>{}),
-        counter(scene.snapshot, landmarks, scene.intrinsics) {
+        counterPtr(raycast(scene, landmarks)),
+        counter(*counterPtr) {
     parameters.nlmMin = 1.0;
+    // The starting pattern is set for the object's size (§II-E: starting poses are chosen
+    // manually): the default ring of ±3 m suits the 8 m house; this scene is 2.5 times smaller.
+    for (Vector6d& o : parameters.startOffsets) o.head<2>() *= 0.5;
   }
 };
 
@@ -39,7 +55,8 @@ std::int64_t denseBest(const testing::WindowScene& scene, const DistanceField& f
   std::int64_t best[2] = {0, 0};
   CameraPose poses[2];
   auto work = [&](int t) {
-    testing::RayMarchCounter counter(scene.snapshot, {}, scene.intrinsics);
+    auto counterPtr = raycast(scene, {});
+    VisibilityCounter& counter = *counterPtr;
     std::mt19937_64 rng(1234 + t);
     std::uniform_real_distribution<double> x(-5.0, -0.7), y(-3.0, 3.0), z(p.zMin, p.zMax),
         pitch(p.pitchMin, p.pitchMax), yaw(-kPi / 2, kPi / 2);
@@ -63,6 +80,25 @@ std::int64_t denseBest(const testing::WindowScene& scene, const DistanceField& f
   return best[w];
 }
 
+TEST(Search, RenderRaycastAgreesWithThisStagesRayMarch) {
+  testing::WindowScene scene;
+  testing::RayMarchCounter march(scene.snapshot, scene.landmarks, scene.intrinsics);
+  auto cast = raycast(scene, scene.landmarks);
+  std::mt19937_64 rng(7);
+  std::uniform_real_distribution<double> x(-5.0, -0.7), y(-3.0, 3.0), z(1.0, 1.6), pitch(-0.4, 0.8),
+      yaw(-1.0, 1.0);
+  int same = 0, seeing = 0;
+  for (int n = 0; n < 200; ++n) {
+    const CameraPose pose({x(rng), y(rng), z(rng)}, {0.0, pitch(rng), yaw(rng)});
+    const VisibilityCounts a = march.count(pose), b = cast->count(pose);
+    seeing += a.unknownVoxels > 0;
+    same += a.unknownVoxels == b.unknownVoxels && a.unknownPixels == b.unknownPixels &&
+            a.landmarkPixels == b.landmarkPixels;
+  }
+  EXPECT_GT(seeing, 20);
+  EXPECT_GE(same, 196);  // pixel-centre ties on voxel edges may differ
+}
+
 TEST(Search, FindsNinetyPercentOfDenseBestWithFivePercentOfEvaluations) {
   Problem pr(/*withLandmarks=*/false);
   CameraPose densePose;
@@ -82,7 +118,7 @@ TEST(Search, FindsNinetyPercentOfDenseBestWithFivePercentOfEvaluations) {
   EXPECT_LT(b.pose.position().x(), 0.0);  // in front of the wall, looking through the window
   EXPECT_EQ(r.starts.size(), pr.parameters.startOffsets.size());
   EXPECT_EQ(r.nonFiniteEvaluations, 0);
-  EXPECT_EQ(r.evaluations, pr.counter.calls() - 1);  // all but the check of the start above
+  EXPECT_EQ(r.evaluations, f.evaluations() - 1);  // all but the check of the start above
   EXPECT_EQ(static_cast<std::int64_t>(r.history.size()) + 1, r.evaluations);
   for (const StartResult& s : r.starts) EXPECT_GE(s.runs, 1);
 }
@@ -141,7 +177,9 @@ TEST(Search, ForbiddenPoseAtTheOptimumMovesTheResultAway) {
   EXPECT_LE(plain(kept.best), plain(first.best) + 1e-6);
   // The same local search with the large δ does move away.
   EvaluationFunction strong(pr.counter, pr.field, {}, {first.best}, pr.parameters);
-  const NbvSearchResult away = searchNextBestView(strong, first.best, local);
+  NbvParameters localStrong = pr.parameters;
+  localStrong.startOffsets = {Vector6d::Zero()};
+  const NbvSearchResult away = searchNextBestView(strong, first.best, localStrong);
   EXPECT_GT(poseL1Distance(away.best, first.best), 0.5);
   EXPECT_LT(away.breakdown.weightedF, 5.0);
 }
@@ -260,12 +298,9 @@ TEST(Landscape, OrientationSearchPerPositionAndRanges) {
   EXPECT_EQ(merged.fE, all.fE);
   EXPECT_EQ(merged.yaw, all.yaw);
   // Threads with a counter each give the same arrays.
-  const Landscape threaded = computeLandscapeThreads(
-      [&] {
-        return std::make_unique<testing::RayMarchCounter>(pr.scene.snapshot, pr.scene.landmarks,
-                                                          pr.scene.intrinsics);
-      },
-      pr.field, pr.scene.landmarks, {}, p, xs, ys, 1.3, o, 2);
+  const Landscape threaded =
+      computeLandscapeThreads([&] { return raycast(pr.scene, pr.scene.landmarks); }, pr.field,
+                              pr.scene.landmarks, {}, p, xs, ys, 1.3, o, 2);
   EXPECT_EQ(threaded.fE, all.fE);
   EXPECT_THROW(computeLandscape(f, xs, ys, 1.3, p, o, 4, 9), std::invalid_argument);
   EXPECT_THROW(computeLandscape(f, {}, ys, 1.3, p, o), std::invalid_argument);
@@ -283,9 +318,9 @@ TEST(Search, StartingPatternTurnsWithTheCurrentYaw) {
   const std::vector<CameraPose> starts = startingPoses(current, p);
   ASSERT_EQ(starts.size(), 5u);
   EXPECT_TRUE(starts[0].vector().isApprox(current.vector()));
-  // Offset (1.5, 0) = 1.5 m forward = +y in the world.
-  EXPECT_TRUE(starts[1].position().isApprox(Eigen::Vector3d(1.0, 3.5, 1.3), 1e-12));
-  EXPECT_TRUE(starts[3].position().isApprox(Eigen::Vector3d(-0.5, 2.0, 1.3), 1e-12));  // left
+  // Offset (3, 0) = 3 m forward = +y in the world.
+  EXPECT_TRUE(starts[1].position().isApprox(Eigen::Vector3d(1.0, 5.0, 1.3), 1e-12));
+  EXPECT_TRUE(starts[3].position().isApprox(Eigen::Vector3d(-2.0, 2.0, 1.3), 1e-12));  // left
   EXPECT_NEAR(starts[1].yaw(), kPi / 2, 1e-12);
   Vector6d turn = Vector6d::Zero();
   turn[5] = 0.5;
@@ -293,9 +328,32 @@ TEST(Search, StartingPatternTurnsWithTheCurrentYaw) {
   EXPECT_NEAR(startingPoses(current, p)[0].yaw(), kPi / 2 + 0.5, 1e-12);
 }
 
+TEST(Search, UsesItsParametersAndRestoresTheFunctions) {
+  testing::FixedCounter counter;
+  counter.counts.unknownVoxels = 10;
+  counter.counts.unknownPixels = 100;
+  DistanceField none;
+  NbvParameters own;
+  EvaluationFunction f(counter, none, {}, {}, own);
+  NbvParameters p = own;
+  p.lambdaP = 0.5;  // a term parameter: must act during the search
+  p.startOffsets = {Vector6d::Zero()};
+  p.maxRestarts = 0;
+  const NbvSearchResult r = searchNextBestView(f, CameraPose({0, 0, 1.3}, {0, 0, 0}), p);
+  EXPECT_NEAR(r.breakdown.weightedPixels, -50.0, 1e-12);
+  EXPECT_EQ(f.parameters().lambdaP, 0.0);  // restored
+  NbvParameters bad = p;
+  bad.zMin = 5.0;
+  EXPECT_THROW(searchNextBestView(f, CameraPose({0, 0, 1.3}, {0, 0, 0}), bad),
+               std::invalid_argument);
+  EXPECT_EQ(f.parameters().zMin, own.zMin);
+}
+
 TEST(Search, AgreementTolerances) {
   NbvParameters p;
   const CameraPose a({0, 0, 1.3}, {0, 0, kPi - 0.001});
+  p.positionAgreement = 0.02;
+  p.angleAgreement = 0.01;
   EXPECT_TRUE(posesAgree(a, CameraPose({0.01, 0, 1.3}, {0, 0, -kPi + 0.001}), p));  // wrapped
   EXPECT_FALSE(posesAgree(a, CameraPose({0.03, 0, 1.3}, {0, 0, kPi - 0.001}), p));
   EXPECT_FALSE(posesAgree(a, CameraPose({0, 0, 1.3}, {0.02, 0, kPi - 0.001}), p));
