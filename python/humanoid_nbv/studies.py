@@ -169,14 +169,23 @@ def _render_intrinsics(sensor_intrinsics: Any, width: int, height: int):
     return RenderOptions(width, height).render_intrinsics(sensor_intrinsics)
 
 
-def _make_counter(backend: str, snapshot: Any, landmarks: list, intrinsics: Any, w: int, h: int):
+def _make_counter(
+    backend: str,
+    snapshot: Any,
+    landmarks: list,
+    intrinsics: Any,
+    w: int,
+    h: int,
+    far_plane: float = 0.0,
+):
     try:
         from .render import RenderOptions, make_visibility_counter
     except ImportError as error:  # the render stage is not built into this extension
         raise RuntimeError(
             "humanoid_nbv was built without the render stage (no visibility counter)"
         ) from error
-    return make_visibility_counter(backend, snapshot, landmarks, intrinsics, RenderOptions(w, h))
+    options = RenderOptions(w, h, far_plane=float(far_plane))  # far 0: no limit
+    return make_visibility_counter(backend, snapshot, landmarks, intrinsics, options)
 
 
 def make_evaluation_function(setup: CarvingSetup, carved: CarvedScene | None = None):
@@ -316,6 +325,8 @@ class RunOptions:
         start_distance, start_height: the first view, on the -x side of the object facing it, m.
         posture: solve a whole-body posture for each NBV (Ipopt; a failure forbids the pose).
         max_posture_failures: failures per step before the run stops.
+        min_expected_gain: the run stops ("no expected gain") when the NBV sees fewer unknown
+            voxels than this (N_uv of the best pose).
     """
 
     resolution: float = 0.1
@@ -330,6 +341,7 @@ class RunOptions:
     start_height: float = 1.3
     posture: bool = False
     max_posture_failures: int = 3
+    min_expected_gain: float = 1.0
 
     @classmethod
     def from_dict(cls, values: Mapping[str, Any] | None) -> RunOptions:
@@ -442,6 +454,8 @@ def modeling_run(
             camera.intrinsics,
             opts.render_width,
             opts.render_height,
+            # N_uv counts only what the sensor can measure: voxels within its range (m).
+            far_plane=camera.max_range,
         )
         field = DistanceField(snapshot)
         f = EvaluationFunction(counter, field, landmarks, forbidden, params)
@@ -449,6 +463,8 @@ def modeling_run(
         for _ in range(opts.max_posture_failures + 1):
             result = search_next_best_view(f, pose)
             evaluations += int(result.evaluations)
+            if result.breakdown.unknown_voxels < opts.min_expected_gain:
+                break
             if generator is None:
                 next_pose = result.best
                 break
@@ -462,7 +478,8 @@ def modeling_run(
             forbidden.append(result.best)
             f.add_forbidden(result.best)
         if next_pose is None:
-            stop = "posture failures"
+            gain = result.breakdown.unknown_voxels < opts.min_expected_gain
+            stop = "no expected gain" if gain else "posture failures"
             break
         pose = next_pose
     return ModelingRun(
