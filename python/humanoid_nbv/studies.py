@@ -639,6 +639,8 @@ def sweep(
         options: RunOptions fields by name, the same for every task.
         executor: any concurrent.futures.Executor (e.g. dask.distributed's
             ``Client.get_executor()``); default :func:`default_executor`, shut down at the end.
+            Its workers start by 'forkserver' or 'spawn': a script calling sweep() needs the
+            usual ``if __name__ == "__main__":`` guard (notebooks do not).
         cache_dir: one JSON file per finished task, ``<task_key>.json``; tasks found there are
             not run again (an interrupted sweep resumes). None: no cache.
         task: a module-level (picklable) function with run_task's signature returning a dict.
