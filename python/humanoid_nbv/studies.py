@@ -49,6 +49,7 @@ __all__ = [
     "make_evaluation_function",
     "parameter_grid",
     "modeling_run",
+    "modeling_task",
     "run_task",
     "sweep",
     "task_key",
@@ -507,6 +508,67 @@ def run_task(
     (OUTCOME_COLUMNS and ``coverage_curve``, one value per view; ``views_to_coverage`` is None
     when the target was not reached). Module-level, so it pickles to worker processes."""
     return modeling_run(scene, parameters, seed, options).outcomes()
+
+
+def modeling_task(
+    parameters: Mapping[str, Any],
+    scene: str,
+    seed: int,
+    options: Mapping[str, Any] | None = None,
+) -> dict[str, Any]:
+    """The unit of work of :func:`sweep` on the modeling stage's run API
+    (``humanoid_nbv.modeling.run_modeling`` with a ``RunConfig``), in a temporary output folder,
+    without pictures. `parameters`: NbvParameters fields (the config's "nbv" section); `options`:
+    the config's other sections by name ("modeling", "posture", "observable", "camera").
+
+    Returns the same outcome keys as :func:`run_task` (coverage = the run log's
+    coverage_observable; ``views_to_coverage`` against the config's coverage_target). Raises
+    RuntimeError when the modeling stage is not built in. Written against the modeling
+    branch's API of 2026-12-14 (not yet merged when this was written): see the tests.
+    """
+    import tempfile
+
+    try:
+        from . import modeling
+
+        RunConfig, run = modeling.RunConfig, modeling.run_modeling
+    except (ImportError, AttributeError) as error:
+        raise RuntimeError(
+            "the modeling stage's run API (humanoid_nbv.modeling.run_modeling) is not built in: "
+            "use studies.run_task"
+        ) from error
+    sections = dict(options or {})
+    unknown = sorted(set(sections) - {"modeling", "posture", "observable", "camera"})
+    if unknown:
+        raise ValueError(f"unknown modeling_task option section(s) {unknown}")
+    start = time.perf_counter()
+    config = RunConfig(
+        scene=scene,
+        seed=int(seed),
+        modeling=dict(sections.get("modeling", {})),
+        nbv=dict(parameters),
+        posture=dict(sections.get("posture", {})),
+        observable=dict(sections.get("observable", {})),
+        camera=dict(sections.get("camera", {})),
+        pictures=False,
+    )
+    with tempfile.TemporaryDirectory(prefix="hnbv_task_") as out:
+        log = run(config, out, progress=False).log
+    views = log["views"]
+    summary = log["result"] or {}
+    target = float(log["config"]["modeling"]["coverage_target"])
+    curve = [float(v["coverage_observable"]) for v in views]
+    reached = [i + 1 for i, c in enumerate(curve) if c >= target]
+    return {
+        "views": len(views),
+        "views_to_coverage": reached[0] if reached else None,
+        "final_coverage": float(summary.get("coverage_observable", curve[-1] if curve else 0.0)),
+        "posture_failures": int(summary.get("posture_failures", 0)),
+        "nbv_evaluations": int(summary.get("nbv_evaluations", 0)),
+        "stop_reason": summary.get("stop_reason"),
+        "seconds": time.perf_counter() - start,
+        "coverage_curve": curve,
+    }
 
 
 @functools.lru_cache(maxsize=1)

@@ -223,3 +223,64 @@ def test_plot_grid_of_a_snapshot_still_works() -> None:
     snapshot = grid.GridSnapshot([0.0, 0.0, 0.0], 0.5, np.ones((4, 4, 4), np.uint8))
     assert plots.plot_grid(snapshot, slices=[1]).axes
     assert nbv.NbvParameters.from_dict({}).delta == pytest.approx(5.0)
+
+
+class _FakeRunResult:
+    def __init__(self, log):
+        self.log = log
+
+
+class _FakeModeling:
+    """Stands in for humanoid_nbv.modeling (the modeling branch's run API) to check the mapping
+    of modeling_task; the real stage is exercised below when it is built in."""
+
+    class RunConfig:
+        def __init__(self, **kwargs):
+            self.__dict__.update(kwargs)
+
+    seen: list = []
+
+    @classmethod
+    def run_modeling(cls, config, out, progress=True):
+        cls.seen.append((config, os.path.isdir(out), progress))
+        views = [{"coverage_observable": c} for c in (0.3, 0.7, 0.96)]
+        return _FakeRunResult(
+            {
+                "config": {"modeling": {"coverage_target": 0.95}},
+                "views": views,
+                "result": {
+                    "coverage_observable": 0.96,
+                    "posture_failures": 2,
+                    "nbv_evaluations": 1234,
+                    "stop_reason": "coverage",
+                },
+            }
+        )
+
+
+def test_modeling_task_maps_the_run_log(monkeypatch) -> None:
+    monkeypatch.setattr(hn, "modeling", _FakeModeling, raising=False)
+    monkeypatch.setitem(__import__("sys").modules, "humanoid_nbv.modeling", _FakeModeling)
+    row = studies.modeling_task({"eta": 0.1}, "small", 3, {"modeling": {"max_views": 4}})
+    config, had_folder, progress = _FakeModeling.seen[-1]
+    assert config.scene == "small" and config.seed == 3 and config.nbv == {"eta": 0.1}
+    assert config.modeling == {"max_views": 4} and config.pictures is False
+    assert had_folder and progress is False
+    assert row["views"] == 3 and row["views_to_coverage"] == 3 and row["final_coverage"] == 0.96
+    assert row["posture_failures"] == 2 and row["stop_reason"] == "coverage"
+    assert set(studies.OUTCOME_COLUMNS) <= set(row)
+    with pytest.raises(ValueError, match="option section"):
+        studies.modeling_task({}, "small", 0, {"max_views": 4})
+
+
+@pytest.mark.skipif(
+    not hasattr(getattr(hn, "modeling", None), "RunConfig"), reason="no modeling run API"
+)
+def test_modeling_task_on_the_modeling_stage() -> None:
+    options = {
+        "modeling": {"max_views": 2, "render_width": 32, "render_height": 24},
+        "observable": {"position_spacing": 2.0, "heights": 1},
+    }
+    row = studies.modeling_task(_RUN_PARAMETERS, "small", 0, options)
+    assert 1 <= row["views"] <= 2 and 0.0 <= row["final_coverage"] <= 1.0
+    assert len(row["coverage_curve"]) == row["views"]
