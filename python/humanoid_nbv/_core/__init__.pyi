@@ -9,6 +9,7 @@ from . import grid
 from . import nbv
 from . import robot
 from . import posture
-__all__: list[str] = ['core', 'grid', 'nbv', 'posture', 'robot', 'scene', 'sensor']
+from . import render
+__all__: list[str] = ['core', 'grid', 'nbv', 'posture', 'render', 'robot', 'scene', 'sensor']
 __pybind11_version__: tuple[int, int, int]
 __version__: str = '0.1.0'
