@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The main job, set-up included (README command 1): install humanoid_nbv into .venv, then run
-# `humanoid-nbv` with the given arguments (default: the built-in demonstration).
+# `humanoid-nbv` with the given arguments (default: the modeling run on the built-in house into runs/house).
 set -euo pipefail
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$repo"
@@ -9,6 +9,6 @@ bash scripts/setup.sh
 source .venv/bin/activate
 python -m pip install --no-build-isolation --no-deps -q . -Cbuild-dir=build/wheel
 if [ $# -eq 0 ]; then
-  set -- demo
+  set -- model --scene house --out runs/house
 fi
 exec humanoid-nbv "$@"

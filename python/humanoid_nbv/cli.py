@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import sys
 from collections.abc import Sequence
+from pathlib import Path
 
 import numpy as np
 
@@ -22,6 +23,39 @@ def _cmd_demo(args: argparse.Namespace) -> int:
     print(pose)
     print("view direction (world):", pose.view_direction())
     print("head-to-world transform:\n", pose.matrix())
+    return 0
+
+
+def _cmd_model(args: argparse.Namespace) -> int:
+    from . import modeling
+
+    params = modeling.load_parameter_file(args.params) if args.params else {}
+    if args.max_views is not None and args.max_views < 1:
+        raise CliError(f"--max-views must be >= 1, got {args.max_views}")
+    config = modeling.RunConfig(
+        scene=args.scene,
+        robot_urdf=args.robot,
+        camera_frame=args.camera_frame,
+        left_sole=args.left_sole,
+        right_sole=args.right_sole,
+        seed=args.seed,
+        modeling=dict(params.get("modeling", {})),
+        nbv=dict(params.get("nbv", {})),
+        posture=dict(params.get("posture", {})),
+        observable=dict(params.get("observable", {})),
+        camera=dict(params.get("camera", {})),
+        pictures=not args.no_pictures,
+    )
+    if args.max_views is not None:
+        config.modeling["max_views"] = args.max_views
+    if args.backend is not None:
+        config.modeling["backend"] = args.backend
+    out = args.out or f"runs/{Path(args.scene).stem}"
+    # Build once up front so that bad input fails before any file is written.
+    modeling.build_session(config)
+    result = modeling.run_modeling(config, out, resume=args.resume, progress=not args.quiet)
+    print(modeling.summary_table(result.log))
+    print(f"wrote {Path(out) / 'run_log.json'} (and grids/, views/, coverage.png, montage.png)")
     return 0
 
 
@@ -44,6 +78,70 @@ def build_parser() -> argparse.ArgumentParser:
     demo.add_argument("--pitch", type=float, default=0.1, help="pitch, rad, positive looks down")
     demo.add_argument("--yaw", type=float, default=0.0, help="yaw, rad")
     demo.set_defaults(func=_cmd_demo)
+
+    model = sub.add_parser(
+        "model",
+        help="model an object autonomously (the paper's simulation, §III-B)",
+        formatter_class=argparse.RawDescriptionHelpFormatter,
+        description="""\
+Model an object autonomously: view after view the robot's stereo camera carves an
+occupancy grid, the NEWUOA next-best-view search picks the next camera pose, and the
+whole-body posture generator makes the robot reach it (a pose it cannot reach becomes a
+forbidden pose and the search runs again). Stops at the coverage target, when the expected
+gain is too small, or at the view budget.
+
+Writes into --out (default runs/<scene>):
+  run_log.json        every view: poses, posture, predicted/revealed unknown, coverage,
+                      posture attempts and reasons, timings (schema: docs/run_log.md)
+  grids/view_NN.bt    the grid after each view (OctoMap, view it with octovis)
+  views/view_NN.png   each view: known voxels blue, unknown green, robot and frustum
+  coverage.png        coverage against views;  montage.png  all views and the model
+  checkpoint/         state after the last view, for --resume""",
+        epilog="""\
+examples:
+  humanoid-nbv model                                 # the built-in house -> runs/house
+  humanoid-nbv model --scene small --max-views 4 --out runs/small
+  humanoid-nbv model --scene my_statue.stl --params params.toml
+  humanoid-nbv model --out runs/house --resume       # continue an interrupted run
+
+parameter file (JSON or TOML), every section optional, e.g. params.toml:
+  [modeling]   # max_views, coverage_target, min_expected_gain, landmarks_per_view,
+               # max_posture_attempts, resolution, roi_margin, render_width, render_height
+  coverage_target = 0.9
+  [nbv]        # NbvParameters: lambda_*, z_min, z_max, d_min, pitch_min, ... (nbv/parameters.h)
+  d_min = 0.7
+  [posture]    # PostureOptions (posture/posture_problem.h)
+  [camera]     # baseline, min_range, max_range, width, height, fov_deg
+  [observable] # position_spacing, heights, reach (how "observable" voxels are sampled)""",
+    )
+    model.add_argument(
+        "--scene",
+        default="house",
+        help="built-in scene (house, house_obstacle, sculpture, small) or a mesh file "
+        "(.obj/.ply/.stl, metres, placed on the ground); default house",
+    )
+    model.add_argument("--out", default=None, help="output folder (default runs/<scene>)")
+    model.add_argument(
+        "--robot", default=None, help="robot URDF file (default: the shipped HRP-2-like robot)"
+    )
+    model.add_argument("--camera-frame", default=None, help="URDF frame of the head camera")
+    model.add_argument("--left-sole", default=None, help="URDF frame of the left sole")
+    model.add_argument("--right-sole", default=None, help="URDF frame of the right sole")
+    model.add_argument("--params", default=None, help="parameter file (.json or .toml), see below")
+    model.add_argument("--seed", type=int, default=1, help="random seed (default 1)")
+    model.add_argument("--max-views", type=int, default=None, help="view budget (default 12)")
+    model.add_argument(
+        "--backend",
+        default=None,
+        choices=["auto", "gl", "osmesa", "egl", "raycast", "octomap"],
+        help="visibility counter for N_uv (default auto: GL, else the exact CPU ray cast)",
+    )
+    model.add_argument(
+        "--resume", action="store_true", help="continue the run in --out from its last view"
+    )
+    model.add_argument("--no-pictures", action="store_true", help="skip the PNG pictures")
+    model.add_argument("--quiet", action="store_true", help="no progress bars")
+    model.set_defaults(func=_cmd_model)
     return parser
 
 
@@ -53,8 +151,16 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         return int(args.func(args))
     except (CliError, ValueError, OSError) as error:
-        print(f"humanoid-nbv: error: {error}", file=sys.stderr)
+        message = " ".join(str(error).split())
+        print(f"humanoid-nbv: error: {message}", file=sys.stderr)
         return 2
+    except RuntimeError as error:
+        message = " ".join(str(error).split())
+        print(f"humanoid-nbv: error: {message}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        print("humanoid-nbv: interrupted (resume with --resume)", file=sys.stderr)
+        return 130
 
 
 if __name__ == "__main__":

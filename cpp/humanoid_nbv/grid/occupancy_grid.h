@@ -130,6 +130,9 @@ class OccupancyGrid {
                                       double pminFraction = 0.5);
   /// Every landmark picked by this grid, in order (persists across views; not saved in files).
   const std::vector<Landmark>& landmarks() const { return landmarks_; }
+  /// Replaces the landmark list (a resumed session restores the landmarks of its checkpoint so
+  /// that pickLandmarks() excludes the same voxels as in an uninterrupted run).
+  void setLandmarks(std::vector<Landmark> landmarks) { landmarks_ = std::move(landmarks); }
 
   /// Writes the octree: ".bt" OctoMap binary (max-likelihood free/occupied, viewable in
   /// octovis) or ".ot" (full log-odds). Other extensions → std::invalid_argument; a file that

@@ -1,0 +1,3 @@
+hnbv_add_stage(modeling SOURCES session.cpp
+               DEPS hnbv::posture hnbv::robot hnbv::nbv hnbv::render hnbv::grid hnbv::sensor
+                    hnbv::scene hnbv::core)

@@ -1,0 +1,447 @@
+#include "humanoid_nbv/modeling/session.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <thread>
+#include <unordered_set>
+
+#include "humanoid_nbv/core/check.h"
+#include "humanoid_nbv/grid/distance_field.h"
+#include "humanoid_nbv/nbv/evaluation.h"
+#include "humanoid_nbv/render/visibility_counter.h"
+#include "humanoid_nbv/sensor/ray_caster.h"
+
+namespace hnbv {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+
+using Clock = std::chrono::steady_clock;
+
+double since(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+std::uint64_t splitMix(std::uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
+std::unique_ptr<VisibilityCounter> makeCounter(const std::string& backend,
+                                               const GridSnapshot& snapshot,
+                                               const std::vector<Landmark>& landmarks,
+                                               const CameraIntrinsics& intrinsics, int width,
+                                               int height, std::string& used) {
+  RenderOptions render;
+  render.width = width;
+  render.height = height;
+  if (backend == "auto") {
+    try {
+      auto counter = makeVisibilityCounter("gl", snapshot, landmarks, intrinsics, render);
+      used = counter->backendName();
+      return counter;
+    } catch (const std::runtime_error&) {
+      auto counter = makeVisibilityCounter("raycast", snapshot, landmarks, intrinsics, render);
+      used = counter->backendName();
+      return counter;
+    }
+  }
+  auto counter = makeVisibilityCounter(backend, snapshot, landmarks, intrinsics, render);
+  used = counter->backendName();
+  return counter;
+}
+
+}  // namespace
+
+std::uint64_t viewSeed(std::uint64_t seed, int view, int stage) {
+  return splitMix(splitMix(splitMix(seed) ^ static_cast<std::uint64_t>(view)) ^
+                  (static_cast<std::uint64_t>(stage) << 32));
+}
+
+void ModelingOptions::validate() const {
+  requireArg(std::isfinite(resolution) && resolution > 0, "resolution must be > 0 m, got ",
+             resolution);
+  requireArg(std::isfinite(roiMargin) && roiMargin >= 0, "roi_margin must be >= 0 m, got ",
+             roiMargin);
+  requireArg(landmarksPerView >= 0, "landmarks_per_view must be >= 0, got ", landmarksPerView);
+  requireArg(std::isfinite(landmarkMinPixelsFraction) && landmarkMinPixelsFraction > 0,
+             "landmark_min_pixels_fraction must be > 0, got ", landmarkMinPixelsFraction);
+  requireArg(maxViews >= 1, "max_views must be >= 1, got ", maxViews);
+  requireArg(std::isfinite(coverageTarget) && coverageTarget > 0 && coverageTarget <= 1,
+             "coverage_target must be in (0, 1], got ", coverageTarget);
+  requireArg(std::isfinite(minExpectedGain) && minExpectedGain >= 0,
+             "min_expected_gain must be >= 0, got ", minExpectedGain);
+  requireArg(maxPostureAttempts >= 1, "max_posture_attempts must be >= 1, got ",
+             maxPostureAttempts);
+  std::vector<std::string> names = visibilityBackendNames();
+  names.push_back("auto");
+  requireArg(std::find(names.begin(), names.end(), backend) != names.end(), "unknown backend '",
+             backend, "' (choose one of auto, gl, osmesa, egl, raycast, octomap)");
+  requireArg(renderWidth > 0 && renderHeight > 0 && renderWidth <= 4096 && renderHeight <= 4096,
+             "render size must be positive (at most 4096), got ", renderWidth, "x", renderHeight);
+}
+
+void ObservableOptions::validate() const {
+  requireArg(std::isfinite(positionSpacing) && positionSpacing > 0,
+             "position_spacing must be > 0 m, got ", positionSpacing);
+  requireArg(heights >= 1, "heights must be >= 1, got ", heights);
+  requireArg(std::isfinite(reach) && reach >= 0, "reach must be >= 0 m, got ", reach);
+  requireArg(pointsPerVoxel == 1 || pointsPerVoxel == 9, "points_per_voxel must be 1 or 9, got ",
+             pointsPerVoxel);
+}
+
+std::vector<std::uint8_t> computeObservableSurface(const Scene& scene,
+                                                   const SurfaceGroundTruth& truth,
+                                                   const StereoCamera& camera,
+                                                   const NbvParameters& nbv,
+                                                   const ObservableOptions& options) {
+  options.validate();
+  camera.validate();
+  nbv.validate();
+  const RayCaster caster(scene, true);
+  const Eigen::Vector3i dims = truth.dims();
+  const double r = truth.resolution();
+  const Eigen::Vector3d origin = truth.origin();
+  const Eigen::Vector3d upper = origin + r * dims.cast<double>();
+
+  // Free-space test of camera positions: distance to the object's intersected voxels.
+  std::vector<VoxelState> states(truth.intersectedMask().size(), VoxelState::Free);
+  for (std::size_t i = 0; i < states.size(); ++i)
+    if (truth.intersectedMask()[i]) states[i] = VoxelState::Occupied;
+  const GridSnapshot solid(origin, r, dims, std::move(states));
+  const DistanceField field(solid, DistanceField::Obstacles::Occupied, false);
+
+  std::vector<Eigen::Vector3d> positions;
+  const Eigen::Vector2d centre = 0.5 * (origin.head<2>() + upper.head<2>());
+  const int hx = static_cast<int>(
+      std::ceil((0.5 * (upper.x() - origin.x()) + options.reach) / options.positionSpacing));
+  const int hy = static_cast<int>(
+      std::ceil((0.5 * (upper.y() - origin.y()) + options.reach) / options.positionSpacing));
+  for (int h = 0; h < options.heights; ++h) {
+    const double z = options.heights == 1
+                         ? 0.5 * (nbv.zMin + nbv.zMax)
+                         : nbv.zMin + (nbv.zMax - nbv.zMin) * h / (options.heights - 1);
+    for (int ix = -hx; ix <= hx; ++ix)
+      for (int iy = -hy; iy <= hy; ++iy) {
+        const Eigen::Vector3d c(centre.x() + ix * options.positionSpacing,
+                                centre.y() + iy * options.positionSpacing, z);
+        if (field.distance(c) < nbv.dMin) continue;
+        bool nearObstacle = false;
+        for (const ObstacleBox& o : scene.obstacles)
+          if (o.box.exteriorDistance(c) < nbv.dMin) nearObstacle = true;
+        if (nearObstacle) continue;
+        const Eigen::Vector3i v = solid.voxelOf(c);
+        if (solid.contains(v.x(), v.y(), v.z()) &&
+            !truth.exteriorMask()[solid.index(v.x(), v.y(), v.z())])
+          continue;  // enclosed by the object
+        positions.push_back(c);
+      }
+  }
+
+  const double vfov = camera.intrinsics.verticalFovDeg() * kPi / 180.0;
+  const double elevMin = nbv.pitchMin - 0.5 * vfov, elevMax = nbv.pitchMax + 0.5 * vfov;
+  const auto& surface = truth.voxels();
+  std::vector<std::uint8_t> resolved(surface.size(), 0);
+  std::vector<Eigen::Vector3d> offsets = {Eigen::Vector3d::Zero()};
+  if (options.pointsPerVoxel == 9)
+    for (int a : {-1, 1})
+      for (int b : {-1, 1})
+        for (int c : {-1, 1}) offsets.push_back(0.25 * r * Eigen::Vector3d(a, b, c));
+
+  auto work = [&](std::size_t begin, std::size_t end) {
+    for (const Eigen::Vector3d& c : positions) {
+      for (std::size_t s = begin; s < end; ++s) {
+        if (resolved[s]) continue;
+        const Eigen::Vector3i& v = surface[s];
+        const Eigen::Vector3d centreS = solid.center(v.x(), v.y(), v.z());
+        const double dist0 = (centreS - c).norm();
+        if (dist0 > camera.maxRange + r || dist0 < camera.minRange - r) continue;
+        for (const Eigen::Vector3d& off : offsets) {
+          const Eigen::Vector3d t = centreS + off;
+          Eigen::Vector3d d = t - c;
+          const double dist = d.norm();
+          if (dist < camera.minRange || dist > camera.maxRange) continue;
+          d /= dist;
+          const double elevation = std::atan2(-d.z(), d.head<2>().norm());
+          if (elevation < elevMin || elevation > elevMax) continue;
+          const RayHit hit = caster.cast(c, d, 0.0, dist + r);
+          if (hit.triangleId < 0) continue;
+          const Eigen::Vector3d p = c + (hit.distance + 1e-6) * d;
+          if (solid.voxelOf(p) == v) {
+            resolved[s] = 1;
+            break;
+          }
+        }
+      }
+    }
+  };
+  const std::size_t n = surface.size();
+  std::thread other(work, n / 2, n);
+  work(0, n / 2);
+  other.join();
+
+  std::vector<std::uint8_t> mask(truth.surfaceMask().size(), 0);
+  for (std::size_t s = 0; s < n; ++s)
+    if (resolved[s]) mask[solid.index(surface[s].x(), surface[s].y(), surface[s].z())] = 1;
+  return mask;
+}
+
+ModelingSession::ModelingSession(const Scene& scene, const RobotModel& robot,
+                                 const StereoCamera& camera, const NbvParameters& nbv,
+                                 const PostureOptions& posture, const ModelingOptions& options)
+    : scene_(scene),
+      robot_(robot),
+      camera_(camera),
+      nbv_(nbv),
+      options_(options),
+      grid_((options.validate(), scene.validate(),
+             OccupancyGrid::regionAround(scene, options.roiMargin)),
+            options.resolution) {
+  camera_.validate();
+  nbv_.validate();
+  posture.validate();
+  truth_ = std::make_unique<SurfaceGroundTruth>(scene_.object, grid_);
+  sensor_ = std::make_unique<StereoSensor>(scene_, camera_);
+  posture_ = std::make_unique<PostureGenerator>(robot_, posture);
+  posture_->setObstacles(scene_.obstacles);
+
+  if (options_.initialPose) {
+    const CameraPose target = *options_.initialPose;
+    const PostureResult res = posture_->solve(target);
+    requireArg(res.success, "the initial camera pose ", target.toString(),
+               " is not reachable by the robot (posture generator: ", res.reason, ")");
+    state_.nextQ = res.q;
+    state_.nextDesired = target;
+  } else {
+    state_.nextQ = defaultInitialPosture(scene_, robot_, camera_, nbv_);
+    state_.nextDesired = robot_.cameraPose(state_.nextQ);
+  }
+  state_.nextPose = robot_.cameraPose(state_.nextQ).wrapped();
+}
+
+ModelingSession::~ModelingSession() = default;
+
+Eigen::VectorXd ModelingSession::defaultInitialPosture(const Scene& scene, const RobotModel& robot,
+                                                       const StereoCamera& camera,
+                                                       const NbvParameters& nbv) {
+  const Eigen::AlignedBox3d b = scene.objectBounds();
+  const double width = b.max().x() - b.min().x();
+  const double hfov = camera.intrinsics.horizontalFovDeg() * kPi / 180.0;
+  const double fit = 0.5 * width / std::tan(0.5 * hfov);
+  const double standoff = std::max(2.0 * nbv.dMin, std::min(0.6 * camera.maxRange, fit));
+  const Eigen::Vector2d target(0.5 * (b.min().x() + b.max().x()), b.min().y() - standoff);
+  const double targetYaw = kPi / 2;
+
+  Eigen::VectorXd q = robot.halfSitting();
+  const CameraPose c0 = robot.cameraPose(q);
+  const double delta = targetYaw - c0.yaw();
+  const Eigen::Rotation2Dd rot(delta);
+  const Eigen::Vector2d camXY = rot * c0.position().head<2>();
+  const Eigen::Vector2d baseXY = rot * q.head<2>() + (target - camXY);
+  q[0] = baseXY.x();
+  q[1] = baseXY.y();
+  q[5] = wrapAngle(q[5] + delta);
+  return q;
+}
+
+void ModelingSession::setObservableMask(std::vector<std::uint8_t> mask) {
+  requireArg(mask.empty() || mask.size() == truth_->surfaceMask().size(),
+             "observable mask must have ", truth_->surfaceMask().size(),
+             " entries (the grid's voxels), got ", mask.size());
+  observableCount_ = 0;
+  for (std::size_t i = 0; i < mask.size(); ++i) {
+    mask[i] = (mask[i] && truth_->surfaceMask()[i]) ? 1 : 0;
+    observableCount_ += mask[i];
+  }
+  observable_ = std::move(mask);
+}
+
+void ModelingSession::restore(const OccupancyGrid& grid, const SessionState& state) {
+  requireArg(grid.dims() == grid_.dims() && (grid.origin() - grid_.origin()).norm() < 1e-9 &&
+                 std::abs(grid.resolution() - grid_.resolution()) < 1e-12,
+             "the checkpoint's grid does not match this session's lattice (dims ",
+             grid.dims().transpose(), " vs ", grid_.dims().transpose(), ")");
+  robot_.checkConfiguration(state.nextQ);
+  requireArg(state.nextView >= 0, "next_view must be >= 0, got ", state.nextView);
+  grid_ = grid;
+  grid_.setOccupiedIsFinal(true);
+  grid_.setLandmarks(state.landmarks);
+  state_ = state;
+}
+
+ViewRecord ModelingSession::step(const ModelingCallback& callback) {
+  if (state_.finished) throw std::logic_error("the modeling session has finished");
+  const auto tView = Clock::now();
+  const int v = state_.nextView;
+  auto report = [&](const char* stage, int attempt = 0, const SearchProgress* search = nullptr) {
+    if (callback) callback(ModelingEvent{stage, v, attempt, search});
+  };
+
+  ViewRecord rec;
+  rec.index = v;
+  rec.desired = state_.nextDesired;
+  rec.achieved = state_.nextPose;
+  rec.q = state_.nextQ;
+  rec.predictedUnknown = state_.nextPredicted;
+  rec.predictedUnknownAtAchieved = state_.nextPredictedAtAchieved;
+
+  // Sense.
+  report("sense");
+  auto t0 = Clock::now();
+  const PointCloud cloud = sensor_->capture(rec.achieved, viewSeed(options_.seed, v, 0));
+  rec.points = cloud.size();
+  rec.seconds.sense = since(t0);
+
+  // Landmarks seen again: earlier landmarks whose voxel holds an object point of this view.
+  {
+    std::unordered_set<std::int64_t> hitVoxels;
+    for (int i = 0; i < cloud.size(); ++i) {
+      if (cloud.triangleIds[i] < 0) continue;
+      const Eigen::Vector3d p = cloud.points.row(i).transpose();
+      const Eigen::Vector3d d = (p - cloud.origin).normalized();
+      const Eigen::Vector3d q = p + 1e-6 * d;
+      const Eigen::Vector3i vox =
+          ((q - grid_.origin()) / grid_.resolution()).array().floor().cast<int>();
+      if ((vox.array() >= 0).all() && (vox.array() < grid_.dims().array()).all())
+        hitVoxels.insert(grid_.index(vox.x(), vox.y(), vox.z()));
+    }
+    for (const Landmark& l : state_.landmarks)
+      if (hitVoxels.count(grid_.index(l.voxel.x(), l.voxel.y(), l.voxel.z())))
+        ++rec.landmarksVisible;
+  }
+
+  // Carve.
+  report("carve");
+  t0 = Clock::now();
+  const CarveStats carve = grid_.carve(cloud);
+  rec.revealed = carve.revealed;
+  rec.newlyOccupied = carve.newlyOccupied;
+  rec.seconds.carve = since(t0);
+
+  // Landmarks.
+  report("landmarks");
+  t0 = Clock::now();
+  const std::vector<Landmark> picked = grid_.pickLandmarks(
+      cloud, rec.achieved, camera_.intrinsics, options_.landmarksPerView,
+      viewSeed(options_.seed, v, 1), v, static_cast<int>(state_.landmarks.size()),
+      options_.landmarkMinPixelsFraction);
+  state_.landmarks.insert(state_.landmarks.end(), picked.begin(), picked.end());
+  rec.landmarksPicked = static_cast<int>(picked.size());
+  rec.landmarksTotal = static_cast<int>(state_.landmarks.size());
+  rec.seconds.landmarks = since(t0);
+
+  // Snapshot and coverage.
+  report("snapshot");
+  t0 = Clock::now();
+  const GridSnapshot snapshot = grid_.snapshot();
+  const auto counts = snapshot.counts();
+  rec.freeVoxels = counts[0];
+  rec.unknownLeft = counts[1];
+  rec.occupiedVoxels = counts[2];
+  rec.surfaceCovered = truth_->coveredCount(snapshot);
+  rec.coverageAll = truth_->size() > 0 ? double(rec.surfaceCovered) / double(truth_->size()) : 0;
+  if (!observable_.empty()) {
+    const auto& st = snapshot.states();
+    for (std::size_t i = 0; i < observable_.size(); ++i)
+      if (observable_[i] && st[i] == VoxelState::Occupied) ++rec.observableCovered;
+    rec.coverageObservable =
+        observableCount_ > 0 ? double(rec.observableCovered) / double(observableCount_) : 0;
+  } else {
+    rec.observableCovered = rec.surfaceCovered;
+    rec.coverageObservable = rec.coverageAll;
+  }
+
+  state_.nextView = v + 1;
+  auto finish = [&](const char* reason) {
+    state_.finished = true;
+    state_.stopReason = reason;
+    rec.stopReason = reason;
+    rec.seconds.total = since(tView);
+  };
+  if (rec.coverageObservable >= options_.coverageTarget) {
+    rec.seconds.snapshot = since(t0);
+    finish("coverage_target");
+    return rec;
+  }
+  if (v + 1 >= options_.maxViews) {
+    rec.seconds.snapshot = since(t0);
+    finish("max_views");
+    return rec;
+  }
+
+  auto field = std::make_shared<const DistanceField>(snapshot);
+  std::unique_ptr<VisibilityCounter> counter =
+      makeCounter(options_.backend, snapshot, state_.landmarks, camera_.intrinsics,
+                  options_.renderWidth, options_.renderHeight, backendUsed_);
+  posture_->setDistanceField(field);
+  rec.seconds.snapshot = since(t0);
+
+  NbvParameters params = nbv_;
+  params.seed = viewSeed(options_.seed, v, 2);
+  EvaluationFunction f(*counter, *field, state_.landmarks, state_.forbidden, params);
+  for (int attempt = 0; attempt < options_.maxPostureAttempts; ++attempt) {
+    report("nbv", attempt);
+    t0 = Clock::now();
+    const NbvSearchResult nbvResult = searchNextBestView(
+        f, rec.achieved, params, [&](const SearchProgress& p) { report("nbv", attempt, &p); });
+    const double nbvSeconds = since(t0);
+    rec.seconds.nbv += nbvSeconds;
+
+    PostureAttempt a;
+    a.desired = nbvResult.best;
+    a.expectedUnknown = nbvResult.breakdown.unknown;
+    a.expectedUnknownVoxels = nbvResult.breakdown.unknownVoxels;
+    a.fE = nbvResult.breakdown.fE;
+    a.nbvEvaluations = nbvResult.evaluations;
+    a.nbvSeconds = nbvSeconds;
+    a.nbvStopReason = nbvResult.stopReason;
+    rec.nbvEvaluations += nbvResult.evaluations;
+
+    if (double(nbvResult.breakdown.unknownVoxels) < options_.minExpectedGain) {
+      a.searched = true;
+      a.reason = "not attempted (expected gain below min_expected_gain)";
+      rec.attempts.push_back(a);
+      finish("low_gain");
+      return rec;
+    }
+
+    report("posture", attempt);
+    t0 = Clock::now();
+    const PostureResult pr = posture_->solve(nbvResult.best);
+    const double postureSeconds = since(t0);
+    rec.seconds.posture += postureSeconds;
+    a.success = pr.success;
+    a.reason = pr.reason;
+    a.postureIterations = pr.iterations;
+    a.postureSeconds = postureSeconds;
+    a.achieved = pr.achievedCamera;
+    a.positionError = (pr.achievedCamera.position() - nbvResult.best.position()).norm();
+    rec.attempts.push_back(a);
+    if (pr.success) {
+      state_.nextDesired = nbvResult.best;
+      state_.nextPose = pr.achievedCamera.wrapped();
+      state_.nextQ = pr.q;
+      state_.nextPredicted = nbvResult.breakdown.unknownVoxels;
+      state_.nextPredictedAtAchieved = counter->count(state_.nextPose).unknownVoxels;
+      rec.seconds.total = since(tView);
+      return rec;
+    }
+    state_.forbidden.push_back(nbvResult.best);
+    f.addForbidden(nbvResult.best);
+  }
+  finish("posture_failed");
+  return rec;
+}
+
+std::vector<ViewRecord> ModelingSession::run(const ModelingCallback& callback) {
+  std::vector<ViewRecord> out;
+  while (!finished()) out.push_back(step(callback));
+  return out;
+}
+
+}  // namespace hnbv

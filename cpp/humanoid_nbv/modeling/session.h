@@ -1,0 +1,251 @@
+#pragma once
+// The modeling loop of the paper's §III-B (design.md §6): a humanoid builds the occupancy grid of
+// an unknown object view after view.
+//
+// One view (ModelingSession::step()), v = 0, 1, ...:
+//   sense      disparity map of the scene from the ACHIEVED camera pose of view v (exact ray
+//              cast, stereo quantisation), back-projected to a point cloud;
+//   carve      space carving of the grid with that cloud;
+//   landmarks  `landmarksPerView` known voxels of this view become landmarks;
+//   (stop)     the coverage target (of the observable surface voxels) or the view budget;
+//   snapshot   planning snapshot, its distance field (K_d, posture collisions) and the
+//              visibility counter bound to it;
+//   nbv        the multi-start NEWUOA search of f_e (eq. 13) from the current camera pose;
+//   (stop)     the expected gain N_uv of the best pose below `minExpectedGain`;
+//   posture    the whole-body posture generator for the desired pose (the scene's obstacle boxes
+//              and the grid's non-free distance field); on failure the desired pose joins the
+//              forbidden list (eq. 12) and nbv + posture run again, at most
+//              `maxPostureAttempts` times (every attempt is recorded with its reason);
+//   the achieved camera pose (forward kinematics of the solved q, not the desired pose) is the
+//   pose of view v + 1.
+//
+// Determinism. Every random draw takes a seed derived from ModelingOptions::seed, the view index
+// and the stage (viewSeed()), so a session restored from a checkpoint (restore()) makes the same
+// draws as an uninterrupted one. The posture generator's wall-clock limit is the only
+// time-dependent part of the loop: keep PostureOptions::timeLimit well above a typical solve
+// (the CLI uses 10 s; maxIterations bounds the solve) so that it never fires.
+#include <Eigen/Core>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "humanoid_nbv/core/pose.h"
+#include "humanoid_nbv/grid/ground_truth.h"
+#include "humanoid_nbv/grid/landmark.h"
+#include "humanoid_nbv/grid/occupancy_grid.h"
+#include "humanoid_nbv/nbv/parameters.h"
+#include "humanoid_nbv/nbv/search.h"
+#include "humanoid_nbv/posture/posture_generator.h"
+#include "humanoid_nbv/robot/robot_model.h"
+#include "humanoid_nbv/scene/scene.h"
+#include "humanoid_nbv/sensor/stereo.h"
+
+namespace hnbv {
+
+struct ModelingOptions {
+  double resolution = 0.1;  ///< grid voxel size, m
+  double roiMargin = 0.5;   ///< ROI = object bounds grown by this on every side (z from 0), m
+  int landmarksPerView = 10;
+  double landmarkMinPixelsFraction = 0.5;  ///< pmin fraction (OccupancyGrid::pickLandmarks)
+  int maxViews = 12;                       ///< view budget (views sensed), ≥ 1
+  /// Stop once this fraction of the OBSERVABLE surface voxels is occupied (in (0, 1]); when no
+  /// observable mask is set, of all surface voxels.
+  double coverageTarget = 0.95;
+  /// Stop when the best pose's expected N_uv (unknown voxels visible) is below this.
+  double minExpectedGain = 20.0;
+  int maxPostureAttempts = 4;  ///< NBV + posture attempts per view, ≥ 1
+  /// Visibility backend: "gl", "osmesa", "egl", "raycast", "octomap" (render/visibility_counter.h)
+  /// or "auto": "gl", and "raycast" when no GL context starts.
+  std::string backend = "auto";
+  int renderWidth = 160;  ///< visibility render size, pixels
+  int renderHeight = 120;
+  std::uint64_t seed = 1;
+  /// First camera pose. Empty: the default of defaultInitialPose().
+  std::optional<CameraPose> initialPose;
+  /// Throws std::invalid_argument naming the bad field.
+  void validate() const;
+};
+
+/// Seed of one random draw: a SplitMix64 mix of the session seed, the view index and the stage
+/// (0 sensor noise, 1 landmarks, 2 NBV random sampling, 3.. free). Same inputs, same seed.
+std::uint64_t viewSeed(std::uint64_t seed, int view, int stage);
+
+/// One NBV search + posture attempt of a view.
+struct PostureAttempt {
+  CameraPose desired;            ///< the NBV's best pose
+  double expectedUnknown = 0.0;  ///< N_uv predicted at `desired` (the criterion's count)
+  std::int64_t expectedUnknownVoxels = 0;
+  double fE = 0.0;  ///< f_e at `desired`
+  std::int64_t nbvEvaluations = 0;
+  double nbvSeconds = 0.0;
+  std::string nbvStopReason;
+  bool searched = true;  ///< false when the gain test stopped the loop before the posture
+  bool success = false;  ///< posture found
+  std::string reason;    ///< posture result ("converged", "infeasible", ...) or "not attempted"
+  int postureIterations = 0;
+  double postureSeconds = 0.0;
+  CameraPose achieved;         ///< FK of the posture (meaningful when success)
+  double positionError = 0.0;  ///< |achieved − desired| position, m
+};
+
+/// Wall-clock seconds per stage of one view (not deterministic; kept apart in the log).
+struct StageTimes {
+  double sense = 0.0, carve = 0.0, landmarks = 0.0, snapshot = 0.0, nbv = 0.0, posture = 0.0;
+  double total = 0.0;
+};
+
+/// Everything logged about view v.
+struct ViewRecord {
+  int index = 0;
+  CameraPose desired;   ///< the pose asked for (view 0: the initial pose)
+  CameraPose achieved;  ///< the pose the camera was at when sensing (FK of q)
+  Eigen::VectorXd q;    ///< the robot posture at this view (nq,)
+  /// N_uv that the NBV which chose this view predicted at `desired` (-1 for view 0), and the
+  /// same count at `achieved` from that planning snapshot (-1 for view 0).
+  std::int64_t predictedUnknown = -1;
+  std::int64_t predictedUnknownAtAchieved = -1;
+  std::int64_t revealed = 0;       ///< unknown voxels this view made known (CarveStats)
+  std::int64_t newlyOccupied = 0;  ///< voxels this view made occupied
+  std::int64_t points = 0;         ///< object/ground/obstacle points of the cloud
+  std::int64_t unknownLeft = 0;    ///< unknown voxels in the ROI after carving
+  std::int64_t freeVoxels = 0, occupiedVoxels = 0;
+  std::int64_t surfaceCovered = 0;     ///< surface voxels occupied
+  std::int64_t observableCovered = 0;  ///< observable surface voxels occupied
+  double coverageAll = 0.0;            ///< of all surface voxels
+  double coverageObservable = 0.0;     ///< of the observable surface voxels
+  int landmarksVisible = 0;  ///< earlier landmarks whose voxel a point of this view falls in
+  int landmarksPicked = 0;
+  int landmarksTotal = 0;
+  std::vector<PostureAttempt> attempts;  ///< planning for the next view, in order
+  std::int64_t nbvEvaluations = 0;       ///< summed over the attempts
+  /// Set on the last view: "coverage_target", "low_gain", "max_views", "posture_failed".
+  std::string stopReason;
+  StageTimes seconds;
+};
+
+/// Where the loop stands between two views: enough, with the grid, to continue exactly.
+struct SessionState {
+  int nextView = 0;  ///< index of the next view to sense
+  CameraPose nextDesired;
+  CameraPose nextPose;    ///< achieved pose of the next view
+  Eigen::VectorXd nextQ;  ///< its posture
+  std::int64_t nextPredicted = -1;
+  std::int64_t nextPredictedAtAchieved = -1;
+  std::vector<Landmark> landmarks;
+  std::vector<CameraPose> forbidden;
+  bool finished = false;
+  std::string stopReason;
+};
+
+/// Reported during step(): `stage` is "sense", "carve", "landmarks", "snapshot", "nbv",
+/// "posture"; `search` is set for NBV progress (after every local run).
+struct ModelingEvent {
+  std::string stage;
+  int view = 0;
+  int attempt = 0;
+  const SearchProgress* search = nullptr;
+};
+using ModelingCallback = std::function<void(const ModelingEvent&)>;
+
+/// Observable surface voxels (see computeObservableSurface).
+struct ObservableOptions {
+  double positionSpacing = 1.0;  ///< m, xy lattice of camera positions
+  int heights = 3;               ///< camera heights, evenly over [zMin, zMax] of the NBV
+  double reach = 10.0;  ///< m, positions within the ROI grown by this in x, y (≤ maxRange)
+  /// Target points per voxel: its centre, then the centres of its 8 octants (9 in all).
+  int pointsPerVoxel = 9;
+  void validate() const;
+};
+
+/// Definition (exact): a surface voxel of `truth` is OBSERVABLE when, for at least one camera
+/// position c of the lattice below, the sensor ray from c to one of the voxel's target points
+/// (its centre or the centre of one of its octants) has its first hit in the scene (object,
+/// occluding obstacles, ground; RayCaster) inside that voxel, with
+///   - c on the xy lattice of spacing `positionSpacing` (aligned on the ROI's centre) over the
+///     ROI grown by `reach`, at `heights` heights spread evenly over [zMin, zMax];
+///   - c in free space: its distance to the nearest voxel intersected by the object (the
+///     truth's intersected mask; outside the ROI an upper bound) and to every occluding or
+///     non-occluding obstacle box at least d_min, and not inside the object's closed surface
+///     (ground truth exterior, or outside the ROI);
+///   - the hit's depth along the ray within [minRange, maxRange] of the stereo camera;
+///   - the ray's elevation (positive down) within [pitchMin − vfov/2, pitchMax + vfov/2]: some
+///     camera pitch in the NBV range puts it inside the image (the yaw is free, the roll 0).
+/// It is the set of voxels that a camera satisfying the NBV's constraints (eq. 1-4) could mark
+/// occupied; the robot's reachability is not checked. Returns a C-order mask over the truth's
+/// lattice (nx·ny·nz, 0/1). Cost: one ray per (position, unresolved voxel, target point);
+/// voxels resolved by an earlier position are not cast again.
+std::vector<std::uint8_t> computeObservableSurface(const Scene& scene,
+                                                   const SurfaceGroundTruth& truth,
+                                                   const StereoCamera& camera,
+                                                   const NbvParameters& nbv,
+                                                   const ObservableOptions& options = {});
+
+class ModelingSession {
+ public:
+  /// Builds the grid over OccupancyGrid::regionAround(scene, roiMargin), its ground truth, the
+  /// sensor and the posture generator. Throws std::invalid_argument on bad options/parameters.
+  ModelingSession(const Scene& scene, const RobotModel& robot, const StereoCamera& camera,
+                  const NbvParameters& nbv, const PostureOptions& posture,
+                  const ModelingOptions& options);
+  ~ModelingSession();
+
+  /// The default first view: the half-sitting robot (its own camera height and head pitch)
+  /// standing on the object's front side (−y), facing +y, its camera on the object's centre
+  /// line x at distance max(2·d_min, min(0.6·maxRange, fit)) from the object's −y face, with
+  /// `fit` the distance at which the object's width fills the horizontal field of view. Returns
+  /// the posture q; the camera pose is robot.cameraPose(q).
+  static Eigen::VectorXd defaultInitialPosture(const Scene& scene, const RobotModel& robot,
+                                               const StereoCamera& camera,
+                                               const NbvParameters& nbv);
+
+  /// Senses the next view and plans the one after it (see the file comment). Throws
+  /// std::logic_error when finished().
+  ViewRecord step(const ModelingCallback& callback = {});
+  /// step() until finished(); returns the new records.
+  std::vector<ViewRecord> run(const ModelingCallback& callback = {});
+  bool finished() const { return state_.finished; }
+  const std::string& stopReason() const { return state_.stopReason; }
+
+  const SessionState& state() const { return state_; }
+  /// Continues from a checkpoint: the grid as saved after view state.nextView − 1 (e.g. loaded
+  /// from its .ot file) and the state then. Throws std::invalid_argument when the grid's lattice
+  /// differs from this session's or q has the wrong size.
+  void restore(const OccupancyGrid& grid, const SessionState& state);
+
+  /// Observable mask (C-order over the grid lattice) for coverageObservable; empty: use all
+  /// surface voxels. Throws std::invalid_argument on a wrong size.
+  void setObservableMask(std::vector<std::uint8_t> mask);
+  const std::vector<std::uint8_t>& observableMask() const { return observable_; }
+  std::int64_t observableCount() const { return observableCount_; }
+
+  const OccupancyGrid& grid() const { return grid_; }
+  const SurfaceGroundTruth& groundTruth() const { return *truth_; }
+  const Scene& scene() const { return scene_; }
+  const RobotModel& robot() const { return robot_; }
+  const StereoCamera& camera() const { return camera_; }
+  const NbvParameters& nbvParameters() const { return nbv_; }
+  const ModelingOptions& options() const { return options_; }
+  const PostureGenerator& postureGenerator() const { return *posture_; }
+  /// Name of the visibility backend that ran ("" before the first planning step).
+  const std::string& backendUsed() const { return backendUsed_; }
+
+ private:
+  Scene scene_;
+  RobotModel robot_;
+  StereoCamera camera_;
+  NbvParameters nbv_;
+  ModelingOptions options_;
+  OccupancyGrid grid_;
+  std::unique_ptr<SurfaceGroundTruth> truth_;
+  std::unique_ptr<StereoSensor> sensor_;
+  std::unique_ptr<PostureGenerator> posture_;
+  std::vector<std::uint8_t> observable_;
+  std::int64_t observableCount_ = 0;
+  SessionState state_;
+  std::string backendUsed_;
+};
+
+}  // namespace hnbv

@@ -1,0 +1,232 @@
+// humanoid_nbv._core.modeling: the modeling loop of §III-B (sense → carve → landmarks → NBV →
+// posture, forbidden poses on failure), its per-view records, checkpoint state and the
+// observable-surface ground truth.
+#include <pybind11/eigen.h>
+#include <pybind11/functional.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include "humanoid_nbv/modeling/session.h"
+#include "numpy_convert.h"
+
+namespace hnbv::python {
+
+namespace {
+
+py::array_t<std::uint8_t> maskArray(const std::vector<std::uint8_t>& mask,
+                                    const Eigen::Vector3i& dims) {
+  py::array_t<std::uint8_t> out({dims.x(), dims.y(), dims.z()});
+  if (!mask.empty()) std::copy(mask.begin(), mask.end(), out.mutable_data());
+  return out;
+}
+
+std::vector<std::uint8_t> maskFrom(const py::object& mask) {
+  if (mask.is_none()) return {};
+  auto a = py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>::ensure(mask);
+  requireArg(static_cast<bool>(a), "observable mask must be an array of 0/1");
+  return std::vector<std::uint8_t>(a.data(), a.data() + a.size());
+}
+
+}  // namespace
+
+void bind_modeling(py::module_ m) {
+  m.doc() =
+      "The modeling loop (paper §III-B, design.md §6): a ModelingSession senses, carves, picks "
+      "landmarks, searches the next best view and solves the posture, view after view.";
+
+  py::class_<ModelingOptions>(m, "ModelingOptions", "Settings of the modeling loop.")
+      .def(py::init<>())
+      .def_readwrite("resolution", &ModelingOptions::resolution, "grid voxel size, m")
+      .def_readwrite("roi_margin", &ModelingOptions::roiMargin,
+                     "ROI = object bounds grown by this (z from 0), m")
+      .def_readwrite("landmarks_per_view", &ModelingOptions::landmarksPerView)
+      .def_readwrite("landmark_min_pixels_fraction", &ModelingOptions::landmarkMinPixelsFraction)
+      .def_readwrite("max_views", &ModelingOptions::maxViews, "view budget (views sensed)")
+      .def_readwrite("coverage_target", &ModelingOptions::coverageTarget,
+                     "stop at this fraction of the observable surface voxels, (0, 1]")
+      .def_readwrite("min_expected_gain", &ModelingOptions::minExpectedGain,
+                     "stop when the best pose's expected N_uv is below this")
+      .def_readwrite("max_posture_attempts", &ModelingOptions::maxPostureAttempts,
+                     "NBV + posture attempts per view")
+      .def_readwrite("backend", &ModelingOptions::backend,
+                     "auto, gl, osmesa, egl, raycast or octomap")
+      .def_readwrite("render_width", &ModelingOptions::renderWidth, "pixels")
+      .def_readwrite("render_height", &ModelingOptions::renderHeight, "pixels")
+      .def_readwrite("seed", &ModelingOptions::seed)
+      .def_readwrite("initial_pose", &ModelingOptions::initialPose,
+                     "first camera pose, or None for the default in front of the object")
+      .def("validate", &ModelingOptions::validate, "ValueError naming a bad field.");
+
+  m.def("view_seed", &viewSeed, py::arg("seed"), py::arg("view"), py::arg("stage"),
+        "Seed of one draw: SplitMix64 mix of the session seed, the view index and the stage "
+        "(0 sensor noise, 1 landmarks, 2 NBV random sampling).");
+
+  py::class_<PostureAttempt>(m, "PostureAttempt", "One NBV search + posture attempt.")
+      .def(py::init<>())
+      .def_readonly("desired", &PostureAttempt::desired, "the NBV's best pose")
+      .def_readonly("expected_unknown", &PostureAttempt::expectedUnknown,
+                    "the criterion's count at desired")
+      .def_readonly("expected_unknown_voxels", &PostureAttempt::expectedUnknownVoxels,
+                    "N_uv at desired")
+      .def_readonly("f_e", &PostureAttempt::fE)
+      .def_readonly("nbv_evaluations", &PostureAttempt::nbvEvaluations)
+      .def_readonly("nbv_seconds", &PostureAttempt::nbvSeconds)
+      .def_readonly("nbv_stop_reason", &PostureAttempt::nbvStopReason)
+      .def_readonly("success", &PostureAttempt::success, "posture found")
+      .def_readonly("reason", &PostureAttempt::reason, "posture result or why not attempted")
+      .def_readonly("posture_iterations", &PostureAttempt::postureIterations)
+      .def_readonly("posture_seconds", &PostureAttempt::postureSeconds)
+      .def_readonly("achieved", &PostureAttempt::achieved, "FK camera pose of the posture")
+      .def_readonly("position_error", &PostureAttempt::positionError, "m");
+
+  py::class_<StageTimes>(m, "StageTimes", "Wall-clock seconds per stage of one view.")
+      .def(py::init<>())
+      .def_readonly("sense", &StageTimes::sense)
+      .def_readonly("carve", &StageTimes::carve)
+      .def_readonly("landmarks", &StageTimes::landmarks)
+      .def_readonly("snapshot", &StageTimes::snapshot, "snapshot, distance field and counter")
+      .def_readonly("nbv", &StageTimes::nbv)
+      .def_readonly("posture", &StageTimes::posture)
+      .def_readonly("total", &StageTimes::total);
+
+  py::class_<ViewRecord>(m, "ViewRecord", "Everything logged about one view.")
+      .def(py::init<>())
+      .def_readonly("index", &ViewRecord::index)
+      .def_readonly("desired", &ViewRecord::desired, "pose asked for (view 0: initial pose)")
+      .def_readonly("achieved", &ViewRecord::achieved, "pose sensed from (FK of q)")
+      .def_readonly("q", &ViewRecord::q, "(nq,) robot posture")
+      .def_readonly("predicted_unknown", &ViewRecord::predictedUnknown,
+                    "N_uv predicted at desired by the NBV that chose this view (-1 for view 0)")
+      .def_readonly("predicted_unknown_at_achieved", &ViewRecord::predictedUnknownAtAchieved,
+                    "N_uv of that planning snapshot at achieved (-1 for view 0)")
+      .def_readonly("revealed", &ViewRecord::revealed, "unknown voxels made known")
+      .def_readonly("newly_occupied", &ViewRecord::newlyOccupied)
+      .def_readonly("points", &ViewRecord::points)
+      .def_readonly("unknown_left", &ViewRecord::unknownLeft)
+      .def_readonly("free_voxels", &ViewRecord::freeVoxels)
+      .def_readonly("occupied_voxels", &ViewRecord::occupiedVoxels)
+      .def_readonly("surface_covered", &ViewRecord::surfaceCovered)
+      .def_readonly("observable_covered", &ViewRecord::observableCovered)
+      .def_readonly("coverage_all", &ViewRecord::coverageAll)
+      .def_readonly("coverage_observable", &ViewRecord::coverageObservable)
+      .def_readonly("landmarks_visible", &ViewRecord::landmarksVisible)
+      .def_readonly("landmarks_picked", &ViewRecord::landmarksPicked)
+      .def_readonly("landmarks_total", &ViewRecord::landmarksTotal)
+      .def_readonly("attempts", &ViewRecord::attempts)
+      .def_readonly("nbv_evaluations", &ViewRecord::nbvEvaluations)
+      .def_readonly("stop_reason", &ViewRecord::stopReason, "set on the last view")
+      .def_readonly("seconds", &ViewRecord::seconds);
+
+  py::class_<SessionState>(m, "SessionState", "Where the loop stands between two views.")
+      .def(py::init<>())
+      .def_readwrite("next_view", &SessionState::nextView)
+      .def_readwrite("next_desired", &SessionState::nextDesired)
+      .def_readwrite("next_pose", &SessionState::nextPose)
+      .def_readwrite("next_q", &SessionState::nextQ)
+      .def_readwrite("next_predicted", &SessionState::nextPredicted)
+      .def_readwrite("next_predicted_at_achieved", &SessionState::nextPredictedAtAchieved)
+      .def_readwrite("landmarks", &SessionState::landmarks)
+      .def_readwrite("forbidden", &SessionState::forbidden)
+      .def_readwrite("finished", &SessionState::finished)
+      .def_readwrite("stop_reason", &SessionState::stopReason);
+
+  py::class_<ModelingEvent>(m, "ModelingEvent", "Given to the progress callback.")
+      .def_readonly("stage", &ModelingEvent::stage)
+      .def_readonly("view", &ModelingEvent::view)
+      .def_readonly("attempt", &ModelingEvent::attempt)
+      .def_property_readonly(
+          "search",
+          [](const ModelingEvent& e) -> py::object {
+            return e.search ? py::cast(*e.search) : py::none();
+          },
+          "SearchProgress during the NBV search, else None");
+
+  py::class_<ObservableOptions>(m, "ObservableOptions",
+                                "Sampling of the camera space for the observable surface.")
+      .def(py::init<>())
+      .def_readwrite("position_spacing", &ObservableOptions::positionSpacing, "m")
+      .def_readwrite("heights", &ObservableOptions::heights)
+      .def_readwrite("reach", &ObservableOptions::reach, "m")
+      .def_readwrite("points_per_voxel", &ObservableOptions::pointsPerVoxel, "1 or 9");
+
+  m.def(
+      "compute_observable_surface",
+      [](const Scene& scene, const SurfaceGroundTruth& truth, const StereoCamera& camera,
+         const NbvParameters& nbv, const ObservableOptions& options) {
+        std::vector<std::uint8_t> mask;
+        {
+          py::gil_scoped_release release;
+          mask = computeObservableSurface(scene, truth, camera, nbv, options);
+        }
+        return maskArray(mask, truth.dims());
+      },
+      py::arg("scene"), py::arg("truth"), py::arg("camera"), py::arg("nbv"),
+      py::arg("options") = ObservableOptions(),
+      "Observable surface voxels (nx, ny, nz) uint8 mask over the truth's lattice; see "
+      "session.h for the exact definition (first ray hit from a lattice of camera positions "
+      "satisfying the NBV's height, distance and pitch constraints).");
+
+  auto wrapCallback = [](const py::object& cb) -> ModelingCallback {
+    if (cb.is_none()) return {};
+    auto fn = cb.cast<py::function>();
+    return [fn](const ModelingEvent& e) {
+      py::gil_scoped_acquire gil;
+      fn(e);
+    };
+  };
+
+  py::class_<ModelingSession>(m, "ModelingSession", R"doc(
+The modeling loop of §III-B. step() senses the next view from the achieved camera pose, carves,
+picks landmarks, and plans the view after it (NBV search, posture generator; a failed posture
+makes the desired pose forbidden and the search runs again). Deterministic for a seed.
+)doc")
+      .def(py::init<const Scene&, const RobotModel&, const StereoCamera&, const NbvParameters&,
+                    const PostureOptions&, const ModelingOptions&>(),
+           py::arg("scene"), py::arg("robot"), py::arg("camera"), py::arg("nbv"),
+           py::arg("posture"), py::arg("options"))
+      .def_static("default_initial_posture", &ModelingSession::defaultInitialPosture,
+                  py::arg("scene"), py::arg("robot"), py::arg("camera"), py::arg("nbv"),
+                  "(nq,) half-sitting posture on the object's -y side, facing +y.")
+      .def(
+          "step",
+          [wrapCallback](ModelingSession& s, const py::object& cb) {
+            ModelingCallback c = wrapCallback(cb);
+            py::gil_scoped_release release;
+            return s.step(c);
+          },
+          py::arg("callback") = py::none(),
+          "Senses one view and plans the next; callback(ModelingEvent) reports progress.")
+      .def_property_readonly("finished", &ModelingSession::finished)
+      .def_property_readonly("stop_reason", &ModelingSession::stopReason)
+      .def_property_readonly("state", &ModelingSession::state, "a copy of the SessionState")
+      .def("restore", &ModelingSession::restore, py::arg("grid"), py::arg("state"),
+           "Continue from a checkpoint (grid after the last completed view, its state).")
+      .def(
+          "set_observable_mask",
+          [](ModelingSession& s, const py::object& mask) { s.setObservableMask(maskFrom(mask)); },
+          py::arg("mask"), "(nx, ny, nz) 0/1 mask, or None for all surface voxels.")
+      .def_property_readonly(
+          "observable_mask",
+          [](const ModelingSession& s) { return maskArray(s.observableMask(), s.grid().dims()); })
+      .def_property_readonly("observable_count", &ModelingSession::observableCount)
+      .def_property_readonly("grid", &ModelingSession::grid, py::return_value_policy::copy,
+                             "a copy of the occupancy grid")
+      .def(
+          "save_grid",
+          [](const ModelingSession& s, const std::string& path) { s.grid().save(path); },
+          py::arg("path"), "Writes the grid (.bt or .ot).")
+      .def("snapshot", [](const ModelingSession& s) { return s.grid().snapshot(); })
+      .def_property_readonly("ground_truth", &ModelingSession::groundTruth,
+                             py::return_value_policy::reference_internal)
+      .def_property_readonly("scene", &ModelingSession::scene,
+                             py::return_value_policy::reference_internal)
+      .def_property_readonly("robot", &ModelingSession::robot,
+                             py::return_value_policy::reference_internal)
+      .def_property_readonly("camera", &ModelingSession::camera)
+      .def_property_readonly("nbv_parameters", &ModelingSession::nbvParameters)
+      .def_property_readonly("options", &ModelingSession::options)
+      .def_property_readonly("backend_used", &ModelingSession::backendUsed);
+}
+
+}  // namespace hnbv::python

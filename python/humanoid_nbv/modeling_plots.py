@@ -1,0 +1,200 @@
+"""Pictures of a modeling run (paper Fig. 4): the grid with known voxels blue and unknown voxels
+green, the robot's posture and its camera frustum; coverage against views; a montage."""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+#: At most this many voxels of each kind are drawn (an even, deterministic subsample).
+MAX_POINTS = 9000
+
+
+def _matplotlib():
+    import matplotlib
+
+    matplotlib.use("Agg", force=False)
+    import matplotlib.pyplot as plt
+
+    return plt
+
+
+def _subsample(points: np.ndarray, limit: int) -> np.ndarray:
+    if len(points) <= limit:
+        return points
+    step = int(np.ceil(len(points) / limit))
+    return points[::step]
+
+
+def grid_points(snapshot) -> tuple[np.ndarray, np.ndarray]:
+    """World centres (N, 3) of the border voxels that are occupied, and of those unknown."""
+    from .grid import VoxelState
+
+    origin = np.asarray(snapshot.origin)
+    r = float(snapshot.resolution)
+    out = []
+    for state in (VoxelState.OCCUPIED, VoxelState.UNKNOWN):
+        ijk = np.asarray(snapshot.border_voxels(state), dtype=float).reshape(-1, 3)
+        out.append(origin + r * (ijk + 0.5))
+    return out[0], out[1]
+
+
+def _draw_robot(ax, robot, q, intrinsics, depth: float) -> None:
+    try:  # the robot engineer's helper, when present
+        from .plot_robot import plot_posture
+
+        plot_posture(
+            robot, q, ax=ax, camera_intrinsics=intrinsics, frustum_depth=depth, support_margin=None
+        )
+        return
+    except ImportError:
+        pass
+    segments = np.asarray(robot.capsule_segments(q))
+    for seg, cap in zip(segments, robot.capsules):
+        ax.plot(*seg.T, color="tab:gray", linewidth=max(1.0, 40 * cap.radius), alpha=0.8)
+    _draw_frustum(ax, robot.camera_pose(q), intrinsics, depth, "k")
+
+
+def _draw_frustum(ax, pose, k, depth: float, color: str) -> None:
+    corners = [(0, 0), (k.width, 0), (k.width, k.height), (0, k.height)]
+    R = np.asarray(pose.matrix())[:3, :3]
+    c = np.asarray(pose.position)
+    pts = [c + depth * R @ np.array([1.0, -(u - k.cx) / k.fx, -(v - k.cy) / k.fy]) for u, v in corners]
+    for p in pts:
+        ax.plot(*np.stack([c, p]).T, color=color, linewidth=0.8)
+    loop = np.stack([*pts, pts[0]])
+    ax.plot(*loop.T, color=color, linewidth=0.8)
+
+
+def _set_equal(ax, lo: np.ndarray, hi: np.ndarray) -> None:
+    centre = 0.5 * (lo + hi)
+    half = 0.5 * float(np.max(hi - lo))
+    ax.set_xlim(centre[0] - half, centre[0] + half)
+    ax.set_ylim(centre[1] - half, centre[1] + half)
+    ax.set_zlim(0, 2 * half)
+    ax.set_box_aspect((1, 1, 1))
+
+
+def draw_view(ax, snapshot, robot, q, intrinsics, *, title: str | None = None, extra_poses=()):
+    """Draw one view on a 3-D axis: occupied border voxels (blue), unknown (green), the robot
+    at posture q (nq,) with its camera frustum, optional extra poses (e.g. forbidden, red)."""
+    occ, unk = grid_points(snapshot)
+    occ, unk = _subsample(occ, MAX_POINTS), _subsample(unk, MAX_POINTS)
+    r = float(snapshot.resolution)
+    size = max(1.0, 30 * r)
+    if len(unk):
+        ax.scatter(*unk.T, s=size, c="tab:green", marker="s", alpha=0.25, linewidths=0)
+    if len(occ):
+        ax.scatter(*occ.T, s=size, c="tab:blue", marker="s", alpha=0.8, linewidths=0)
+    cam = robot.camera_pose(q)
+    depth = 1.0
+    _draw_robot(ax, robot, q, intrinsics, depth)
+    for pose in extra_poses:
+        _draw_frustum(ax, pose, intrinsics, 0.6, "tab:red")
+    lo = np.minimum(np.asarray(snapshot.origin), np.asarray(cam.position) - 1.0)
+    hi = np.maximum(np.asarray(snapshot.upper_corner), np.asarray(cam.position) + 1.0)
+    lo[2], hi[2] = 0.0, max(hi[2], 2.0)
+    _set_equal(ax, lo, hi)
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_zlabel("z (m)")
+    if title:
+        ax.set_title(title, fontsize=9)
+    return ax
+
+
+def plot_view(session, record, path: str | os.PathLike[str]) -> None:
+    """PNG of one view (after its carving): Fig. 4 style."""
+    plt = _matplotlib()
+    fig = plt.figure(figsize=(6, 5.5), dpi=90)
+    ax = fig.add_subplot(projection="3d")
+    ax.view_init(elev=28, azim=-115)
+    failed = [a.desired for a in record.attempts if not a.success and not a.reason.startswith("not")]
+    draw_view(
+        ax,
+        session.snapshot(),
+        session.robot,
+        record.q,
+        session.camera.intrinsics,
+        title=(
+            f"view {record.index}: revealed {record.revealed}, coverage "
+            f"{100 * record.coverage_observable:.1f}% observable / "
+            f"{100 * record.coverage_all:.1f}% all"
+        ),
+        extra_poses=failed,
+    )
+    fig.tight_layout()
+    Path(path).parent.mkdir(parents=True, exist_ok=True)
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def plot_coverage(log: Mapping[str, Any], path: str | os.PathLike[str]) -> None:
+    """Coverage (observable and all surface voxels) against the number of views."""
+    plt = _matplotlib()
+    views = log["views"]
+    x = [v["index"] + 1 for v in views]
+    fig, ax = plt.subplots(figsize=(5, 3.5), dpi=100)
+    ax.plot(x, [100 * v["coverage_observable"] for v in views], "o-", label="observable surface")
+    ax.plot(x, [100 * v["coverage_all"] for v in views], "s--", label="all surface voxels")
+    target = 100 * float(log["config"]["modeling"]["coverage_target"])
+    ax.axhline(target, color="gray", linewidth=0.8, linestyle=":", label="target")
+    ax.set_xlabel("views")
+    ax.set_ylabel("coverage (%)")
+    ax.set_ylim(0, 100)
+    ax.set_xticks(x)
+    ax.grid(alpha=0.3)
+    ax.legend(loc="lower right", fontsize=8)
+    ax.set_title(f"{log['config']['scene']}: coverage against views", fontsize=10)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def plot_montage(session, log: Mapping[str, Any], path: str | os.PathLike[str]) -> None:
+    """Every view's PNG in a grid plus the final grid from above (read back from views/)."""
+    plt = _matplotlib()
+    import matplotlib.image as mpimg
+
+    out = Path(path).parent
+    files = [out / v["files"]["picture"] for v in log["views"]]
+    files = [f for f in files if f.is_file()]
+    n = len(files) + 1
+    cols = min(4, n)
+    rows = int(np.ceil(n / cols))
+    fig = plt.figure(figsize=(3.2 * cols, 3.0 * rows), dpi=100)
+    for i, f in enumerate(files):
+        ax = fig.add_subplot(rows, cols, i + 1)
+        ax.imshow(mpimg.imread(f))
+        ax.set_axis_off()
+    ax = fig.add_subplot(rows, cols, n, projection="3d")
+    occ, _ = grid_points(session.snapshot())
+    occ = _subsample(occ, 3 * MAX_POINTS)
+    if len(occ):
+        ax.scatter(*occ.T, s=2, c=occ[:, 2], cmap="viridis", marker="s", linewidths=0)
+    for v in log["views"]:
+        p = np.asarray(v["achieved"]["position"])
+        ax.scatter(*p, c="red", s=12)
+        ax.text(*p, str(v["index"]), fontsize=7)
+    snap = session.snapshot()
+    lo = np.asarray(snap.origin)
+    hi = np.asarray(snap.upper_corner)
+    cams = np.array([v["achieved"]["position"] for v in log["views"]]).reshape(-1, 3)
+    if len(cams):
+        lo = np.minimum(lo, cams.min(axis=0) - 0.5)
+        hi = np.maximum(hi, cams.max(axis=0) + 0.5)
+    lo[2] = 0
+    _set_equal(ax, lo, hi)
+    r = log["result"] or {}
+    ax.set_title(
+        f"final model: {r.get('views', 0)} views, "
+        f"{100 * r.get('coverage_observable', 0):.1f}% observable",
+        fontsize=8,
+    )
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)

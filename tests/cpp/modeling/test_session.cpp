@@ -1,0 +1,127 @@
+// The modeling loop on the small scene (exact ray-cast visibility, small render): the loop's
+// invariants, determinism for a seed, and resuming from a saved .ot checkpoint.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <string>
+
+#include "humanoid_nbv/modeling/session.h"
+
+using namespace hnbv;
+
+namespace {
+
+struct Fixture {
+  Scene scene = builtinScene("small");
+  RobotModel robot = RobotModel::hrp2Default();
+  StereoCamera camera = StereoCamera::hrp2Default();
+  NbvParameters nbv;
+  PostureOptions posture;
+  ModelingOptions options;
+  Fixture() {
+    camera.intrinsics = camera.intrinsics.scaled(160, 120);
+    options.backend = "raycast";
+    options.renderWidth = 40;
+    options.renderHeight = 30;
+    options.maxViews = 3;
+    options.coverageTarget = 1.0;
+    options.minExpectedGain = 1.0;
+    options.landmarksPerView = 5;
+    nbv.dMin = 0.5;
+    nbv.maxRestarts = 1;
+    nbv.maxEvaluationsPerRun = 60;
+    posture.timeLimit = 10.0;  // never the binding limit: determinism
+  }
+  ModelingSession make() const {
+    return ModelingSession(scene, robot, camera, nbv, posture, options);
+  }
+};
+
+}  // namespace
+
+TEST(ModelingSession, LoopInvariantsOnTheSmallScene) {
+  Fixture fx;
+  ModelingSession s = fx.make();
+  const CameraPose first = s.state().nextPose;
+  // The default first pose: in front (-y) of the object, looking along +y, at the half-sitting
+  // camera height.
+  EXPECT_LT(first.position().y(), fx.scene.objectBounds().min().y());
+  EXPECT_NEAR(wrapAngle(first.yaw() - M_PI / 2), 0.0, 1e-9);
+  EXPECT_NEAR(first.position().z(), fx.robot.cameraPose(fx.robot.halfSitting()).position().z(),
+              1e-9);
+
+  std::vector<ViewRecord> records = s.run();
+  ASSERT_FALSE(records.empty());
+  ASSERT_LE(records.size(), 3u);
+  EXPECT_TRUE(s.finished());
+  EXPECT_EQ(records.back().stopReason, s.stopReason());
+  double lastCoverage = -1;
+  for (std::size_t v = 0; v < records.size(); ++v) {
+    const ViewRecord& r = records[v];
+    EXPECT_EQ(r.index, static_cast<int>(v));
+    // The view is sensed from the forward kinematics of its posture, not the desired pose.
+    const CameraPose fk = fx.robot.cameraPose(r.q);
+    EXPECT_LT((fk.position() - r.achieved.position()).norm(), 1e-9);
+    EXPECT_GE(r.coverageAll, lastCoverage);  // occupied is final: coverage never drops
+    lastCoverage = r.coverageAll;
+    EXPECT_GE(r.revealed, 0);
+    if (v > 0) EXPECT_GE(r.predictedUnknown, 0);
+    if (v + 1 < records.size()) {
+      ASSERT_FALSE(r.attempts.empty());
+      EXPECT_TRUE(r.attempts.back().success);
+      // The next view's desired pose is this view's successful NBV.
+      EXPECT_LT((records[v + 1].desired.position() - r.attempts.back().desired.position()).norm(),
+                1e-12);
+    }
+  }
+  EXPECT_GT(records.front().revealed, 0);
+  EXPECT_GT(records.back().coverageAll, 0.2);
+}
+
+TEST(ModelingSession, SameSeedSameRunAndResumeFromCheckpoint) {
+  Fixture fx;
+  ModelingSession a = fx.make();
+  const auto ra = a.run();
+
+  ModelingSession b = fx.make();
+  ViewRecord first = b.step();
+  ASSERT_FALSE(b.finished());
+  const std::string path = ::testing::TempDir() + "hnbv_modeling_checkpoint.ot";
+  b.grid().save(path);
+  const SessionState state = b.state();
+
+  ModelingSession c = fx.make();
+  c.restore(OccupancyGrid::load(path, b.grid().region()), state);
+  std::vector<ViewRecord> rc = {first};
+  const auto rest = c.run();
+  rc.insert(rc.end(), rest.begin(), rest.end());
+  std::remove(path.c_str());
+
+  ASSERT_EQ(ra.size(), rc.size());
+  for (std::size_t v = 0; v < ra.size(); ++v) {
+    EXPECT_EQ(ra[v].achieved.vector(), rc[v].achieved.vector()) << "view " << v;
+    EXPECT_EQ(ra[v].revealed, rc[v].revealed) << "view " << v;
+    EXPECT_EQ(ra[v].unknownLeft, rc[v].unknownLeft) << "view " << v;
+  }
+  EXPECT_EQ(a.grid().snapshot().states(), c.grid().snapshot().states());
+  EXPECT_EQ(a.stopReason(), c.stopReason());
+}
+
+TEST(ModelingSession, BadOptionsAreRejected) {
+  Fixture fx;
+  fx.options.maxViews = 0;
+  EXPECT_THROW(fx.make(), std::invalid_argument);
+  fx.options.maxViews = 2;
+  fx.options.backend = "nope";
+  EXPECT_THROW(fx.make(), std::invalid_argument);
+  fx.options.backend = "raycast";
+  fx.options.coverageTarget = 1.5;
+  EXPECT_THROW(fx.make(), std::invalid_argument);
+}
+
+TEST(ViewSeed, DependsOnEveryInput) {
+  EXPECT_EQ(viewSeed(1, 2, 3), viewSeed(1, 2, 3));
+  EXPECT_NE(viewSeed(1, 2, 3), viewSeed(2, 2, 3));
+  EXPECT_NE(viewSeed(1, 2, 3), viewSeed(1, 3, 3));
+  EXPECT_NE(viewSeed(1, 2, 3), viewSeed(1, 2, 4));
+}
