@@ -53,6 +53,8 @@ void bind_modeling(py::module_ m) {
                      "auto, gl, osmesa, egl, raycast or octomap")
       .def_readwrite("render_width", &ModelingOptions::renderWidth, "pixels")
       .def_readwrite("render_height", &ModelingOptions::renderHeight, "pixels")
+      .def_readwrite("render_far_plane", &ModelingOptions::renderFarPlane,
+                     "m; -1: the camera's max range (default), 0: no limit")
       .def_readwrite("seed", &ModelingOptions::seed)
       .def_readwrite("initial_pose", &ModelingOptions::initialPose,
                      "first camera pose, or None for the default in front of the object")

@@ -67,6 +67,7 @@ DEFAULT_MODELING: dict[str, Any] = {
     "backend": "auto",
     "render_width": 160,
     "render_height": 120,
+    "render_far_plane": -1.0,
 }
 DEFAULT_NBV: dict[str, Any] = {}
 DEFAULT_POSTURE: dict[str, Any] = {"time_limit": 10.0}
@@ -556,11 +557,8 @@ def run_modeling(
                 f"{out} holds a run with another configuration: resume it with the same "
                 "options, or choose another --out"
             )
-        from .grid import OccupancyGrid
-
         grid_file = ckpt_dir / saved["grid_file"]
-        lo, hi = grid.region
-        session.restore(OccupancyGrid.load(str(grid_file), lo, hi), state_from_dict(saved["state"]))
+        session.restore_from_file(str(grid_file), state_from_dict(saved["state"]))
         previous = saved["log"]
         previous["timings"]["runs"].append({"resumed_at_view": int(saved["state"]["next_view"])})
         previous["timings"]["observable_seconds"] += observable_seconds

@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <iostream>
 #include <stdexcept>
+#include <streambuf>
 #include <thread>
 #include <unordered_set>
 
@@ -36,10 +38,11 @@ std::unique_ptr<VisibilityCounter> makeCounter(const std::string& backend,
                                                const GridSnapshot& snapshot,
                                                const std::vector<Landmark>& landmarks,
                                                const CameraIntrinsics& intrinsics, int width,
-                                               int height, std::string& used) {
+                                               int height, double farPlane, std::string& used) {
   RenderOptions render;
   render.width = width;
   render.height = height;
+  render.farPlane = farPlane;
   if (backend == "auto") {
     try {
       auto counter = makeVisibilityCounter("gl", snapshot, landmarks, intrinsics, render);
@@ -55,6 +58,23 @@ std::unique_ptr<VisibilityCounter> makeCounter(const std::string& backend,
   used = counter->backendName();
   return counter;
 }
+
+// Swaps std::cout and std::cerr for a null buffer (OctoMap reports file I/O on them).
+class SilenceStreams {
+ public:
+  SilenceStreams() : out_(std::cout.rdbuf(&null_)), err_(std::cerr.rdbuf(&null_)) {}
+  ~SilenceStreams() {
+    std::cout.rdbuf(out_);
+    std::cerr.rdbuf(err_);
+  }
+
+ private:
+  struct NullBuffer : std::streambuf {
+    int overflow(int c) override { return traits_type::not_eof(c); }
+  } null_;
+  std::streambuf* out_;
+  std::streambuf* err_;
+};
 
 }  // namespace
 
@@ -82,6 +102,9 @@ void ModelingOptions::validate() const {
   names.push_back("auto");
   requireArg(std::find(names.begin(), names.end(), backend) != names.end(), "unknown backend '",
              backend, "' (choose one of auto, gl, osmesa, egl, raycast, octomap)");
+  requireArg(std::isfinite(renderFarPlane) && (renderFarPlane >= 0 || renderFarPlane == -1.0),
+             "render_far_plane must be -1 (the camera's max range), 0 (no limit) or > 0 m, got ",
+             renderFarPlane);
   requireArg(renderWidth > 0 && renderHeight > 0 && renderWidth <= 4096 && renderHeight <= 4096,
              "render size must be positive (at most 4096), got ", renderWidth, "x", renderHeight);
 }
@@ -274,6 +297,19 @@ void ModelingSession::restore(const OccupancyGrid& grid, const SessionState& sta
   state_ = state;
 }
 
+void ModelingSession::saveGrid(const std::string& path) const {
+  SilenceStreams quiet;
+  grid_.save(path);
+}
+
+void ModelingSession::restoreFromFile(const std::string& gridPath, const SessionState& state) {
+  OccupancyGrid loaded = [&] {
+    SilenceStreams quiet;
+    return OccupancyGrid::load(gridPath, grid_.region());
+  }();
+  restore(loaded, state);
+}
+
 ViewRecord ModelingSession::step(const ModelingCallback& callback) {
   if (state_.finished) throw std::logic_error("the modeling session has finished");
   const auto tView = Clock::now();
@@ -375,9 +411,10 @@ ViewRecord ModelingSession::step(const ModelingCallback& callback) {
   }
 
   auto field = std::make_shared<const DistanceField>(snapshot);
-  std::unique_ptr<VisibilityCounter> counter =
-      makeCounter(options_.backend, snapshot, state_.landmarks, camera_.intrinsics,
-                  options_.renderWidth, options_.renderHeight, backendUsed_);
+  std::unique_ptr<VisibilityCounter> counter = makeCounter(
+      options_.backend, snapshot, state_.landmarks, camera_.intrinsics, options_.renderWidth,
+      options_.renderHeight,
+      options_.renderFarPlane < 0 ? camera_.maxRange : options_.renderFarPlane, backendUsed_);
   posture_->setDistanceField(field);
   rec.seconds.snapshot = since(t0);
 

@@ -62,6 +62,11 @@ struct ModelingOptions {
   std::string backend = "auto";
   int renderWidth = 160;  ///< visibility render size, pixels
   int renderHeight = 120;
+  /// Far clipping distance of the visibility render, m: −1 (default) = the stereo camera's
+  /// maxRange, so that N_uv counts only unknown voxels that the sensor can measure (without it
+  /// the search backs away: farther poses see more of the object, but the sensor sees nothing
+  /// beyond maxRange); 0 = no limit.
+  double renderFarPlane = -1.0;
   std::uint64_t seed = 1;
   /// First camera pose. Empty: the default of defaultInitialPose().
   std::optional<CameraPose> initialPose;
@@ -222,6 +227,10 @@ class ModelingSession {
   std::int64_t observableCount() const { return observableCount_; }
 
   const OccupancyGrid& grid() const { return grid_; }
+  /// grid().save(path) without OctoMap's progress messages on stdout/stderr.
+  void saveGrid(const std::string& path) const;
+  /// restore() from a grid file written by saveGrid(".ot"), loaded over this session's ROI.
+  void restoreFromFile(const std::string& gridPath, const SessionState& state);
   const SurfaceGroundTruth& groundTruth() const { return *truth_; }
   const Scene& scene() const { return scene_; }
   const RobotModel& robot() const { return robot_; }
