@@ -55,6 +55,10 @@ void bind_modeling(py::module_ m) {
       .def_readwrite("render_height", &ModelingOptions::renderHeight, "pixels")
       .def_readwrite("render_far_plane", &ModelingOptions::renderFarPlane,
                      "m; -1: the camera's max range (default), 0: no limit")
+      .def_readwrite("ring_starts", &ModelingOptions::ringStarts,
+                     "extra NBV starts on a ring around the object (0: the paper's pattern only)")
+      .def_readwrite("ring_radius", &ModelingOptions::ringRadius,
+                     "m; 0: half the larger footprint side + half the camera's max range")
       .def_readwrite("seed", &ModelingOptions::seed)
       .def_readwrite("initial_pose", &ModelingOptions::initialPose,
                      "first camera pose, or None for the default in front of the object")
@@ -228,6 +232,8 @@ makes the desired pose forbidden and the search runs again). Deterministic for a
       .def_property_readonly("camera", &ModelingSession::camera)
       .def_property_readonly("nbv_parameters", &ModelingSession::nbvParameters)
       .def_property_readonly("options", &ModelingSession::options)
+      .def("view_parameters", &ModelingSession::viewParameters, py::arg("current"),
+           py::arg("view"), "NbvParameters of one view (ring starts appended).")
       .def_property_readonly("backend_used", &ModelingSession::backendUsed);
 }
 

@@ -30,6 +30,9 @@ def _cmd_model(args: argparse.Namespace) -> int:
     from . import modeling
 
     params = modeling.load_parameter_file(args.params) if args.params else {}
+    unknown = set(params.get("scene", {})) - {"obstacles"}
+    if unknown:
+        raise CliError(f"unknown key(s) in section 'scene': {', '.join(sorted(unknown))}")
     if args.max_views is not None and args.max_views < 1:
         raise CliError(f"--max-views must be >= 1, got {args.max_views}")
     config = modeling.RunConfig(
@@ -44,6 +47,7 @@ def _cmd_model(args: argparse.Namespace) -> int:
         posture=dict(params.get("posture", {})),
         observable=dict(params.get("observable", {})),
         camera=dict(params.get("camera", {})),
+        obstacles=list(params.get("scene", {}).get("obstacles", [])),
         pictures=not args.no_pictures,
     )
     if args.max_views is not None:
@@ -112,7 +116,8 @@ parameter file (JSON or TOML), every section optional, e.g. params.toml:
   d_min = 0.7
   [posture]    # PostureOptions (posture/posture_problem.h)
   [camera]     # baseline, min_range, max_range, width, height, fov_deg
-  [observable] # position_spacing, heights, reach (how "observable" voxels are sampled)""",
+  [observable] # position_spacing, heights, reach (how "observable" voxels are sampled)
+  [scene]      # obstacles = [{min = [x,y,z], max = [x,y,z], occludes_view = false}]""",
     )
     model.add_argument(
         "--scene",

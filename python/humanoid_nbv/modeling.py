@@ -68,6 +68,8 @@ DEFAULT_MODELING: dict[str, Any] = {
     "render_width": 160,
     "render_height": 120,
     "render_far_plane": -1.0,
+    "ring_starts": 0,
+    "ring_radius": 0.0,
 }
 DEFAULT_NBV: dict[str, Any] = {}
 DEFAULT_POSTURE: dict[str, Any] = {"time_limit": 10.0}
@@ -95,6 +97,8 @@ class RunConfig:
     posture: dict[str, Any] = field(default_factory=dict)
     observable: dict[str, Any] = field(default_factory=dict)
     camera: dict[str, Any] = field(default_factory=dict)
+    #: Extra known obstacles: dicts with min (3,), max (3,) (m), occludes_view, name.
+    obstacles: list[dict[str, Any]] = field(default_factory=list)
     pictures: bool = True
 
     def to_dict(self) -> dict[str, Any]:
@@ -110,6 +114,7 @@ class RunConfig:
             "posture": {**DEFAULT_POSTURE, **self.posture},
             "observable": {**DEFAULT_OBSERVABLE, **self.observable},
             "camera": {**DEFAULT_CAMERA, **self.camera},
+            "obstacles": [dict(o) for o in self.obstacles],
         }
 
 
@@ -123,7 +128,9 @@ def load_parameter_file(path: str | os.PathLike[str]) -> dict[str, dict[str, Any
     Sections (all optional): ``modeling`` (ModelingOptions fields), ``nbv`` (NbvParameters
     fields), ``posture`` (PostureOptions fields), ``observable`` (ObservableOptions fields),
     ``camera`` (StereoCamera: baseline, disparity_step, noise_sigma, min_range, max_range,
-    width, height, fov_deg). Unknown sections or keys raise ValueError naming them.
+    width, height, fov_deg), ``scene`` (``obstacles``: a list of tables with ``min``, ``max``
+    (m), ``occludes_view`` (default false) and ``name``: known obstacles added to the scene).
+    Unknown sections or keys raise ValueError naming them.
     """
     p = Path(path)
     if not p.is_file():
@@ -144,7 +151,7 @@ def load_parameter_file(path: str | os.PathLike[str]) -> dict[str, dict[str, Any
         raise ValueError(f"cannot parse parameter file {p}: {error}".replace("\n", " ")) from None
     if not isinstance(data, dict):
         raise ValueError(f"parameter file {p} must hold a table/object of sections")
-    sections = ("modeling", "nbv", "posture", "observable", "camera")
+    sections = ("modeling", "nbv", "posture", "observable", "camera", "scene")
     for key, value in data.items():
         if key not in sections:
             raise ValueError(f"unknown section '{key}' in {p} (expected {', '.join(sections)})")
@@ -163,14 +170,35 @@ def _set_fields(obj: Any, values: Mapping[str, Any], what: str) -> None:
             raise ValueError(f"bad value for {what} parameter '{key}': {value!r}") from None
 
 
-def make_scene(spec: str):
-    """A built-in scene by name, or a Scene from a mesh file (OBJ/PLY/STL) placed on the ground."""
-    from .scene import builtin_scene, builtin_scene_names, scene_from_mesh
+def _obstacle(d: Mapping[str, Any]):
+    from .core import ObstacleBox
 
+    unknown = set(d) - {"min", "max", "occludes_view", "name"}
+    if unknown or "min" not in d or "max" not in d:
+        raise ValueError(
+            f"an obstacle needs min and max (m), optionally occludes_view and name; got {dict(d)}"
+        )
+    return ObstacleBox(
+        d["min"], d["max"], bool(d.get("occludes_view", False)), str(d.get("name", "obstacle"))
+    )
+
+
+def make_scene(spec: str, obstacles=()):
+    """A built-in scene by name, or a Scene from a mesh file (OBJ/PLY/STL) placed on the ground,
+    with extra obstacles (dicts, see RunConfig.obstacles)."""
+    from .scene import Scene, builtin_scene, builtin_scene_names, scene_from_mesh
+
+    extra = [_obstacle(o) for o in obstacles]
     if spec in builtin_scene_names():
-        return builtin_scene(spec)
-    if any(sep in spec for sep in ("/", os.sep)) or Path(spec).suffix:
-        return scene_from_mesh(spec, place_on_ground=True)
+        base = builtin_scene(spec)
+    elif any(sep in spec for sep in ("/", os.sep)) or Path(spec).suffix:
+        base = scene_from_mesh(spec, place_on_ground=True)
+    else:
+        base = None
+    if base is not None:
+        if not extra:
+            return base
+        return Scene(base.name, base.object, list(base.obstacles) + extra)
     raise ValueError(
         f"unknown scene '{spec}': give a built-in name ({', '.join(builtin_scene_names())}) "
         "or a mesh file path (.obj, .ply, .stl)"
@@ -228,7 +256,7 @@ def build_session(config: RunConfig) -> ModelingSession:
     from .posture import PostureOptions
 
     full = config.to_dict()
-    scene = make_scene(config.scene)
+    scene = make_scene(config.scene, config.obstacles)
     robot = make_robot(config)
     camera = make_camera(full["camera"])
     nbv = NbvParameters.from_dict(full["nbv"])
@@ -270,7 +298,9 @@ def observable_mask(session: ModelingSession, values: Mapping[str, Any]) -> tupl
     h.update(np.ascontiguousarray(scene.object.vertices, dtype=np.float64).tobytes())
     h.update(np.ascontiguousarray(scene.object.faces, dtype=np.int64).tobytes())
     for o in scene.obstacles:
-        h.update(repr(([float(x) for x in o.min], [float(x) for x in o.max], o.occludes_view)).encode())
+        h.update(
+            repr(([float(x) for x in o.min], [float(x) for x in o.max], o.occludes_view)).encode()
+        )
     k = camera.intrinsics
     h.update(
         repr(
@@ -390,9 +420,7 @@ def timing_dict(r: ViewRecord) -> dict[str, Any]:
         "nbv": s.nbv,
         "posture": s.posture,
         "loop_total": s.total,
-        "attempts": [
-            {"nbv": a.nbv_seconds, "posture": a.posture_seconds} for a in r.attempts
-        ],
+        "attempts": [{"nbv": a.nbv_seconds, "posture": a.posture_seconds} for a in r.attempts],
     }
 
 
@@ -599,6 +627,16 @@ def run_modeling(
             nbv_bar = None
         bar.set_postfix(view=event.view, stage=event.stage)
 
+    pictures = None
+    pending = []
+    if config.pictures:
+        import concurrent.futures
+        import multiprocessing
+
+        # Pictures are drawn in one worker process, on the other core, while the loop goes on.
+        pictures = concurrent.futures.ProcessPoolExecutor(
+            max_workers=1, mp_context=multiprocessing.get_context("spawn")
+        )
     try:
         while not session.finished:
             record = session.step(callback)
@@ -609,10 +647,12 @@ def run_modeling(
             timing = timing_dict(record)
             session.save_grid(str(out / view["files"]["grid"]))
             t_pic = time.perf_counter()
-            if config.pictures:
-                from .modeling_plots import plot_view
+            if pictures is not None:
+                from .modeling_plots import render_view_picture, view_picture_data
 
-                plot_view(session, record, out / view["files"]["picture"])
+                data = view_picture_data(session, record)
+                path = str(out / view["files"]["picture"])
+                pending.append(pictures.submit(render_view_picture, data, path))
             timing["pictures"] = time.perf_counter() - t_pic
             log["views"].append(view)
             log["timings"]["views"].append(timing)
@@ -637,15 +677,17 @@ def run_modeling(
                     old.unlink(missing_ok=True)
             _write_json_atomic(log_path, log)
             bar.update(1)
-            bar.set_postfix(
-                cov=f"{view['coverage_observable']:.3f}", revealed=view["revealed"]
-            )
+            bar.set_postfix(cov=f"{view['coverage_observable']:.3f}", revealed=view["revealed"])
             if after_view is not None:
                 after_view(view)
     finally:
         if nbv_bar is not None:
             nbv_bar.close()
         bar.close()
+        if pictures is not None:
+            for f in pending:
+                f.result()
+            pictures.shutdown()
 
     state = session.state
     log["result"] = _summary(log, state, session)
@@ -679,11 +721,12 @@ def summary_table(log: Mapping[str, Any]) -> str:
     r = log["result"] or {}
     t = log.get("timings", {})
     lines.append("-" * len(head))
+    gt = log["ground_truth"]
     lines.append(
         f"{r.get('views', 0)} views, stop: {r.get('stop_reason')}; coverage "
-        f"{100 * r.get('coverage_observable', 0):.1f}% of the {log['ground_truth']['observable_voxels']}"
+        f"{100 * r.get('coverage_observable', 0):.1f}% of the {gt['observable_voxels']}"
         f" observable surface voxels, {100 * r.get('coverage_all', 0):.1f}% of all "
-        f"{log['ground_truth']['surface_voxels']}; posture failures {r.get('posture_failures', 0)};"
+        f"{gt['surface_voxels']}; posture failures {r.get('posture_failures', 0)};"
         f" backend {r.get('backend')}; {t.get('total_seconds', 0):.1f} s"
     )
     return "\n".join(lines)

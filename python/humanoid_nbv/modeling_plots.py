@@ -43,31 +43,14 @@ def grid_points(snapshot) -> tuple[np.ndarray, np.ndarray]:
     return out[0], out[1]
 
 
-def _draw_robot(ax, robot, q, intrinsics, depth: float) -> None:
-    try:  # the robot engineer's helper, when present
-        from .plot_robot import plot_posture
-
-        plot_posture(
-            robot, q, ax=ax, camera_intrinsics=intrinsics, frustum_depth=depth, support_margin=None
-        )
-        return
-    except ImportError:
-        pass
-    segments = np.asarray(robot.capsule_segments(q))
-    for seg, cap in zip(segments, robot.capsules):
-        ax.plot(*seg.T, color="tab:gray", linewidth=max(1.0, 40 * cap.radius), alpha=0.8)
-    _draw_frustum(ax, robot.camera_pose(q), intrinsics, depth, "k")
-
-
-def _draw_frustum(ax, pose, k, depth: float, color: str) -> None:
-    corners = [(0, 0), (k.width, 0), (k.width, k.height), (0, k.height)]
-    R = np.asarray(pose.matrix())[:3, :3]
-    c = np.asarray(pose.position)
-    pts = [c + depth * R @ np.array([1.0, -(u - k.cx) / k.fx, -(v - k.cy) / k.fy]) for u, v in corners]
+def _draw_frustum(ax, matrix: np.ndarray, k: tuple, depth: float, color: str) -> None:
+    width, height, fx, fy, cx, cy = k
+    R, c = matrix[:3, :3], matrix[:3, 3]
+    corners = [(0, 0), (width, 0), (width, height), (0, height)]
+    pts = [c + depth * R @ np.array([1.0, -(u - cx) / fx, -(v - cy) / fy]) for u, v in corners]
     for p in pts:
         ax.plot(*np.stack([c, p]).T, color=color, linewidth=0.8)
-    loop = np.stack([*pts, pts[0]])
-    ax.plot(*loop.T, color=color, linewidth=0.8)
+    ax.plot(*np.stack([*pts, pts[0]]).T, color=color, linewidth=0.8)
 
 
 def _set_equal(ax, lo: np.ndarray, hi: np.ndarray) -> None:
@@ -79,58 +62,80 @@ def _set_equal(ax, lo: np.ndarray, hi: np.ndarray) -> None:
     ax.set_box_aspect((1, 1, 1))
 
 
-def draw_view(ax, snapshot, robot, q, intrinsics, *, title: str | None = None, extra_poses=()):
-    """Draw one view on a 3-D axis: occupied border voxels (blue), unknown (green), the robot
-    at posture q (nq,) with its camera frustum, optional extra poses (e.g. forbidden, red)."""
-    occ, unk = grid_points(snapshot)
-    occ, unk = _subsample(occ, MAX_POINTS), _subsample(unk, MAX_POINTS)
-    r = float(snapshot.resolution)
-    size = max(1.0, 30 * r)
-    if len(unk):
-        ax.scatter(*unk.T, s=size, c="tab:green", marker="s", alpha=0.25, linewidths=0)
-    if len(occ):
-        ax.scatter(*occ.T, s=size, c="tab:blue", marker="s", alpha=0.8, linewidths=0)
-    cam = robot.camera_pose(q)
-    depth = 1.0
-    _draw_robot(ax, robot, q, intrinsics, depth)
-    for pose in extra_poses:
-        _draw_frustum(ax, pose, intrinsics, 0.6, "tab:red")
-    lo = np.minimum(np.asarray(snapshot.origin), np.asarray(cam.position) - 1.0)
-    hi = np.maximum(np.asarray(snapshot.upper_corner), np.asarray(cam.position) + 1.0)
+def view_picture_data(session, record) -> dict[str, Any]:
+    """Everything a view picture needs, as plain arrays (picklable: drawn in another process)."""
+    snap = session.snapshot()
+    occ, unk = grid_points(snap)
+    robot = session.robot
+    k = session.camera.intrinsics
+    failed = [
+        a.desired for a in record.attempts if not a.success and not a.reason.startswith("not")
+    ]
+    return {
+        "occupied": _subsample(occ, MAX_POINTS),
+        "unknown": _subsample(unk, MAX_POINTS),
+        "resolution": float(snap.resolution),
+        "box": (np.asarray(snap.origin), np.asarray(snap.upper_corner)),
+        "capsules": np.asarray(robot.capsule_segments(record.q)),
+        "radii": np.array([c.radius for c in robot.capsules]),
+        "camera": np.asarray(robot.camera_pose(record.q).matrix()),
+        "intrinsics": (k.width, k.height, k.fx, k.fy, k.cx, k.cy),
+        "failed": [np.asarray(p.matrix()) for p in failed],
+        "title": (
+            f"view {record.index}: revealed {record.revealed}, coverage "
+            f"{100 * record.coverage_observable:.1f}% observable / "
+            f"{100 * record.coverage_all:.1f}% all"
+        ),
+    }
+
+
+def draw_view(ax, data: dict[str, Any]) -> None:
+    """Fig. 4 style on a 3-D axis: occupied border voxels blue, unknown green, the robot's
+    capsules (grey), its camera frustum (black) and the poses it could not reach (red)."""
+    size = max(1.0, 30 * data["resolution"])
+    if len(data["unknown"]):
+        ax.scatter(*data["unknown"].T, s=size, c="tab:green", marker="s", alpha=0.25, linewidths=0)
+    if len(data["occupied"]):
+        ax.scatter(*data["occupied"].T, s=size, c="tab:blue", marker="s", alpha=0.8, linewidths=0)
+    for seg, radius in zip(data["capsules"], data["radii"]):
+        ax.plot(
+            *seg.T,
+            color="dimgray",
+            linewidth=max(1.5, 60 * radius),
+            alpha=0.9,
+            solid_capstyle="round",
+        )
+    _draw_frustum(ax, data["camera"], data["intrinsics"], 1.5, "k")
+    for m in data["failed"]:
+        _draw_frustum(ax, m, data["intrinsics"], 1.0, "tab:red")
+    cam = data["camera"][:3, 3]
+    lo = np.minimum(data["box"][0], cam - 1.0)
+    hi = np.maximum(data["box"][1], cam + 1.0)
     lo[2], hi[2] = 0.0, max(hi[2], 2.0)
     _set_equal(ax, lo, hi)
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     ax.set_zlabel("z (m)")
-    if title:
-        ax.set_title(title, fontsize=9)
-    return ax
+    ax.set_title(data["title"], fontsize=9)
 
 
-def plot_view(session, record, path: str | os.PathLike[str]) -> None:
-    """PNG of one view (after its carving): Fig. 4 style."""
+def render_view_picture(data: dict[str, Any], path: str) -> str:
+    """Write one view's PNG from view_picture_data(); returns the path."""
     plt = _matplotlib()
     fig = plt.figure(figsize=(6, 5.5), dpi=90)
     ax = fig.add_subplot(projection="3d")
     ax.view_init(elev=28, azim=-115)
-    failed = [a.desired for a in record.attempts if not a.success and not a.reason.startswith("not")]
-    draw_view(
-        ax,
-        session.snapshot(),
-        session.robot,
-        record.q,
-        session.camera.intrinsics,
-        title=(
-            f"view {record.index}: revealed {record.revealed}, coverage "
-            f"{100 * record.coverage_observable:.1f}% observable / "
-            f"{100 * record.coverage_all:.1f}% all"
-        ),
-        extra_poses=failed,
-    )
+    draw_view(ax, data)
     fig.tight_layout()
     Path(path).parent.mkdir(parents=True, exist_ok=True)
     fig.savefig(path)
     plt.close(fig)
+    return str(path)
+
+
+def plot_view(session, record, path: str | os.PathLike[str]) -> None:
+    """PNG of one view (after its carving): Fig. 4 style."""
+    render_view_picture(view_picture_data(session, record), str(path))
 
 
 def plot_coverage(log: Mapping[str, Any], path: str | os.PathLike[str]) -> None:

@@ -3,6 +3,10 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cstdio>
 #include <iostream>
 #include <stdexcept>
 #include <streambuf>
@@ -60,15 +64,38 @@ std::unique_ptr<VisibilityCounter> makeCounter(const std::string& backend,
 }
 
 // Swaps std::cout and std::cerr for a null buffer (OctoMap reports file I/O on them).
+// OctoMap also writes with printf-style calls: fds 1 and 2 go to /dev/null meanwhile.
 class SilenceStreams {
  public:
-  SilenceStreams() : out_(std::cout.rdbuf(&null_)), err_(std::cerr.rdbuf(&null_)) {}
+  SilenceStreams() : out_(std::cout.rdbuf(&null_)), err_(std::cerr.rdbuf(&null_)) {
+    std::fflush(stdout);
+    std::fflush(stderr);
+    savedOut_ = ::dup(1);
+    savedErr_ = ::dup(2);
+    const int devNull = ::open("/dev/null", O_WRONLY);
+    if (devNull >= 0) {
+      ::dup2(devNull, 1);
+      ::dup2(devNull, 2);
+      ::close(devNull);
+    }
+  }
   ~SilenceStreams() {
     std::cout.rdbuf(out_);
     std::cerr.rdbuf(err_);
+    std::fflush(stdout);
+    std::fflush(stderr);
+    if (savedOut_ >= 0) {
+      ::dup2(savedOut_, 1);
+      ::close(savedOut_);
+    }
+    if (savedErr_ >= 0) {
+      ::dup2(savedErr_, 2);
+      ::close(savedErr_);
+    }
   }
 
  private:
+  int savedOut_ = -1, savedErr_ = -1;
   struct NullBuffer : std::streambuf {
     int overflow(int c) override { return traits_type::not_eof(c); }
   } null_;
@@ -105,6 +132,10 @@ void ModelingOptions::validate() const {
   requireArg(std::isfinite(renderFarPlane) && (renderFarPlane >= 0 || renderFarPlane == -1.0),
              "render_far_plane must be -1 (the camera's max range), 0 (no limit) or > 0 m, got ",
              renderFarPlane);
+  requireArg(ringStarts >= 0 && ringStarts <= 64, "ring_starts must be in [0, 64], got ",
+             ringStarts);
+  requireArg(std::isfinite(ringRadius) && ringRadius >= 0, "ring_radius must be >= 0 m, got ",
+             ringRadius);
   requireArg(renderWidth > 0 && renderHeight > 0 && renderWidth <= 4096 && renderHeight <= 4096,
              "render size must be positive (at most 4096), got ", renderWidth, "x", renderHeight);
 }
@@ -418,8 +449,7 @@ ViewRecord ModelingSession::step(const ModelingCallback& callback) {
   posture_->setDistanceField(field);
   rec.seconds.snapshot = since(t0);
 
-  NbvParameters params = nbv_;
-  params.seed = viewSeed(options_.seed, v, 2);
+  const NbvParameters params = viewParameters(rec.achieved, v);
   EvaluationFunction f(*counter, *field, state_.landmarks, state_.forbidden, params);
   for (int attempt = 0; attempt < options_.maxPostureAttempts; ++attempt) {
     report("nbv", attempt);
@@ -473,6 +503,30 @@ ViewRecord ModelingSession::step(const ModelingCallback& callback) {
   }
   finish("posture_failed");
   return rec;
+}
+
+NbvParameters ModelingSession::viewParameters(const CameraPose& current, int view) const {
+  NbvParameters params = nbv_;
+  params.seed = viewSeed(options_.seed, view, 2);
+  if (options_.ringStarts <= 0) return params;
+  const Eigen::AlignedBox3d b = scene_.objectBounds();
+  const Eigen::Vector2d centre = 0.5 * (b.min().head<2>() + b.max().head<2>());
+  const Eigen::Vector2d size = b.max().head<2>() - b.min().head<2>();
+  const double radius = options_.ringRadius > 0 ? options_.ringRadius
+                                                : 0.5 * size.maxCoeff() + 0.5 * camera_.maxRange;
+  // startingPoses() adds offsets turned by the current yaw: turn the world offset back.
+  const Eigen::Rotation2Dd toYawFrame(-current.yaw());
+  for (int i = 0; i < options_.ringStarts; ++i) {
+    const double azimuth = 2 * kPi * i / options_.ringStarts;
+    const Eigen::Vector2d p = centre + radius * Eigen::Vector2d(std::cos(azimuth), std::sin(azimuth));
+    const Eigen::Vector2d d = toYawFrame * (p - current.position().head<2>());
+    const double yaw = azimuth + kPi;  // towards the centre
+    Vector6d offset;
+    offset << d.x(), d.y(), 0.0, -current.roll(), -current.pitch(),
+        wrapAngle(yaw - current.yaw());
+    params.startOffsets.push_back(offset);
+  }
+  return params;
 }
 
 std::vector<ViewRecord> ModelingSession::run(const ModelingCallback& callback) {

@@ -67,6 +67,14 @@ struct ModelingOptions {
   /// the search backs away: farther poses see more of the object, but the sensor sees nothing
   /// beyond maxRange); 0 = no limit.
   double renderFarPlane = -1.0;
+  /// Extra NBV starts on a ring around the object (not in the paper, whose starts all lie
+  /// around the current pose: §III-B notes that a local pattern leaves the robot in a local
+  /// minimum on a big object): `ringStarts` poses evenly in azimuth on a horizontal circle of
+  /// radius `ringRadius` (m; 0 = half the object's larger footprint side plus half the camera's
+  /// maxRange) around the object's centre, at the current camera height, looking at the
+  /// centre's vertical axis (pitch 0, roll 0). Added to NbvParameters::startOffsets each view.
+  int ringStarts = 0;
+  double ringRadius = 0.0;
   std::uint64_t seed = 1;
   /// First camera pose. Empty: the default of defaultInitialPose().
   std::optional<CameraPose> initialPose;
@@ -238,6 +246,9 @@ class ModelingSession {
   const NbvParameters& nbvParameters() const { return nbv_; }
   const ModelingOptions& options() const { return options_; }
   const PostureGenerator& postureGenerator() const { return *posture_; }
+  /// The NBV parameters of one view from `current`: nbvParameters() with the ring starts of
+  /// ModelingOptions appended to startOffsets (as offsets in current's yaw frame).
+  NbvParameters viewParameters(const CameraPose& current, int view) const;
   /// Name of the visibility backend that ran ("" before the first planning step).
   const std::string& backendUsed() const { return backendUsed_; }
 

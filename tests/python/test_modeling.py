@@ -1,0 +1,224 @@
+"""The modeling run (issue 7): determinism, kill + resume, the forbidden-pose path, CLI errors.
+
+Small sizes throughout: the "small" scene, the exact ray-cast counter at 40×30, a 160×120
+sensor, few NBV evaluations, a coarse observable sampling.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+import random
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+hn = pytest.importorskip("humanoid_nbv")
+modeling = pytest.importorskip("humanoid_nbv.modeling")
+
+PARAMS = {
+    "modeling": {
+        "max_views": 3,
+        "coverage_target": 1.0,
+        "min_expected_gain": 1.0,
+        "landmarks_per_view": 5,
+        "backend": "raycast",
+        "render_width": 40,
+        "render_height": 30,
+    },
+    "nbv": {"d_min": 0.5, "max_restarts": 1, "max_evaluations_per_run": 60},
+    "posture": {"time_limit": 10.0},
+    "camera": {"width": 160, "height": 120},
+    "observable": {"position_spacing": 1.0, "heights": 1, "reach": 3.0, "points_per_voxel": 1},
+}
+
+
+@pytest.fixture(autouse=True)
+def _cache(tmp_path_factory, monkeypatch):
+    monkeypatch.setenv("HNBV_CACHE_DIR", str(tmp_path_factory.getbasetemp() / "hnbv_cache"))
+
+
+def _config(**changes) -> modeling.RunConfig:
+    p = json.loads(json.dumps(PARAMS))
+    for section, values in changes.items():
+        p.setdefault(section, {}).update(values)
+    obstacles = p.pop("scene", {}).get("obstacles", [])
+    return modeling.RunConfig(scene="small", seed=3, pictures=False, obstacles=obstacles, **p)
+
+
+def _env() -> dict[str, str]:
+    env = dict(os.environ)
+    env["PYTHONPATH"] = os.pathsep.join([p for p in sys.path if p])
+    return env
+
+
+def _cli(*args: str, timeout: float = 120) -> subprocess.CompletedProcess:
+    return subprocess.run(
+        [sys.executable, "-m", "humanoid_nbv", *args],
+        capture_output=True,
+        text=True,
+        timeout=timeout,
+        env=_env(),
+    )
+
+
+@pytest.fixture(scope="module")
+def reference(tmp_path_factory):
+    """One uninterrupted run of the small configuration."""
+    os.environ.setdefault("HNBV_CACHE_DIR", str(tmp_path_factory.getbasetemp() / "hnbv_cache"))
+    out = tmp_path_factory.mktemp("reference")
+    return modeling.run_modeling(_config(), out, progress=False)
+
+
+def test_run_writes_log_grids_and_checkpoint(reference):
+    log = reference.log
+    assert log["schema"] == modeling.SCHEMA
+    assert log["result"]["finished"]
+    assert log["result"]["stop_reason"] in ("coverage_target", "low_gain", "max_views")
+    views = log["views"]
+    assert 1 <= len(views) <= 3
+    for v in views:
+        assert (reference.out / v["files"]["grid"]).is_file()
+        # The view is sensed from the achieved pose (forward kinematics), which differs from the
+        # desired one only by the posture tolerance.
+        d, a = np.array(v["desired"]["position"]), np.array(v["achieved"]["position"])
+        assert np.linalg.norm(d - a) < 5e-3
+    assert views[0]["predicted_unknown"] == -1
+    assert all(v["predicted_unknown"] > 0 for v in views[1:])
+    assert views[-1]["coverage_observable"] >= views[-1]["coverage_all"] - 1e-12
+    assert 0 < log["ground_truth"]["observable_voxels"] <= log["ground_truth"]["surface_voxels"]
+    state = json.loads((reference.out / "checkpoint" / "state.json").read_text())
+    assert state["state"]["finished"]
+    assert (reference.out / "checkpoint" / state["grid_file"]).is_file()
+    assert "timings" in log and len(log["timings"]["views"]) == len(views)
+
+
+def test_same_seed_gives_the_same_log(reference, tmp_path):
+    again = modeling.run_modeling(_config(), tmp_path / "again", progress=False)
+    assert modeling.strip_timings(again.log) == modeling.strip_timings(reference.log)
+    assert json.dumps(modeling.strip_timings(again.log)) == json.dumps(
+        modeling.strip_timings(reference.log)
+    )
+
+
+def _final_grid(out: Path) -> np.ndarray:
+    from humanoid_nbv.grid import OccupancyGrid
+
+    log = json.loads((out / "run_log.json").read_text())
+    g = OccupancyGrid.load(str(out / log["views"][-1]["files"]["grid"]))
+    return np.asarray(g.snapshot().states)
+
+
+def test_killed_run_resumes_to_the_same_result(reference, tmp_path):
+    params = tmp_path / "params.json"
+    params.write_text(json.dumps(PARAMS))
+    out = tmp_path / "killed"
+    args = ["model", "--scene", "small", "--seed", "3", "--params", str(params)]
+    args += ["--out", str(out), "--no-pictures", "--quiet"]
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "humanoid_nbv", *args],
+        stdout=subprocess.DEVNULL,
+        stderr=subprocess.DEVNULL,
+        env=_env(),
+    )
+    state = out / "checkpoint" / "state.json"
+    deadline = time.monotonic() + 120
+    while not state.is_file() and proc.poll() is None and time.monotonic() < deadline:
+        time.sleep(0.02)
+    # A random moment within the next view (about a second on this configuration).
+    time.sleep(random.Random().uniform(0.0, 0.8))
+    killed = proc.poll() is None
+    if killed:
+        proc.send_signal(signal.SIGKILL)
+    proc.wait(timeout=30)
+    assert state.is_file()
+    resumed = _cli(*args, "--resume")
+    assert resumed.returncode == 0, resumed.stderr
+    log = json.loads((out / "run_log.json").read_text())
+    assert modeling.strip_timings(log) == modeling.strip_timings(reference.log)
+    np.testing.assert_array_equal(_final_grid(out), _final_grid(reference.out))
+    if killed and log["timings"]["runs"]:
+        assert log["timings"]["runs"][-1]["resumed_at_view"] >= 1
+
+
+def test_obstacle_blocking_the_legs_exercises_forbidden_poses(tmp_path):
+    # A low, non-occluding wall all around the object's +x side, where the first NBV goes: the
+    # robot cannot stand there, the camera sees over it.
+    obstacle = {"min": [0.9, -3.0, 0.0], "max": [4.0, 3.0, 0.6], "occludes_view": False}
+    cfg = _config(scene={"obstacles": [obstacle]}, modeling={"max_posture_attempts": 6})
+    result = modeling.run_modeling(cfg, tmp_path / "obstacle", progress=False)
+    attempts = [a for v in result.views for a in v["posture_attempts"]]
+    failed = [a for a in attempts if not a["posture_success"]]
+    assert result.log["result"]["posture_failures"] >= 1
+    assert result.log["result"]["forbidden_poses"] == len(failed)
+    assert result.log["result"]["finished"]
+    assert result.log["result"]["stop_reason"] != "posture_failed"
+    # Every successful posture keeps the robot out of the obstacle: the desired pose it accepted
+    # is not a forbidden one.
+    assert all(a["posture_reason"] for a in attempts)
+
+
+@pytest.mark.parametrize(
+    "args, message",
+    [
+        (["--scene", "no_such_scene"], "unknown scene"),
+        (["--scene", "missing_mesh.obj"], "mesh file not found"),
+        (["--robot", "missing_robot.urdf"], "robot URDF not found"),
+        (["--params", "missing_params.toml"], "parameter file not found"),
+        (["--max-views", "0"], "--max-views"),
+    ],
+)
+def test_cli_bad_input_is_one_line_and_exit_code_2(tmp_path, args, message):
+    r = _cli("model", "--out", str(tmp_path / "out"), "--quiet", *args)
+    assert r.returncode == 2
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1, r.stderr
+    assert message in lines[0]
+    assert "Traceback" not in r.stderr
+
+
+def test_cli_bad_files_and_parameters(tmp_path):
+    bad_mesh = tmp_path / "bad.obj"
+    bad_mesh.write_text("this is not a mesh\n")
+    bad_urdf = tmp_path / "bad.urdf"
+    bad_urdf.write_text("<robot name='x'><link name='a'/></oops>")
+    bad_toml = tmp_path / "bad.toml"
+    bad_toml.write_text("[nbv]\nd_min = 'far'\n")
+    unknown_key = tmp_path / "unknown.json"
+    unknown_key.write_text(json.dumps({"nbv": {"no_such_parameter": 1}}))
+    bad_value = tmp_path / "bad_value.json"
+    bad_value.write_text(json.dumps({"modeling": {"coverage_target": 2.0}}))
+    for args in (
+        ["--scene", str(bad_mesh)],
+        ["--robot", str(bad_urdf)],
+        ["--params", str(bad_toml)],
+        ["--params", str(unknown_key)],
+        ["--params", str(bad_value)],
+    ):
+        r = _cli("model", "--out", str(tmp_path / "out"), "--quiet", *args)
+        assert r.returncode == 2, (args, r.stderr)
+        assert len(r.stderr.strip().splitlines()) == 1, (args, r.stderr)
+        assert "Traceback" not in r.stderr
+
+
+def test_help_explains_the_command():
+    r = _cli("model", "--help")
+    assert r.returncode == 0
+    for word in ("--scene", "--robot", "--params", "--resume", "run_log.json", "checkpoint"):
+        assert word in r.stdout
+
+
+def test_parameter_file_round_trip(tmp_path):
+    p = tmp_path / "p.toml"
+    p.write_text("[modeling]\nmax_views = 2\n[nbv]\nd_min = 0.6\n")
+    params = modeling.load_parameter_file(p)
+    assert params["modeling"] == {"max_views": 2}
+    assert params["nbv"] == {"d_min": 0.6}
+    with pytest.raises(ValueError, match="unknown section"):
+        (tmp_path / "q.json").write_text(json.dumps({"oops": {}}))
+        modeling.load_parameter_file(tmp_path / "q.json")
