@@ -216,12 +216,18 @@ makes the desired pose forbidden and the search runs again). Deterministic for a
           "observable_mask",
           [](const ModelingSession& s) { return maskArray(s.observableMask(), s.grid().dims()); })
       .def_property_readonly("observable_count", &ModelingSession::observableCount)
-      .def_property_readonly("grid", &ModelingSession::grid, py::return_value_policy::copy,
-                             "a copy of the occupancy grid")
-      .def(
-          "save_grid",
-          [](const ModelingSession& s, const std::string& path) { s.grid().save(path); },
-          py::arg("path"), "Writes the grid (.bt or .ot).")
+      .def_property_readonly("grid", &ModelingSession::gridCopy, "a copy of the occupancy grid")
+      .def_property_readonly(
+          "grid_origin", [](const ModelingSession& s) { return s.grid().origin(); },
+          "ROI min corner (3,), m")
+      .def_property_readonly(
+          "grid_resolution", [](const ModelingSession& s) { return s.grid().resolution(); }, "m")
+      .def_property_readonly(
+          "grid_dims", [](const ModelingSession& s) { return s.grid().dims(); }, "(nx, ny, nz)")
+      .def("save_grid", &ModelingSession::saveGrid, py::arg("path"),
+           "Writes the grid (.bt or .ot), quietly.")
+      .def("restore_from_file", &ModelingSession::restoreFromFile, py::arg("grid_path"),
+           py::arg("state"), "restore() from a .ot file written by save_grid.")
       .def("snapshot", [](const ModelingSession& s) { return s.grid().snapshot(); })
       .def_property_readonly("ground_truth", &ModelingSession::groundTruth,
                              py::return_value_policy::reference_internal)
@@ -232,8 +238,8 @@ makes the desired pose forbidden and the search runs again). Deterministic for a
       .def_property_readonly("camera", &ModelingSession::camera)
       .def_property_readonly("nbv_parameters", &ModelingSession::nbvParameters)
       .def_property_readonly("options", &ModelingSession::options)
-      .def("view_parameters", &ModelingSession::viewParameters, py::arg("current"),
-           py::arg("view"), "NbvParameters of one view (ring starts appended).")
+      .def("view_parameters", &ModelingSession::viewParameters, py::arg("current"), py::arg("view"),
+           "NbvParameters of one view (ring starts appended).")
       .def_property_readonly("backend_used", &ModelingSession::backendUsed);
 }
 

@@ -293,7 +293,6 @@ def observable_mask(session: ModelingSession, values: Mapping[str, Any]) -> tupl
         session.camera,
         session.nbv_parameters,
     )
-    lattice = session.grid
     h = hashlib.sha256()
     h.update(np.ascontiguousarray(scene.object.vertices, dtype=np.float64).tobytes())
     h.update(np.ascontiguousarray(scene.object.faces, dtype=np.int64).tobytes())
@@ -305,9 +304,9 @@ def observable_mask(session: ModelingSession, values: Mapping[str, Any]) -> tupl
     h.update(
         repr(
             (
-                [float(x) for x in lattice.origin],
-                float(lattice.resolution),
-                [int(x) for x in lattice.dims],
+                [float(x) for x in session.grid_origin],
+                float(session.grid_resolution),
+                [int(x) for x in session.grid_dims],
                 (k.width, k.height, k.fx, k.fy, k.cx, k.cy),
                 camera.min_range,
                 camera.max_range,
@@ -325,7 +324,7 @@ def observable_mask(session: ModelingSession, values: Mapping[str, Any]) -> tupl
     if path.is_file():
         try:
             mask = np.load(path)
-            if mask.shape == tuple(int(x) for x in lattice.dims):
+            if mask.shape == tuple(int(x) for x in session.grid_dims):
                 return mask.astype(np.uint8), True
         except (OSError, ValueError):
             pass
@@ -518,7 +517,7 @@ def _summary(log: dict[str, Any], state: SessionState, session: ModelingSession)
         "forbidden_poses": len(state.forbidden),
         "landmarks": len(state.landmarks),
         "nbv_evaluations": sum(v["nbv_evaluations"] for v in views),
-        "backend": session.backend_used or None,
+        "backend": log.get("backend"),
     }
 
 
@@ -548,7 +547,6 @@ def run_modeling(
     session.set_observable_mask(mask)
     observable_seconds = time.perf_counter() - t0
 
-    grid = session.grid
     log: dict[str, Any] = {
         "schema": SCHEMA,
         "schema_version": SCHEMA_VERSION,
@@ -556,9 +554,9 @@ def run_modeling(
         "config": full,
         "robot": {"name": session.robot.name, "nq": int(session.robot.nq)},
         "grid": {
-            "origin": [float(x) for x in grid.origin],
-            "resolution": float(grid.resolution),
-            "dims": [int(x) for x in grid.dims],
+            "origin": [float(x) for x in session.grid_origin],
+            "resolution": float(session.grid_resolution),
+            "dims": [int(x) for x in session.grid_dims],
         },
         "ground_truth": {
             "surface_voxels": int(session.ground_truth.size),

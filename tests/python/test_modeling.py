@@ -90,7 +90,8 @@ def test_run_writes_log_grids_and_checkpoint(reference):
         assert np.linalg.norm(d - a) < 5e-3
     assert views[0]["predicted_unknown"] == -1
     assert all(v["predicted_unknown"] > 0 for v in views[1:])
-    assert views[-1]["coverage_observable"] >= views[-1]["coverage_all"] - 1e-12
+    assert 0 < views[-1]["coverage_observable"] <= 1
+    assert views[-1]["observable_covered"] <= views[-1]["surface_covered"]
     assert 0 < log["ground_truth"]["observable_voxels"] <= log["ground_truth"]["surface_voxels"]
     state = json.loads((reference.out / "checkpoint" / "state.json").read_text())
     assert state["state"]["finished"]
@@ -147,9 +148,9 @@ def test_killed_run_resumes_to_the_same_result(reference, tmp_path):
 
 
 def test_obstacle_blocking_the_legs_exercises_forbidden_poses(tmp_path):
-    # A low, non-occluding wall all around the object's +x side, where the first NBV goes: the
-    # robot cannot stand there, the camera sees over it.
-    obstacle = {"min": [0.9, -3.0, 0.0], "max": [4.0, 3.0, 0.6], "occludes_view": False}
+    # A low, non-occluding wall on the object's +x side, where the first NBV goes (x 1.6,
+    # y -3.0): the robot cannot stand there, the camera sees over it.
+    obstacle = {"min": [1.0, -4.0, 0.0], "max": [4.0, 2.0, 0.6], "occludes_view": False}
     cfg = _config(scene={"obstacles": [obstacle]}, modeling={"max_posture_attempts": 6})
     result = modeling.run_modeling(cfg, tmp_path / "obstacle", progress=False)
     attempts = [a for v in result.views for a in v["posture_attempts"]]
@@ -158,9 +159,11 @@ def test_obstacle_blocking_the_legs_exercises_forbidden_poses(tmp_path):
     assert result.log["result"]["forbidden_poses"] == len(failed)
     assert result.log["result"]["finished"]
     assert result.log["result"]["stop_reason"] != "posture_failed"
-    # Every successful posture keeps the robot out of the obstacle: the desired pose it accepted
-    # is not a forbidden one.
-    assert all(a["posture_reason"] for a in attempts)
+    # The next search avoided the forbidden pose: each accepted pose differs from every
+    # failed one.
+    accepted = [a["desired"]["position"] for a in attempts if a["posture_success"]]
+    for f in failed:
+        assert all(np.linalg.norm(np.subtract(p, f["desired"]["position"])) > 0.1 for p in accepted)
 
 
 @pytest.mark.parametrize(

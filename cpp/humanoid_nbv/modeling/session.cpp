@@ -1,11 +1,11 @@
 #include "humanoid_nbv/modeling/session.h"
 
-#include <algorithm>
-#include <chrono>
-#include <cmath>
 #include <fcntl.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <iostream>
 #include <stdexcept>
@@ -328,6 +328,11 @@ void ModelingSession::restore(const OccupancyGrid& grid, const SessionState& sta
   state_ = state;
 }
 
+OccupancyGrid ModelingSession::gridCopy() const {
+  SilenceStreams quiet;
+  return grid_;
+}
+
 void ModelingSession::saveGrid(const std::string& path) const {
   SilenceStreams quiet;
   grid_.save(path);
@@ -518,12 +523,12 @@ NbvParameters ModelingSession::viewParameters(const CameraPose& current, int vie
   const Eigen::Rotation2Dd toYawFrame(-current.yaw());
   for (int i = 0; i < options_.ringStarts; ++i) {
     const double azimuth = 2 * kPi * i / options_.ringStarts;
-    const Eigen::Vector2d p = centre + radius * Eigen::Vector2d(std::cos(azimuth), std::sin(azimuth));
+    const Eigen::Vector2d p =
+        centre + radius * Eigen::Vector2d(std::cos(azimuth), std::sin(azimuth));
     const Eigen::Vector2d d = toYawFrame * (p - current.position().head<2>());
     const double yaw = azimuth + kPi;  // towards the centre
     Vector6d offset;
-    offset << d.x(), d.y(), 0.0, -current.roll(), -current.pitch(),
-        wrapAngle(yaw - current.yaw());
+    offset << d.x(), d.y(), 0.0, -current.roll(), -current.pitch(), wrapAngle(yaw - current.yaw());
     params.startOffsets.push_back(offset);
   }
   return params;

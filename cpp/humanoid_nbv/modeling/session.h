@@ -235,6 +235,8 @@ class ModelingSession {
   std::int64_t observableCount() const { return observableCount_; }
 
   const OccupancyGrid& grid() const { return grid_; }
+  /// A copy of the grid, made without OctoMap's messages (its octree copy prints).
+  OccupancyGrid gridCopy() const;
   /// grid().save(path) without OctoMap's progress messages on stdout/stderr.
   void saveGrid(const std::string& path) const;
   /// restore() from a grid file written by saveGrid(".ot"), loaded over this session's ROI.

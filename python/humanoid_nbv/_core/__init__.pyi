@@ -6,10 +6,11 @@ from . import core
 from . import scene
 from . import sensor
 from . import grid
+from . import render
 from . import nbv
 from . import robot
 from . import posture
-from . import render
-__all__: list[str] = ['core', 'grid', 'nbv', 'posture', 'render', 'robot', 'scene', 'sensor']
+from . import modeling
+__all__: list[str] = ['core', 'grid', 'modeling', 'nbv', 'posture', 'render', 'robot', 'scene', 'sensor']
 __pybind11_version__: tuple[int, int, int]
 __version__: str = '0.1.0'
