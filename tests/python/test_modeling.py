@@ -30,8 +30,22 @@ PARAMS = {
         "backend": "raycast",
         "render_width": 40,
         "render_height": 30,
+        "ring_starts": 0,
     },
-    "nbv": {"d_min": 0.5, "max_restarts": 1, "max_evaluations_per_run": 60},
+    # The paper's local start pattern (the C++ default: the current pose and ±1.5 m).
+    "nbv": {
+        "d_min": 0.5,
+        "z_max": 1.6,
+        "max_restarts": 1,
+        "max_evaluations_per_run": 60,
+        "start_offsets": [
+            [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [1.5, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [-1.5, 0.0, 0.0, 0.0, 0.0, 0.0],
+            [0.0, 1.5, 0.0, 0.0, 0.0, 0.0],
+            [0.0, -1.5, 0.0, 0.0, 0.0, 0.0],
+        ],
+    },
     "posture": {"time_limit": 10.0},
     "camera": {"width": 160, "height": 120},
     "observable": {"position_spacing": 1.0, "heights": 1, "reach": 3.0, "points_per_voxel": 1},
