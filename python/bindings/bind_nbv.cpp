@@ -310,6 +310,8 @@ See cpp/humanoid_nbv/nbv/parameters.h for the meaning and default of each field.
   HNBV_FIELD("phi", phi, "φ, offset of the normal sigmoid (eq. 8).");
   HNBV_FIELD("eta", eta, "η, reward per landmark beyond nlm_min (eq. 10).");
   HNBV_FIELD("nlm_min", nlmMin, "Nlm_min, landmarks to keep visible (eq. 9, 11).");
+  HNBV_FIELD("landmark_pixel_scale", landmarkPixelScale,
+             "pv_i is compared with pmin_i × this: (render pixels)/(sensor pixels).");
   HNBV_FIELD("delta", delta, "δ, sensitivity of K_f, 1/(m + rad) (eq. 12).");
   HNBV_FIELD("criterion", criterion, "Criterion.UNKNOWN_VOXELS (default) or UNKNOWN_PIXELS.");
   HNBV_FIELD("method", method, "Method.NEWUOA (default), BOBYQA, ... or RANDOM_SAMPLING.");
@@ -491,9 +493,10 @@ The counter and the distance field are kept alive by this object. The value give
       },
       py::arg("f"), py::arg("current"), py::arg("parameters") = py::none(),
       py::arg("progress") = py::none(),
-      "Minimise f_e from the pattern of starts around `current` (§II-E). `parameters` gives "
-      "the search settings (default: f.parameters); progress(SearchProgress) is called after "
-      "every local run.");
+      "Minimise f_e from the pattern of starts around `current` (§II-E). `parameters` (default: "
+      "f.parameters) is the whole parameter set of the step: f is evaluated with it during the "
+      "call (its own are restored after) and it gives the search settings. "
+      "progress(SearchProgress) is called after every local run. Releases the GIL.");
 
   py::class_<LandscapeOptions>(m, "LandscapeOptions", "Starts of each position's search.")
       .def(py::init([](const ArrayLike& lookAt, int yawStarts) {
@@ -599,7 +602,9 @@ Every array has shape (ny, nx) (row iy, column ix); positions not computed hold 
       py::arg("begin") = 0, py::arg("end") = -1,
       "Landscape over xs (nx,) × ys (ny,) at `height` (m), for flattened positions "
       "[begin, end) (iy·nx + ix; end = -1: all): best orientation by NEWUOA over (θx, θy, θz) "
-      "at each. Split a landscape across processes with begin/end and Landscape.merge.");
+      "at each; f is evaluated with `parameters` (default f.parameters) during the call. Split "
+      "a landscape across processes with begin/end and Landscape.merge "
+      "(compute_landscape_parallel does it). Releases the GIL.");
 }
 
 }  // namespace hnbv::python

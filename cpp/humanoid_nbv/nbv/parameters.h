@@ -41,12 +41,14 @@ struct NbvParameters {
   // --- weights of eq. 13 -------------------------------------------------------------------
   // N_uv is a count (hundreds to thousands of voxels on the house at 0.1 m), the constraint
   // terms are squared normalised violations of order 1: the penalty weights are set so that a
-  // violation of one normalising scale costs as much as 1000 unknown voxels.
+  // violation of one normalising scale costs as much as 1000 unknown voxels; K_l ≤ 1 while
+  // lv ≤ 0, so losing every landmark costs up to λl = 1000 voxels (on the house after one view
+  // at 0.1 m, a good next view sees about 2000-3000 unknown voxels).
   double lambdaZ = 1000.0;  ///< λz: weight of K_Cz (height range, eq. 1)
   double lambdaX = 1000.0;  ///< λx: weight of K_Θx (roll range, eq. 3)
   double lambdaY = 1000.0;  ///< λy: weight of K_Θy (pitch range, eq. 4)
   double lambdaD = 1000.0;  ///< λd: weight of K_d (minimum distance, eq. 2)
-  double lambdaL = 100.0;   ///< λl: weight of K_l (landmarks, eq. 10-11)
+  double lambdaL = 1000.0;  ///< λl: weight of K_l (landmarks, eq. 10-11)
   double lambdaF = 1000.0;  ///< λf: weight of K_f (forbidden poses, eq. 12)
   double lambdaN = 1.0;     ///< λn: weight of N_uv (or of the unknown pixels)
   /// λp: smoothing, not in the paper (0 gives eq. 13 exactly): f_e also subtracts λp × the
@@ -74,8 +76,13 @@ struct NbvParameters {
   // --- landmarks (eq. 7-11) -------------------------------------------------------------------
   double beta = 10.0;   ///< β: slope of the normal sigmoid ln_i (eq. 8)
   double phi = 0.3;     ///< φ: ln_i = ½ where C_view·N_i = −φ (≈ 73° off the normal)
-  double eta = 0.05;    ///< η: reward per landmark beyond Nlm_min (eq. 10)
+  double eta = 0.01;    ///< η: reward per landmark beyond Nlm_min (eq. 10): λl·η = 10 voxels
   double nlmMin = 3.0;  ///< Nlm_min (eq. 9, 11), > 0
+  /// pmin_i is given in the pixels of the view where the landmark was found (the sensor's
+  /// resolution); the counter may render at another one. pv_i is compared with
+  /// pmin_i × landmarkPixelScale: set it to (render width·height)/(sensor width·height), e.g.
+  /// 0.25 for a 160×120 render of a 320×240 sensor.
+  double landmarkPixelScale = 1.0;
 
   // --- forbidden poses (eq. 12) ---------------------------------------------------------------
   double delta = 5.0;  ///< δ: sensitivity, 1/(m + rad); exp(−δ·D_fp)
@@ -84,18 +91,20 @@ struct NbvParameters {
 
   // --- search (§II-E) -------------------------------------------------------------------------
   NbvMethod method = NbvMethod::NEWUOA;
-  double positionScale = 1.0;       ///< m per scaled unit
-  double angleScale = 0.5;          ///< rad per scaled unit
-  double initialRadius = 0.5;       ///< initial trust radius / simplex step, scaled units
-  double finalRadius = 0.01;        ///< final radius (NLopt xtol_abs), scaled units (1 cm, 5 mrad)
+  double positionScale = 1.0;  ///< m per scaled unit
+  double angleScale = 0.5;     ///< rad per scaled unit
+  double initialRadius = 1.0;  ///< initial trust radius / simplex step, scaled units (1 m, 0.5 rad)
+  /// Final radius (NLopt xtol_abs), scaled units (5 cm, 25 mrad): N_uv is piecewise constant,
+  /// smaller radii spend evaluations on plateaus (see BENCHMARKS.md, nbv_step).
+  double finalRadius = 0.05;
   double functionTolerance = 1e-6;  ///< NLopt ftol_abs on f_e (absolute; 0 disables)
   int maxEvaluationsPerRun = 300;   ///< NLopt maxeval of one local run
   int maxRestarts = 4;  ///< runs per start after the first, restarting from the last optimum
-  double positionAgreement = 0.02;  ///< two successive runs agree: every |Δx,y,z| ≤ this, m
-  double angleAgreement = 0.01;     ///< ... and every wrapped |Δθ| ≤ this, rad
+  double positionAgreement = 0.05;  ///< two successive runs agree: every |Δx,y,z| ≤ this, m
+  double angleAgreement = 0.025;    ///< ... and every wrapped |Δθ| ≤ this, rad
   /// Starting poses: offsets (dx, dy, dz, dθx, dθy, dθz) added to the current camera pose, the
   /// position offset expressed in the current camera's yaw frame (dx along the horizontal view
-  /// direction, dy to its left, dz up). Default: the current pose, 1.5 m forward/back/left/right.
+  /// direction, dy to its left, dz up). Default: the current pose, 3 m forward/back/left/right.
   std::vector<Vector6d> startOffsets = defaultStartOffsets();
   // Random sampling (method RandomSampling): uniform x, y within ± radius of the current
   // position, z in [zMin, zMax], θx, θy in their ranges, θz in [−π, π).
@@ -103,7 +112,7 @@ struct NbvParameters {
   double randomPositionRadius = 3.0;  ///< m
   std::uint64_t seed = 1;             ///< random sampling seed
 
-  /// The default pattern (5 starts): zero and ±1.5 m along the yaw frame's x and y.
+  /// The default pattern (5 starts): zero and ±3 m along the yaw frame's x and y.
   static std::vector<Vector6d> defaultStartOffsets();
 
   /// Throws std::invalid_argument naming the first bad field (non-finite, a range with

@@ -48,6 +48,7 @@ class RaycastVisibilityCounter : public VisibilityCounter {
   std::int64_t cast(const Eigen::Vector3d& eye, const Eigen::Vector3d& direction, double tNear,
                     double tFar) const;
 
+  VoxelState stateOf(std::int64_t index) const { return snapshot_.states()[index]; }
   GridSnapshot snapshot_;
   CameraIntrinsics intrinsics_;
   RenderOptions options_;
@@ -67,7 +68,10 @@ class RaycastVisibilityCounter : public VisibilityCounter {
 /// tree holds nothing outside the box, which castRay would take as unknown). Differences from
 /// the exact counter: castRay reports the voxel holding its start point when that voxel is not
 /// free (the exact counter only counts voxels entered from free space beyond the near plane),
-/// and its own float DDA decides ties. Slow by design: the comparison baseline.
+/// it checks its maximum range after stepping into the next cell (so it may report the cell
+/// just beyond the far plane), and its own float DDA decides ties. For cameras in free space
+/// with the default far plane (none) it agrees with the exact counter (tests: 25 of 25 house
+/// poses identical). Slow by design: the comparison baseline.
 class OctomapVisibilityCounter : public VisibilityCounter {
  public:
   OctomapVisibilityCounter(const GridSnapshot& snapshot, const std::vector<Landmark>& landmarks,
@@ -86,6 +90,7 @@ class OctomapVisibilityCounter : public VisibilityCounter {
   template <typename Visit>
   void castAll(const CameraPose& pose, Visit visit) const;
 
+  VoxelState stateOf(std::int64_t index) const { return states_[index]; }
   Eigen::Vector3d origin_;
   double resolution_;
   Eigen::Vector3i dims_;

@@ -4,18 +4,12 @@ Next-best-view step: the evaluation function f_e (eq. 1-13), the NEWUOA multi-st
 from __future__ import annotations
 import humanoid_nbv._core.core
 import humanoid_nbv._core.grid
+import humanoid_nbv._core.render
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['CallbackCounter', 'Criterion', 'EvaluationFunction', 'Landscape', 'LandscapeOptions', 'Method', 'NbvParameters', 'NbvSearchResult', 'SearchProgress', 'StartResult', 'TermBreakdown', 'VisibilityCounter', 'compute_landscape', 'search_next_best_view', 'starting_poses']
-class VisibilityCounter:
-    """
-    Interface of the visibility backends (render stage).
-    """
-    @property
-    def backend_name(self) -> str:
-        ...
-class CallbackCounter(VisibilityCounter):
+__all__: list[str] = ['CallbackCounter', 'Criterion', 'EvaluationFunction', 'Landscape', 'LandscapeOptions', 'Method', 'NbvParameters', 'NbvSearchResult', 'SearchProgress', 'StartResult', 'TermBreakdown', 'compute_landscape', 'search_next_best_view', 'starting_poses']
+class CallbackCounter(humanoid_nbv._core.render.VisibilityCounter):
     """
     Visibility counter implemented in Python: `fn(pose: CameraPose)` returns
     (unknown_voxels, unknown_pixels, landmark_pixels) with landmark_pixels a sequence of ints
@@ -301,6 +295,14 @@ class NbvParameters:
         """
     @lambda_z.setter
     def lambda_z(self, arg0: float) -> None:
+        ...
+    @property
+    def landmark_pixel_scale(self) -> float:
+        """
+        pv_i is compared with pmin_i × this: (render pixels)/(sensor pixels).
+        """
+    @landmark_pixel_scale.setter
+    def landmark_pixel_scale(self, arg0: float) -> None:
         ...
     @property
     def max_evaluations_per_run(self) -> int:
@@ -599,7 +601,7 @@ class EvaluationFunction:
         """
         Guarded f_e at `pose`.
         """
-    def __init__(self, counter: VisibilityCounter, distance_field: humanoid_nbv._core.grid.DistanceField, landmarks: typing.Any = None, forbidden: typing.Any = None, parameters: NbvParameters = ...) -> None:
+    def __init__(self, counter: humanoid_nbv._core.render.VisibilityCounter, distance_field: humanoid_nbv._core.grid.DistanceField, landmarks: typing.Any = None, forbidden: typing.Any = None, parameters: NbvParameters = ...) -> None:
         """
         landmarks: sequence of objects with position (3,), normal (3,), min_pixels; forbidden: sequence of CameraPose or (6,) vectors.
         """
@@ -849,11 +851,11 @@ class Landscape:
         ...
 def compute_landscape(f: EvaluationFunction, xs: list[float], ys: list[float], height: float, parameters: typing.Any = None, options: LandscapeOptions = ..., begin: int = 0, end: int = -1) -> Landscape:
     """
-    Landscape over xs (nx,) × ys (ny,) at `height` (m), for flattened positions [begin, end) (iy·nx + ix; end = -1: all): best orientation by NEWUOA over (θx, θy, θz) at each. Split a landscape across processes with begin/end and Landscape.merge.
+    Landscape over xs (nx,) × ys (ny,) at `height` (m), for flattened positions [begin, end) (iy·nx + ix; end = -1: all): best orientation by NEWUOA over (θx, θy, θz) at each; f is evaluated with `parameters` (default f.parameters) during the call. Split a landscape across processes with begin/end and Landscape.merge (compute_landscape_parallel does it). Releases the GIL.
     """
 def search_next_best_view(f: EvaluationFunction, current: humanoid_nbv._core.core.CameraPose, parameters: typing.Any = None, progress: typing.Any = None) -> NbvSearchResult:
     """
-    Minimise f_e from the pattern of starts around `current` (§II-E). `parameters` gives the search settings (default: f.parameters); progress(SearchProgress) is called after every local run.
+    Minimise f_e from the pattern of starts around `current` (§II-E). `parameters` (default: f.parameters) is the whole parameter set of the step: f is evaluated with it during the call (its own are restored after) and it gives the search settings. progress(SearchProgress) is called after every local run. Releases the GIL.
     """
 def starting_poses(current: humanoid_nbv._core.core.CameraPose, parameters: NbvParameters) -> list[humanoid_nbv._core.core.CameraPose]:
     """
