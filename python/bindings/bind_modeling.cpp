@@ -59,6 +59,8 @@ void bind_modeling(py::module_ m) {
                      "extra NBV starts on a ring around the object (0: the paper's pattern only)")
       .def_readwrite("ring_radius", &ModelingOptions::ringRadius,
                      "m; 0: half the larger footprint side + half the camera's max range")
+      .def_readwrite("centre_starts", &ModelingOptions::centreStarts,
+                     "extra NBV starts at the object's centre, yaws evenly spread")
       .def_readwrite("seed", &ModelingOptions::seed)
       .def_readwrite("initial_pose", &ModelingOptions::initialPose,
                      "first camera pose, or None for the default in front of the object")

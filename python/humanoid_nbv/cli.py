@@ -134,7 +134,7 @@ parameter file (JSON or TOML), every section optional, e.g. params.toml:
     model.add_argument("--right-sole", default=None, help="URDF frame of the right sole")
     model.add_argument("--params", default=None, help="parameter file (.json or .toml), see below")
     model.add_argument("--seed", type=int, default=1, help="random seed (default 1)")
-    model.add_argument("--max-views", type=int, default=None, help="view budget (default 40)")
+    model.add_argument("--max-views", type=int, default=None, help="view budget (default 120)")
     model.add_argument(
         "--backend",
         default=None,

@@ -56,18 +56,19 @@ OBSERVABLE_DEFINITION = (
 
 #: Defaults of the CLI run, tuned on the house (README "What it produces"). Where they differ
 #: from the C++ defaults: a view budget that keeps the house run under 3 minutes on 2 cores;
-#: 8 ring starts around the object besides a smaller local pattern (the paper's local starts
-#: alone leave the robot on one side of the house); d_min 0.5 m so that the camera fits the
-#: house's 1.2 m door; z_max 1.5 m, under the robot's 1.58 m reach (higher poses fail the
-#: posture generator's pre-check); 1 restart and 150 evaluations per NEWUOA run.
+#: 8 ring starts around the object and 4 at its centre besides a smaller local pattern (the
+#: paper's local starts alone leave the robot on one side of the house); d_min 0.5 m so that
+#: the camera fits the house's 1.2 m door; z_max 1.5 m, under the robot's 1.58 m reach
+#: (higher poses fail the posture generator's pre-check); 1 restart and 150 evaluations per
+#: NEWUOA run; a minimum expected gain of 5 unknown voxels.
 DEFAULT_MODELING: dict[str, Any] = {
     "resolution": 0.1,
     "roi_margin": 0.5,
     "landmarks_per_view": 10,
     "landmark_min_pixels_fraction": 0.5,
-    "max_views": 40,
+    "max_views": 120,
     "coverage_target": 0.9,
-    "min_expected_gain": 20.0,
+    "min_expected_gain": 5.0,
     "max_posture_attempts": 8,
     "backend": "auto",
     "render_width": 160,
@@ -75,6 +76,7 @@ DEFAULT_MODELING: dict[str, Any] = {
     "render_far_plane": -1.0,
     "ring_starts": 8,
     "ring_radius": 0.0,
+    "centre_starts": 4,
 }
 DEFAULT_NBV: dict[str, Any] = {
     "d_min": 0.5,

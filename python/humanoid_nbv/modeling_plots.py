@@ -12,6 +12,8 @@ import numpy as np
 
 #: At most this many voxels of each kind are drawn (an even, deterministic subsample).
 MAX_POINTS = 9000
+#: At most this many view pictures in the montage.
+MONTAGE_VIEWS = 11
 
 
 def _matplotlib():
@@ -161,12 +163,17 @@ def plot_coverage(log: Mapping[str, Any], path: str | os.PathLike[str]) -> None:
 
 
 def plot_montage(session, log: Mapping[str, Any], path: str | os.PathLike[str]) -> None:
-    """Every view's PNG in a grid plus the final grid from above (read back from views/)."""
+    """Up to MONTAGE_VIEWS view PNGs (read back from views/) and the final model with every
+    camera position."""
     plt = _matplotlib()
     import matplotlib.image as mpimg
 
     out = Path(path).parent
-    files = [out / v["files"]["picture"] for v in log["views"]]
+    views = log["views"]
+    if len(views) > MONTAGE_VIEWS:  # evenly chosen, first and last included
+        keep = np.unique(np.linspace(0, len(views) - 1, MONTAGE_VIEWS).round().astype(int))
+        views = [views[i] for i in keep]
+    files = [out / v["files"]["picture"] for v in views]
     files = [f for f in files if f.is_file()]
     n = len(files) + 1
     cols = min(4, n)

@@ -31,6 +31,8 @@ PARAMS = {
         "render_width": 40,
         "render_height": 30,
         "ring_starts": 0,
+        "centre_starts": 0,
+        "max_posture_attempts": 8,
     },
     # The paper's local start pattern (the C++ default: the current pose and ±1.5 m).
     "nbv": {
@@ -161,20 +163,31 @@ def test_killed_run_resumes_to_the_same_result(reference, tmp_path):
         assert log["timings"]["runs"][-1]["resumed_at_view"] >= 1
 
 
-def test_obstacle_blocking_the_legs_exercises_forbidden_poses(tmp_path):
-    # A low, non-occluding wall on the object's +x side, where the first NBV goes (x 1.6,
-    # y -3.0): the robot cannot stand there, the camera sees over it.
-    obstacle = {"min": [1.0, -4.0, 0.0], "max": [4.0, 2.0, 0.6], "occludes_view": False}
-    cfg = _config(scene={"obstacles": [obstacle]}, modeling={"max_posture_attempts": 6})
-    result = modeling.run_modeling(cfg, tmp_path / "obstacle", progress=False)
+def test_obstacle_blocking_the_legs_exercises_forbidden_poses(reference, tmp_path):
+    # A low, non-occluding box (the sensor and the grid never see it) around the ground spot
+    # under the first next-best view that the robot reached in the obstacle-free run: the NBV
+    # searches are the same up to that pose, whose posture now fails (the feet would stand in
+    # the box, while the camera sees over it); the pose becomes forbidden and the next search
+    # finds another one.
+    reached = reference.log["views"][1]["desired"]
+    x, y, _ = reached["position"]
+    obstacle = {"min": [x - 0.4, y - 0.4, 0.0], "max": [x + 0.4, y + 0.4, 0.6]}
+    result = modeling.run_modeling(
+        _config(scene={"obstacles": [obstacle]}), tmp_path / "obstacle", progress=False
+    )
+    first = result.views[0]["posture_attempts"]
+    blocked = [a for a in first if a["desired"] == reached]
+    assert len(blocked) == 1 and not blocked[0]["posture_success"]
+    assert first[-1]["posture_success"]
+    assert first[-1]["desired"] != reached
     attempts = [a for v in result.views for a in v["posture_attempts"]]
     failed = [a for a in attempts if not a["posture_success"]]
-    assert result.log["result"]["posture_failures"] >= 1
+    assert result.log["result"]["posture_failures"] == len(failed) >= 1
     assert result.log["result"]["forbidden_poses"] == len(failed)
+    # ... and the run still completes.
     assert result.log["result"]["finished"]
     assert result.log["result"]["stop_reason"] != "posture_failed"
-    # The next search avoided the forbidden pose: each accepted pose differs from every
-    # failed one.
+    # The searches after a failure avoided the forbidden poses.
     accepted = [a["desired"]["position"] for a in attempts if a["posture_success"]]
     for f in failed:
         assert all(np.linalg.norm(np.subtract(p, f["desired"]["position"])) > 0.1 for p in accepted)

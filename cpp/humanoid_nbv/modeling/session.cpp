@@ -134,6 +134,8 @@ void ModelingOptions::validate() const {
              renderFarPlane);
   requireArg(ringStarts >= 0 && ringStarts <= 64, "ring_starts must be in [0, 64], got ",
              ringStarts);
+  requireArg(centreStarts >= 0 && centreStarts <= 64, "centre_starts must be in [0, 64], got ",
+             centreStarts);
   requireArg(std::isfinite(ringRadius) && ringRadius >= 0, "ring_radius must be >= 0 m, got ",
              ringRadius);
   requireArg(renderWidth > 0 && renderHeight > 0 && renderWidth <= 4096 && renderHeight <= 4096,
@@ -513,7 +515,7 @@ ViewRecord ModelingSession::step(const ModelingCallback& callback) {
 NbvParameters ModelingSession::viewParameters(const CameraPose& current, int view) const {
   NbvParameters params = nbv_;
   params.seed = viewSeed(options_.seed, view, 2);
-  if (options_.ringStarts <= 0) return params;
+  if (options_.ringStarts <= 0 && options_.centreStarts <= 0) return params;
   const Eigen::AlignedBox3d b = scene_.objectBounds();
   const Eigen::Vector2d centre = 0.5 * (b.min().head<2>() + b.max().head<2>());
   const Eigen::Vector2d size = b.max().head<2>() - b.min().head<2>();
@@ -527,6 +529,13 @@ NbvParameters ModelingSession::viewParameters(const CameraPose& current, int vie
         centre + radius * Eigen::Vector2d(std::cos(azimuth), std::sin(azimuth));
     const Eigen::Vector2d d = toYawFrame * (p - current.position().head<2>());
     const double yaw = azimuth + kPi;  // towards the centre
+    Vector6d offset;
+    offset << d.x(), d.y(), 0.0, -current.roll(), -current.pitch(), wrapAngle(yaw - current.yaw());
+    params.startOffsets.push_back(offset);
+  }
+  for (int i = 0; i < options_.centreStarts; ++i) {
+    const Eigen::Vector2d d = toYawFrame * (centre - current.position().head<2>());
+    const double yaw = 2 * kPi * i / options_.centreStarts;
     Vector6d offset;
     offset << d.x(), d.y(), 0.0, -current.roll(), -current.pitch(), wrapAngle(yaw - current.yaw());
     params.startOffsets.push_back(offset);

@@ -75,6 +75,10 @@ struct ModelingOptions {
   /// centre's vertical axis (pitch 0, roll 0). Added to NbvParameters::startOffsets each view.
   int ringStarts = 0;
   double ringRadius = 0.0;
+  /// Extra NBV starts at the object's centre (xy of its bounds, current camera height, pitch
+  /// and roll 0), `centreStarts` yaws evenly from 0: for objects the camera can enter (the
+  /// house), whose inside no start around the object reaches.
+  int centreStarts = 0;
   std::uint64_t seed = 1;
   /// First camera pose. Empty: the default of defaultInitialPose().
   std::optional<CameraPose> initialPose;
