@@ -35,6 +35,14 @@ class ModelingOptions:
     def backend(self, arg0: str) -> None:
         ...
     @property
+    def centre_starts(self) -> int:
+        """
+        extra NBV starts at the object's centre, yaws evenly spread
+        """
+    @centre_starts.setter
+    def centre_starts(self, arg0: int) -> None:
+        ...
+    @property
     def coverage_target(self) -> float:
         """
         stop at this fraction of the observable surface voxels, (0, 1]
