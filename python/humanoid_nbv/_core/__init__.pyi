@@ -10,6 +10,7 @@ from . import render
 from . import nbv
 from . import robot
 from . import posture
-__all__: list[str] = ['core', 'grid', 'nbv', 'posture', 'render', 'robot', 'scene', 'sensor']
+from . import modeling
+__all__: list[str] = ['core', 'grid', 'modeling', 'nbv', 'posture', 'render', 'robot', 'scene', 'sensor']
 __pybind11_version__: tuple[int, int, int]
 __version__: str = '0.1.0'
