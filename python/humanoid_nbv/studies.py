@@ -9,8 +9,9 @@ Landscapes
     Fig. 3 (before / after a forbidden pose). Plot them with humanoid_nbv.plots.
 
 Sweeps
-    :func:`sweep` runs :func:`run_task` (or any module-level task with the same signature) for
-    every parameter set × scene × seed on any concurrent.futures.Executor (default: a local
+    :func:`sweep` runs :func:`run_task` (one run of the modeling stage,
+    humanoid_nbv.modeling.run_modeling, reduced to a row of outcomes from its run log) or any
+    module-level task with the same signature for every parameter set × scene × seed on any concurrent.futures.Executor (default: a local
     process pool, 'forkserver' or 'spawn' context since a GL context does not survive fork;
     dask.distributed's ``Client.get_executor()`` works unchanged), with a tqdm progress bar and an
     on-disk cache (one JSON file per task, named by the hash of its inputs) so that an interrupted
@@ -26,10 +27,9 @@ import functools
 import hashlib
 import itertools
 import json
-import math
 import multiprocessing as _mp
 import os
-import time
+import threading
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -39,17 +39,15 @@ import numpy as np
 __all__ = [
     "CarvedScene",
     "CarvingSetup",
-    "ModelingRun",
+    "OPTION_SECTIONS",
     "OUTCOME_COLUMNS",
-    "RunOptions",
     "carve_once",
     "compute_landscape",
     "default_executor",
     "fig3_landscapes",
     "make_evaluation_function",
+    "outcomes_of_log",
     "parameter_grid",
-    "modeling_run",
-    "modeling_task",
     "run_task",
     "sweep",
     "task_key",
@@ -301,7 +299,8 @@ def fig3_landscapes(
 
 #: The outcome columns of :func:`run_task` (every task function returns a dict; these are the
 #: ones run_task fills). ``seconds`` is wall time and differs between runs; every other column
-#: is a deterministic function of (parameters, scene, seed, options).
+#: is a deterministic function of (parameters, scene, seed, options). run_task also returns
+#: ``coverage_curve`` (a list: in the table with ``sweep(..., keep_curves=True)``).
 OUTCOME_COLUMNS = (
     "views",
     "views_to_coverage",
@@ -313,189 +312,13 @@ OUTCOME_COLUMNS = (
 )
 
 
-@dataclasses.dataclass(frozen=True)
-class RunOptions:
-    """Settings of one modeling run of :func:`run_task` that are not NBV parameters.
-
-    Attributes:
-        resolution: voxel edge, m.  margin: ROI margin around the object, m.
-        target_coverage: the coverage the run tries to reach (and ``views_to_coverage`` counts).
-        max_views: the view budget.
-        landmarks_per_view: landmarks picked in each view.
-        backend, render_width, render_height: the visibility counter.
-        start_distance, start_height: the first view, on the -x side of the object facing it, m.
-        posture: solve a whole-body posture for each NBV (Ipopt; a failure forbids the pose).
-        max_posture_failures: failures per step before the run stops.
-        min_expected_gain: the run stops ("no expected gain") when the NBV sees fewer unknown
-            voxels than this (N_uv of the best pose).
-    """
-
-    resolution: float = 0.1
-    margin: float = 0.5
-    target_coverage: float = 0.9
-    max_views: int = 8
-    landmarks_per_view: int = 10
-    backend: str = "raycast"
-    render_width: int = 64
-    render_height: int = 48
-    start_distance: float = 3.0
-    start_height: float = 1.3
-    posture: bool = False
-    max_posture_failures: int = 3
-    min_expected_gain: float = 1.0
-
-    @classmethod
-    def from_dict(cls, values: Mapping[str, Any] | None) -> RunOptions:
-        values = dict(values or {})
-        names = {f.name for f in dataclasses.fields(cls)}
-        unknown = sorted(set(values) - names)
-        if unknown:
-            raise ValueError(f"unknown run option(s) {unknown}; valid: {sorted(names)}")
-        return cls(**values)
+#: The sections of a RunConfig that a sweep's `options` may set (the "nbv" section comes from
+#: the parameter set, the scene and the seed from the sweep's axes).
+OPTION_SECTIONS = ("modeling", "posture", "observable", "camera", "obstacles")
 
 
-@dataclasses.dataclass
-class ModelingRun:
-    """What :func:`modeling_run` returns: the views taken and the final state."""
-
-    scene: Any
-    grid: Any
-    poses: list  #: camera pose of every view taken (CameraPose), the first one included
-    coverage_curve: list  #: surface coverage after each view (0 … 1)
-    forbidden: list  #: poses the posture generator could not reach
-    postures: list  #: whole-body q (nq,) of each view after the first (empty without posture)
-    views_to_coverage: int | None
-    posture_failures: int
-    nbv_evaluations: int
-    stop_reason: str
-    seconds: float
-
-    def outcomes(self) -> dict[str, Any]:
-        """The row of a sweep table (see OUTCOME_COLUMNS), with the coverage curve."""
-        return {
-            "views": len(self.coverage_curve),
-            "views_to_coverage": self.views_to_coverage,
-            "final_coverage": self.coverage_curve[-1],
-            "posture_failures": self.posture_failures,
-            "nbv_evaluations": self.nbv_evaluations,
-            "stop_reason": self.stop_reason,
-            "seconds": self.seconds,
-            "coverage_curve": list(self.coverage_curve),
-        }
-
-
-def modeling_run(
-    scene: str,
-    parameters: Mapping[str, Any] | None = None,
-    seed: int = 0,
-    options: Mapping[str, Any] | RunOptions | None = None,
-) -> ModelingRun:
-    """One modeling run of the built-in `scene` (design.md §6): capture → carve → landmarks →
-    NBV (multi-start NEWUOA on f_e) → posture (optional; a failure becomes a forbidden pose and
-    the NBV is searched again) → next view, until the target coverage or the view budget.
-
-    `parameters`: NbvParameters fields by name; `seed`: sensor noise and landmark choice;
-    `options`: RunOptions (or its fields by name). Deterministic for given inputs.
-    """
-    from .core import CameraPose
-    from .grid import DistanceField, OccupancyGrid, SurfaceGroundTruth
-    from .nbv import EvaluationFunction, NbvParameters, search_next_best_view
-    from .scene import builtin_scene
-    from .sensor import StereoCamera, StereoSensor
-
-    opts = options if isinstance(options, RunOptions) else RunOptions.from_dict(options)
-    params = NbvParameters.from_dict(dict(parameters or {}))
-    start = time.perf_counter()
-    world = builtin_scene(scene)
-    grid = OccupancyGrid.for_scene(world, opts.resolution, opts.margin)
-    truth = SurfaceGroundTruth(world.object, grid)
-    camera = StereoCamera.hrp2_default()
-    sensor = StereoSensor(world, camera)
-    lo, hi = (np.asarray(b, float) for b in world.object_bounds())
-    centre = 0.5 * (lo + hi)
-    x0 = lo[0] - opts.start_distance
-    pitch = math.atan2(opts.start_height - centre[2], centre[0] - x0)
-    pose = CameraPose([x0, centre[1], opts.start_height], [0.0, pitch, 0.0])
-    generator = _posture_generator() if opts.posture else None
-    render_k = _render_intrinsics(camera.intrinsics, opts.render_width, opts.render_height)
-    forbidden: list[Any] = []
-    poses: list[Any] = []
-    postures: list[np.ndarray] = []
-    curve: list[float] = []
-    failures = evaluations = 0
-    views_to_coverage = None
-    stop = "view budget"
-    for view in range(opts.max_views):
-        poses.append(pose)
-        view_seed = int(seed) * 1000 + view
-        cloud = sensor.capture(pose, view_seed)
-        grid.carve(cloud)
-        grid.pick_landmarks(  # pmin_i in pixels of the visibility renders
-            cloud,
-            pose,
-            render_k,
-            opts.landmarks_per_view,
-            view_seed,
-            view,
-            len(grid.landmarks),
-        )
-        curve.append(float(truth.coverage(grid)))
-        if curve[-1] >= opts.target_coverage:
-            views_to_coverage = view + 1
-            stop = "coverage"
-            break
-        if view + 1 == opts.max_views:
-            break
-        snapshot = grid.snapshot()
-        landmarks = list(grid.landmarks)
-        counter = _make_counter(
-            opts.backend,
-            snapshot,
-            landmarks,
-            camera.intrinsics,
-            opts.render_width,
-            opts.render_height,
-            # N_uv counts only what the sensor can measure: voxels within its range (m).
-            far_plane=camera.max_range,
-        )
-        field = DistanceField(snapshot)
-        f = EvaluationFunction(counter, field, landmarks, forbidden, params)
-        next_pose = None
-        for _ in range(opts.max_posture_failures + 1):
-            result = search_next_best_view(f, pose)
-            evaluations += int(result.evaluations)
-            if result.breakdown.unknown_voxels < opts.min_expected_gain:
-                break
-            if generator is None:
-                next_pose = result.best
-                break
-            generator.set_distance_field(field)
-            posture = generator.solve(result.best)
-            if posture.success:
-                next_pose = posture.achieved_camera
-                postures.append(np.asarray(posture.q, dtype=float))
-                break
-            failures += 1
-            forbidden.append(result.best)
-            f.add_forbidden(result.best)
-        if next_pose is None:
-            gain = result.breakdown.unknown_voxels < opts.min_expected_gain
-            stop = "no expected gain" if gain else "posture failures"
-            break
-        pose = next_pose
-    return ModelingRun(
-        world,
-        grid,
-        poses,
-        curve,
-        forbidden,
-        postures,
-        views_to_coverage,
-        failures,
-        evaluations,
-        stop,
-        time.perf_counter() - start,
-    )
+#: Serializes run_task within a process (see its docstring).
+_RUN_LOCK = threading.Lock()
 
 
 def run_task(
@@ -504,45 +327,47 @@ def run_task(
     seed: int,
     options: Mapping[str, Any] | None = None,
 ) -> dict[str, Any]:
-    """The unit of work of :func:`sweep`: one :func:`modeling_run` run, as a dict of outcomes
-    (OUTCOME_COLUMNS and ``coverage_curve``, one value per view; ``views_to_coverage`` is None
-    when the target was not reached). Module-level, so it pickles to worker processes."""
-    return modeling_run(scene, parameters, seed, options).outcomes()
+    """The unit of work of :func:`sweep`: one run of the modeling stage
+    (``humanoid_nbv.modeling.run_modeling`` on a ``RunConfig``) in a temporary output folder,
+    without pictures, reduced to a dict of outcomes.
 
+    Args:
+        parameters: NbvParameters fields by name (the config's "nbv" section, merged over
+            modeling.DEFAULT_NBV).
+        scene: a built-in scene name or a mesh path (RunConfig.scene).
+        seed: RunConfig.seed (sensor noise, landmark choice).
+        options: the config's other sections by name, each merged over the modeling stage's
+            defaults: "modeling" (ModelingOptions: max_views, coverage_target, render_width, ...),
+            "posture", "observable", "camera" (dicts) and "obstacles" (a list of boxes).
 
-def modeling_task(
-    parameters: Mapping[str, Any],
-    scene: str,
-    seed: int,
-    options: Mapping[str, Any] | None = None,
-) -> dict[str, Any]:
-    """The unit of work of :func:`sweep` on the modeling stage's run API
-    (``humanoid_nbv.modeling.run_modeling`` with a ``RunConfig``), in a temporary output folder,
-    without pictures. `parameters`: NbvParameters fields (the config's "nbv" section); `options`:
-    the config's other sections by name ("modeling", "posture", "observable", "camera").
+    Returns:
+        OUTCOME_COLUMNS from the run log: ``views`` (views sensed), ``views_to_coverage`` (the
+        first view count whose coverage_observable reaches the config's coverage_target, None
+        when never), ``final_coverage`` (coverage_observable after the last view),
+        ``posture_failures``, ``nbv_evaluations``, ``stop_reason`` (the log's: coverage_target,
+        low_gain, max_views, posture_failed), ``seconds`` (the log's total_seconds, wall time),
+        plus ``coverage_curve`` (coverage_observable after each view).
 
-    Returns the same outcome keys as :func:`run_task` (coverage = the run log's
-    coverage_observable; ``views_to_coverage`` against the config's coverage_target). Raises
-    RuntimeError when the modeling stage is not built in. Written against the modeling
-    branch's API of 2026-12-14 (not yet merged when this was written): see the tests.
+    The observable-surface mask is cached under ``$HNBV_CACHE_DIR`` (the modeling stage's
+    cache; set it before the executor's workers start to keep it elsewhere). Module-level, so
+    it pickles to worker processes. Bad parameters or options raise ValueError.
+
+    Two modeling runs in two threads of one process crash the process (a segmentation fault,
+    seen with a thread-based Dask worker): runs in threads of one process are serialized here.
+    Parallel sweeps need process-based executors (the default pool, a Dask LocalCluster with
+    ``processes=True``).
     """
     import tempfile
 
-    try:
-        from . import modeling
+    from . import modeling
 
-        RunConfig, run = modeling.RunConfig, modeling.run_modeling
-    except (ImportError, AttributeError) as error:
-        raise RuntimeError(
-            "the modeling stage's run API (humanoid_nbv.modeling.run_modeling) is not built in: "
-            "use studies.run_task"
-        ) from error
     sections = dict(options or {})
-    unknown = sorted(set(sections) - {"modeling", "posture", "observable", "camera"})
+    unknown = sorted(set(sections) - set(OPTION_SECTIONS))
     if unknown:
-        raise ValueError(f"unknown modeling_task option section(s) {unknown}")
-    start = time.perf_counter()
-    config = RunConfig(
+        raise ValueError(
+            f"unknown run_task option section(s) {unknown}; valid: {list(OPTION_SECTIONS)}"
+        )
+    config = modeling.RunConfig(
         scene=scene,
         seed=int(seed),
         modeling=dict(sections.get("modeling", {})),
@@ -550,33 +375,32 @@ def modeling_task(
         posture=dict(sections.get("posture", {})),
         observable=dict(sections.get("observable", {})),
         camera=dict(sections.get("camera", {})),
+        obstacles=[dict(o) for o in sections.get("obstacles", [])],
         pictures=False,
     )
-    with tempfile.TemporaryDirectory(prefix="hnbv_task_") as out:
-        log = run(config, out, progress=False).log
+    with _RUN_LOCK, tempfile.TemporaryDirectory(prefix="hnbv_task_") as out:
+        log = modeling.run_modeling(config, out, progress=False).log
+    return outcomes_of_log(log)
+
+
+def outcomes_of_log(log: Mapping[str, Any]) -> dict[str, Any]:
+    """The outcome row of a run log (see :func:`run_task`)."""
     views = log["views"]
-    summary = log["result"] or {}
+    result = log["result"] or {}
     target = float(log["config"]["modeling"]["coverage_target"])
     curve = [float(v["coverage_observable"]) for v in views]
     reached = [i + 1 for i, c in enumerate(curve) if c >= target]
+    timings = log.get("timings", {})
     return {
         "views": len(views),
         "views_to_coverage": reached[0] if reached else None,
-        "final_coverage": float(summary.get("coverage_observable", curve[-1] if curve else 0.0)),
-        "posture_failures": int(summary.get("posture_failures", 0)),
-        "nbv_evaluations": int(summary.get("nbv_evaluations", 0)),
-        "stop_reason": summary.get("stop_reason"),
-        "seconds": time.perf_counter() - start,
+        "final_coverage": float(result.get("coverage_observable", curve[-1] if curve else 0.0)),
+        "posture_failures": int(result.get("posture_failures", 0)),
+        "nbv_evaluations": int(result.get("nbv_evaluations", 0)),
+        "stop_reason": result.get("stop_reason"),
+        "seconds": float(timings.get("total_seconds", float("nan"))),
         "coverage_curve": curve,
     }
-
-
-@functools.lru_cache(maxsize=1)
-def _posture_generator():
-    from .posture import PostureGenerator
-    from .robot import RobotModel
-
-    return PostureGenerator(RobotModel.hrp2_default())
 
 
 def parameter_grid(**axes: Iterable[Any]) -> list[dict[str, Any]]:
@@ -698,7 +522,8 @@ def sweep(
             combinations are taken (:func:`parameter_grid`).
         scenes: built-in scene names (or one name).
         seeds: seeds (or a count n: seeds 0 … n-1).
-        options: RunOptions fields by name, the same for every task.
+        options: the run configuration's other sections (see :func:`run_task`), the same for
+            every task, e.g. ``{"modeling": {"max_views": 10}, "observable": {"heights": 2}}``.
         executor: any concurrent.futures.Executor (e.g. dask.distributed's
             ``Client.get_executor()``); default :func:`default_executor`, shut down at the end.
             Its workers start by 'forkserver' or 'spawn': a script calling sweep() needs the

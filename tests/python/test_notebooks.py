@@ -95,6 +95,8 @@ def kernel_name(tmp_path_factory) -> str:
     mp.setenv("JUPYTER_PATH", str(root))
     mp.setenv("JUPYTER_PLATFORM_DIRS", "1")  # no jupyter_core platformdirs DeprecationWarning
     mp.setenv("HNBV_NOTEBOOK_SMALL", "1")
+    # The modeling stage's observable-mask cache (notebooks 04 and 05) in a temporary folder.
+    mp.setenv("HNBV_CACHE_DIR", str(root / "hnbv_cache"))
     mp.setenv("MPLBACKEND", "Agg")
     yield "hnbv-test"
     mp.undo()
@@ -143,7 +145,11 @@ def test_notebook_runs_and_makes_its_figures(path: Path, kernel_name: str, tmp_p
     if path.stem == "03_fig3_forbidden_pose":
         assert np.all(arrays["f_e_before"].shape == arrays["f_e_after"].shape)
         assert arrays["k_f_after"].max() > 0
+    if path.stem == "04_parameter_sweep":
+        assert np.all((arrays["final_coverage"] >= 0) & (arrays["final_coverage"] <= 1))
+        assert len(arrays["views"]) == 9 and np.all(arrays["views"] >= 1)
     if path.stem == "05_house_modeling":
+        assert {"coverage", "last_view", "montage"} <= set(figures)
         curve = arrays["coverage_curve"]
         assert np.all((curve >= 0) & (curve <= 1)) and np.all(np.diff(curve) >= -1e-12)
         assert arrays["poses"].shape == (len(curve), 6)

@@ -42,8 +42,6 @@ def test_parameter_grid_and_task_key() -> None:
     assert k != studies.task_key(_square_task, {"a": 1, "b": 2.5}, "small", 0, {"x": 1})
     with pytest.raises(ValueError, match="module-level"):
         studies.sweep([{"a": 1}], "s", 1, task=lambda p, s, seed, o: {}, progress=False)
-    with pytest.raises(ValueError, match="unknown run option"):
-        studies.RunOptions.from_dict({"max_view": 3})
 
 
 def test_sweep_table_order_cache_and_resume(tmp_path, monkeypatch) -> None:
@@ -174,22 +172,111 @@ def test_landscape_over_processes_equals_one_process() -> None:
     np.testing.assert_array_equal(one.unknown_voxels, two.unknown_voxels)
 
 
-_RUN_OPTIONS = {"max_views": 2, "render_width": 24, "render_height": 18, "landmarks_per_view": 5}
-_RUN_PARAMETERS = {"max_restarts": 0, "max_evaluations_per_run": 25}
+# Modeling-stage runs kept short (about 0.3 s each): the "small" scene, at most 4 views, the exact ray-cast counter at
+# 32×24 (no GL context shared between the Dask worker's threads), local NBV starts only, a
+# coarse observable lattice. The posture time limit is far above what a solve takes here, so
+# that Ipopt's iteration limit, not the wall clock, ends a solve (tables must not depend on load).
+_RUN_OPTIONS = {
+    "modeling": {
+        "max_views": 4,
+        "coverage_target": 0.55,
+        "min_expected_gain": 1.0,
+        "max_posture_attempts": 8,
+        "landmarks_per_view": 5,
+        "backend": "raycast",
+        "render_width": 32,
+        "render_height": 24,
+        "ring_starts": 0,
+        "centre_starts": 0,
+    },
+    "posture": {"time_limit": 60.0},
+    "camera": {"width": 160, "height": 120},
+    "observable": {"position_spacing": 1.0, "heights": 1, "reach": 3.0, "points_per_voxel": 1},
+}
+_RUN_PARAMETERS = {
+    "d_min": 0.5,
+    "z_max": 1.6,
+    "max_restarts": 0,
+    "max_evaluations_per_run": 25,
+    "start_offsets": [[0.0] * 6, [1.5, 0.0, 0.0, 0.0, 0.0, 0.0], [-1.5, 0.0, 0.0, 0.0, 0.0, 0.0]],
+}
+
+needs_modeling = pytest.mark.skipif(
+    not hasattr(hn, "modeling"), reason="humanoid_nbv built without the modeling stage"
+)
 
 
-def test_run_modeling_small() -> None:
-    run = studies.modeling_run("small", _RUN_PARAMETERS, 0, _RUN_OPTIONS)
-    assert len(run.poses) == len(run.coverage_curve) == 2
-    assert 0.0 < run.coverage_curve[0] <= run.coverage_curve[1] <= 1.0
-    assert run.nbv_evaluations > 0 and run.stop_reason == "view budget"
-    row = studies.run_task(_RUN_PARAMETERS, "small", 0, _RUN_OPTIONS)
+@pytest.fixture(scope="module", autouse=True)
+def _observable_cache(tmp_path_factory):
+    """The modeling stage's observable-mask cache in a temporary folder (set before any
+    executor's workers start, so that they inherit it)."""
+    mp = pytest.MonkeyPatch()
+    mp.setenv("HNBV_CACHE_DIR", str(tmp_path_factory.mktemp("hnbv_cache")))
+    yield
+    mp.undo()
+
+
+def test_outcomes_of_a_run_log() -> None:
+    log = {
+        "config": {"modeling": {"coverage_target": 0.95}},
+        "views": [{"coverage_observable": c} for c in (0.3, 0.7, 0.96)],
+        "result": {
+            "coverage_observable": 0.96,
+            "posture_failures": 2,
+            "nbv_evaluations": 1234,
+            "stop_reason": "coverage_target",
+        },
+        "timings": {"total_seconds": 4.5},
+    }
+    row = studies.outcomes_of_log(log)
+    assert row == {
+        "views": 3,
+        "views_to_coverage": 3,
+        "final_coverage": 0.96,
+        "posture_failures": 2,
+        "nbv_evaluations": 1234,
+        "stop_reason": "coverage_target",
+        "seconds": 4.5,
+        "coverage_curve": [0.3, 0.7, 0.96],
+    }
+    log["config"]["modeling"]["coverage_target"] = 0.99
+    assert studies.outcomes_of_log(log)["views_to_coverage"] is None
     assert set(studies.OUTCOME_COLUMNS) <= set(row)
-    assert row["final_coverage"] == run.coverage_curve[-1]  # deterministic
-    with pytest.raises(ValueError, match="unknown NBV parameter"):
+
+
+@needs_modeling
+def test_run_task_runs_the_modeling_stage(tmp_path) -> None:
+    row = studies.run_task(_RUN_PARAMETERS, "small", 0, _RUN_OPTIONS)
+    assert set(studies.OUTCOME_COLUMNS) | {"coverage_curve"} == set(row)
+    curve = row["coverage_curve"]
+    assert 1 <= row["views"] == len(curve) <= 4
+    assert 0.0 < curve[0] and np.all(np.diff(curve) >= 0) and curve[-1] <= 1.0
+    assert row["final_coverage"] == curve[-1] and row["nbv_evaluations"] > 0
+    assert row["stop_reason"] in ("coverage_target", "low_gain", "max_views", "posture_failed")
+    if row["views_to_coverage"] is not None:
+        assert curve[row["views_to_coverage"] - 1] >= 0.55
+    # The task is the modeling stage's run: the same configuration run directly gives the same
+    # run log, hence the same row (timings aside).
+    from humanoid_nbv import modeling
+
+    config = modeling.RunConfig(
+        scene="small",
+        seed=0,
+        nbv=_RUN_PARAMETERS,
+        pictures=False,
+        **_RUN_OPTIONS,
+    )
+    direct = studies.outcomes_of_log(modeling.run_modeling(config, tmp_path, progress=False).log)
+    assert {k: v for k, v in direct.items() if k != "seconds"} == {
+        k: v for k, v in row.items() if k != "seconds"
+    }
+    with pytest.raises(ValueError, match="lambda_q"):
         studies.run_task({"lambda_q": 1.0}, "small", 0, _RUN_OPTIONS)
+    with pytest.raises(ValueError, match="option section"):
+        studies.run_task({}, "small", 0, {"max_views": 4})
 
 
+@needs_modeling
 def test_sweep_3x3_process_pool_equals_dask(tmp_path) -> None:
     """A 3×3 sweep on the small scene: identical tables through a process pool and a Dask
     LocalCluster (every column but the wall time and the cache flag)."""
@@ -197,7 +284,9 @@ def test_sweep_3x3_process_pool_equals_dask(tmp_path) -> None:
     sets = studies.parameter_grid(lambda_l=[10.0, 100.0, 1000.0], eta=[0.0, 0.05, 1.0])
     sets = [{**_RUN_PARAMETERS, **s} for s in sets]
     with studies.default_executor(2) as pool:
-        local = studies.sweep(sets, "small", [0], _RUN_OPTIONS, executor=pool, progress=False)
+        local = studies.sweep(
+            sets, "small", [0], _RUN_OPTIONS, executor=pool, progress=False, keep_curves=True
+        )
     with (
         distributed.LocalCluster(
             n_workers=1, threads_per_worker=2, processes=False, dashboard_address=None
@@ -212,9 +301,12 @@ def test_sweep_3x3_process_pool_equals_dask(tmp_path) -> None:
             executor=client.get_executor(),
             cache_dir=tmp_path,
             progress=False,
+            keep_curves=True,
         )
     compare = [c for c in local.columns if c not in ("seconds", "cached")]
+    assert set(studies.OUTCOME_COLUMNS) <= set(local.columns)
     assert len(local) == 9 and local["final_coverage"].between(0.0, 1.0).all()
+    assert (local["views"] >= 1).all() and (local["nbv_evaluations"] > 0).all()
     assert local[compare].equals(remote[compare])
     assert len(list(tmp_path.glob("*.json"))) == 9
 
@@ -223,64 +315,3 @@ def test_plot_grid_of_a_snapshot_still_works() -> None:
     snapshot = grid.GridSnapshot([0.0, 0.0, 0.0], 0.5, np.ones((4, 4, 4), np.uint8))
     assert plots.plot_grid(snapshot, slices=[1]).axes
     assert nbv.NbvParameters.from_dict({}).delta == pytest.approx(5.0)
-
-
-class _FakeRunResult:
-    def __init__(self, log):
-        self.log = log
-
-
-class _FakeModeling:
-    """Stands in for humanoid_nbv.modeling (the modeling branch's run API) to check the mapping
-    of modeling_task; the real stage is exercised below when it is built in."""
-
-    class RunConfig:
-        def __init__(self, **kwargs):
-            self.__dict__.update(kwargs)
-
-    seen: list = []
-
-    @classmethod
-    def run_modeling(cls, config, out, progress=True):
-        cls.seen.append((config, os.path.isdir(out), progress))
-        views = [{"coverage_observable": c} for c in (0.3, 0.7, 0.96)]
-        return _FakeRunResult(
-            {
-                "config": {"modeling": {"coverage_target": 0.95}},
-                "views": views,
-                "result": {
-                    "coverage_observable": 0.96,
-                    "posture_failures": 2,
-                    "nbv_evaluations": 1234,
-                    "stop_reason": "coverage",
-                },
-            }
-        )
-
-
-def test_modeling_task_maps_the_run_log(monkeypatch) -> None:
-    monkeypatch.setattr(hn, "modeling", _FakeModeling, raising=False)
-    monkeypatch.setitem(__import__("sys").modules, "humanoid_nbv.modeling", _FakeModeling)
-    row = studies.modeling_task({"eta": 0.1}, "small", 3, {"modeling": {"max_views": 4}})
-    config, had_folder, progress = _FakeModeling.seen[-1]
-    assert config.scene == "small" and config.seed == 3 and config.nbv == {"eta": 0.1}
-    assert config.modeling == {"max_views": 4} and config.pictures is False
-    assert had_folder and progress is False
-    assert row["views"] == 3 and row["views_to_coverage"] == 3 and row["final_coverage"] == 0.96
-    assert row["posture_failures"] == 2 and row["stop_reason"] == "coverage"
-    assert set(studies.OUTCOME_COLUMNS) <= set(row)
-    with pytest.raises(ValueError, match="option section"):
-        studies.modeling_task({}, "small", 0, {"max_views": 4})
-
-
-@pytest.mark.skipif(
-    not hasattr(getattr(hn, "modeling", None), "RunConfig"), reason="no modeling run API"
-)
-def test_modeling_task_on_the_modeling_stage() -> None:
-    options = {
-        "modeling": {"max_views": 2, "render_width": 32, "render_height": 24},
-        "observable": {"position_spacing": 2.0, "heights": 1},
-    }
-    row = studies.modeling_task(_RUN_PARAMETERS, "small", 0, options)
-    assert 1 <= row["views"] <= 2 and 0.0 <= row["final_coverage"] <= 1.0
-    assert len(row["coverage_curve"]) == row["views"]
