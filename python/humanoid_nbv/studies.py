@@ -11,12 +11,12 @@ Landscapes
 Sweeps
     :func:`sweep` runs :func:`run_task` (one run of the modeling stage,
     humanoid_nbv.modeling.run_modeling, reduced to a row of outcomes from its run log) or any
-    module-level task with the same signature for every parameter set × scene × seed on any concurrent.futures.Executor (default: a local
-    process pool, 'forkserver' or 'spawn' context since a GL context does not survive fork;
-    dask.distributed's ``Client.get_executor()`` works unchanged), with a tqdm progress bar and an
-    on-disk cache (one JSON file per task, named by the hash of its inputs) so that an interrupted
-    sweep resumes where it stopped. The result is a pandas DataFrame, one row per task, in task
-    order whatever the executor.
+    module-level task with the same signature for every parameter set × scene × seed on any
+    concurrent.futures.Executor (default: a local process pool, 'forkserver' or 'spawn' context
+    since a GL context does not survive fork; dask.distributed's ``Client.get_executor()`` works
+    unchanged), with a tqdm progress bar and an on-disk cache (one JSON file per task, named by
+    the hash of its inputs) so that an interrupted sweep resumes where it stopped. The result is
+    a pandas DataFrame, one row per task, in task order whatever the executor.
 """
 
 from __future__ import annotations

@@ -172,10 +172,11 @@ def test_landscape_over_processes_equals_one_process() -> None:
     np.testing.assert_array_equal(one.unknown_voxels, two.unknown_voxels)
 
 
-# Modeling-stage runs kept short (about 0.3 s each): the "small" scene, at most 4 views, the exact ray-cast counter at
-# 32×24 (no GL context shared between the Dask worker's threads), local NBV starts only, a
-# coarse observable lattice. The posture time limit is far above what a solve takes here, so
-# that Ipopt's iteration limit, not the wall clock, ends a solve (tables must not depend on load).
+# Modeling-stage runs kept short (about 0.3 s each): the "small" scene, at most 4 views, the
+# exact ray-cast counter at 32×24 (no GL context shared between the Dask worker's threads),
+# local NBV starts only, a coarse observable lattice. The posture time limit is far above what
+# a solve takes here, so that Ipopt's iteration limit, not the wall clock, ends a solve (tables
+# must not depend on the load).
 _RUN_OPTIONS = {
     "modeling": {
         "max_views": 4,
