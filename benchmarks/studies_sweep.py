@@ -1,6 +1,6 @@
 """Time of a 3×3 parameter sweep (λ_l × η) of modeling-stage runs on the small scene, through a
-local process pool and through a Dask LocalCluster, and of the same sweep read back from its
-cache.
+local process pool and through a Dask LocalCluster (one worker process per core), and of the
+same sweep read back from its cache.
 
     PYTHONPATH=build/rel/python .venv/bin/python benchmarks/studies_sweep.py [--workers 2]
 

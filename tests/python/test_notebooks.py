@@ -97,6 +97,9 @@ def kernel_name(tmp_path_factory) -> str:
     mp.setenv("HNBV_NOTEBOOK_SMALL", "1")
     # The modeling stage's observable-mask cache (notebooks 04 and 05) in a temporary folder.
     mp.setenv("HNBV_CACHE_DIR", str(root / "hnbv_cache"))
+    # Notebook 04's sweep cache and notebook 05's run folder (default: new temporary folders).
+    mp.setenv("HNBV_SWEEP_CACHE", str(root / "sweep_cache"))
+    mp.setenv("HNBV_RUN_DIR", str(root / "house_run"))
     mp.setenv("MPLBACKEND", "Agg")
     yield "hnbv-test"
     mp.undo()
