@@ -352,8 +352,11 @@ def run_task(
     cache; set it before the executor's workers start to keep it elsewhere). Module-level, so
     it pickles to worker processes. Bad parameters or options raise ValueError.
 
-    Two modeling runs in two threads of one process crash the process (a segmentation fault,
-    seen with a thread-based Dask worker): runs in threads of one process are serialized here.
+    Two modeling runs in two threads of one process crash the process: the posture stage's
+    Ipopt solves with sequential MUMPS (libdmumps_seq, Fortran module state), which is not
+    thread-safe (a segmentation fault in dmumps_load_mem_update, seen with a thread-based Dask
+    worker, 2026-12-14). Until the posture stage guards its solves, the runs in threads of one
+    process are serialized here.
     Parallel sweeps need process-based executors (the default pool, a Dask LocalCluster with
     ``processes=True``).
     """
