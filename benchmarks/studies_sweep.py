@@ -49,8 +49,13 @@ def main() -> None:
     parser = argparse.ArgumentParser()
     parser.add_argument("--workers", type=int, default=os.cpu_count() or 1)
     args = parser.parse_args()
-    # Before any worker starts, so that they inherit it.
-    os.environ.setdefault("HNBV_CACHE_DIR", tempfile.mkdtemp(prefix="hnbv_bench_cache_"))
+    # The observable-mask cache: set before any worker starts, so that they inherit it.
+    with tempfile.TemporaryDirectory(prefix="hnbv_bench_cache_") as observable_cache:
+        os.environ.setdefault("HNBV_CACHE_DIR", observable_cache)
+        run(args)
+
+
+def run(args: argparse.Namespace) -> None:
     from humanoid_nbv import studies
 
     sets = studies.parameter_grid(lambda_l=[10.0, 100.0, 1000.0], eta=[0.0, 0.05, 1.0])
