@@ -94,7 +94,10 @@ Jacobian convention). Frames are links, named or by index.)doc")
           "Load a URDF file. ValueError (naming the file and the problem) if it is invalid, a "
           "frame is missing or the robot has no mass; RuntimeError if it cannot be read.")
       .def_static("from_urdf_string", &RobotModel::fromUrdfString, py::arg("xml"),
-                  py::arg("frames") = RobotFrames(), py::arg("source_name") = "<URDF string>")
+                  py::arg("frames") = RobotFrames(), py::arg("source_name") = "<URDF string>",
+                  py::arg("base_directory") = ".",
+                  "Load a URDF from text; relative collision-mesh filenames are resolved against "
+                  "`base_directory` (package:// names through ROS_PACKAGE_PATH).")
       .def_static("hrp2_default", &RobotModel::hrp2Default,
                   "The shipped HRP-2-like humanoid (30 joints) with RobotFrames.hrp2().")
       .def_property_readonly("name", &RobotModel::name)

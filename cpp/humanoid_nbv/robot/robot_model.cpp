@@ -15,6 +15,7 @@
 #include "humanoid_nbv/core/check.h"
 #include "humanoid_nbv/core/pose.h"
 #include "humanoid_nbv/robot/geometry.h"
+#include "humanoid_nbv/robot/mesh_bounds.h"
 
 namespace hnbv {
 
@@ -53,11 +54,30 @@ Eigen::Isometry3d toIsometry(const urdf::Pose& pose) {
   return t;
 }
 
-/// Capsule enclosing one URDF collision element, in the link frame; false for meshes.
-bool capsuleFromCollision(const urdf::Collision& collision, Capsule& out) {
+/// Capsule around the longest edge of a box through its centre, with the radius of the
+/// cross-section's half-diagonal: it encloses the box. `centre` and `dims` in the element frame.
+void capsuleAroundBox(const Eigen::Vector3d& centre, const Eigen::Vector3d& dims,
+                      Eigen::Vector3d& halfAxis, double& radius, Eigen::Vector3d& offset) {
+  int longest = 0;
+  dims.maxCoeff(&longest);
+  double sq = 0.0;
+  for (int k = 0; k < 3; ++k)
+    if (k != longest) sq += 0.25 * dims[k] * dims[k];
+  radius = std::sqrt(sq);
+  halfAxis = Eigen::Vector3d::Zero();
+  halfAxis[longest] = 0.5 * dims[longest];
+  offset = centre;
+}
+
+/// Capsule enclosing one URDF collision element, in the link frame. Meshes get the capsule
+/// around their (scaled) vertex bounding box; their files are found with resolveMeshFilename
+/// from `baseDirectory`, and a missing or unreadable one is an error naming the link.
+bool capsuleFromCollision(const urdf::Collision& collision, const std::string& linkName,
+                          const std::string& sourceName, const std::string& baseDirectory,
+                          Capsule& out) {
   if (!collision.geometry) return false;
   const Eigen::Isometry3d t = toIsometry(collision.origin);
-  Eigen::Vector3d halfAxis = Eigen::Vector3d::Zero();
+  Eigen::Vector3d halfAxis = Eigen::Vector3d::Zero(), offset = Eigen::Vector3d::Zero();
   double radius = 0.0;
   switch (collision.geometry->type) {
     case urdf::Geometry::SPHERE:
@@ -71,23 +91,33 @@ bool capsuleFromCollision(const urdf::Collision& collision, Capsule& out) {
     }
     case urdf::Geometry::BOX: {
       const auto& b = static_cast<const urdf::Box&>(*collision.geometry);
-      Eigen::Vector3d d(b.dim.x, b.dim.y, b.dim.z);
-      int longest = 0;
-      d.maxCoeff(&longest);
-      // The capsule around the longest edge through the box centre with the radius of the
-      // cross-section's half-diagonal encloses the box.
-      double sq = 0.0;
-      for (int k = 0; k < 3; ++k)
-        if (k != longest) sq += 0.25 * d[k] * d[k];
-      radius = std::sqrt(sq);
-      halfAxis[longest] = 0.5 * d[longest];
+      capsuleAroundBox(Eigen::Vector3d::Zero(), Eigen::Vector3d(b.dim.x, b.dim.y, b.dim.z),
+                       halfAxis, radius, offset);
+      break;
+    }
+    case urdf::Geometry::MESH: {
+      const auto& mesh = static_cast<const urdf::Mesh&>(*collision.geometry);
+      const std::string path = resolveMeshFilename(mesh.filename, baseDirectory);
+      requireArg(!path.empty(), sourceName, ": link '", linkName, "': collision mesh '",
+                 mesh.filename,
+                 "' not found (set ROS_PACKAGE_PATH for package:// names, or give the capsules "
+                 "explicitly)");
+      Eigen::AlignedBox3d box;
+      try {
+        box = meshVertexBounds(path);
+      } catch (const std::exception& e) {
+        throw std::invalid_argument(concat(sourceName, ": link '", linkName, "': ", e.what()));
+      }
+      const Eigen::Vector3d scale(mesh.scale.x, mesh.scale.y, mesh.scale.z);
+      const Eigen::Vector3d a = box.min().cwiseProduct(scale), b = box.max().cwiseProduct(scale);
+      capsuleAroundBox(0.5 * (a + b), (b - a).cwiseAbs(), halfAxis, radius, offset);
       break;
     }
     default:
       return false;
   }
-  out.a = t * (-halfAxis);
-  out.b = t * halfAxis;
+  out.a = t * (offset - halfAxis);
+  out.b = t * (offset + halfAxis);
   out.radius = radius;
   return true;
 }
@@ -140,11 +170,14 @@ RobotModel RobotModel::fromUrdfFile(const std::string& path, const RobotFrames& 
   if (!in) throw std::runtime_error(concat("cannot read URDF file '", path, "'"));
   std::stringstream buffer;
   buffer << in.rdbuf();
-  return fromUrdfString(buffer.str(), frames, concat("URDF file '", path, "'"));
+  const auto slash = path.find_last_of('/');
+  const std::string directory = slash == std::string::npos ? "." : path.substr(0, slash);
+  return fromUrdfString(buffer.str(), frames, concat("URDF file '", path, "'"), directory);
 }
 
 RobotModel RobotModel::fromUrdfString(const std::string& xml, const RobotFrames& frames,
-                                      const std::string& sourceName) {
+                                      const std::string& sourceName,
+                                      const std::string& baseDirectory) {
   urdf::ModelInterfaceSharedPtr urdf;
   std::string parserMessages;
   {
@@ -228,18 +261,23 @@ RobotModel RobotModel::fromUrdfString(const std::string& xml, const RobotFrames&
       inertia << in.ixx, in.ixy, in.ixz, in.ixy, in.iyy, in.iyz, in.ixz, in.iyz, in.izz;
       l.inertia = t.linear() * inertia * t.linear().transpose();
     }
-    for (const auto& collision : link->collision_array) {
-      Capsule c;
-      if (collision && capsuleFromCollision(*collision, c)) {
-        c.link = link->name;
-        urdfCapsules.emplace_back(link->name, c);
+    // Explicit capsules replace the URDF's collision geometry, whose mesh files then need not
+    // exist on this machine.
+    if (frames.capsules.empty()) {
+      for (const auto& collision : link->collision_array) {
+        Capsule c;
+        if (collision &&
+            capsuleFromCollision(*collision, link->name, sourceName, baseDirectory, c)) {
+          c.link = link->name;
+          urdfCapsules.emplace_back(link->name, c);
+        }
       }
-    }
-    if (link->collision_array.empty() && link->collision) {
-      Capsule c;
-      if (capsuleFromCollision(*link->collision, c)) {
-        c.link = link->name;
-        urdfCapsules.emplace_back(link->name, c);
+      if (link->collision_array.empty() && link->collision) {
+        Capsule c;
+        if (capsuleFromCollision(*link->collision, link->name, sourceName, baseDirectory, c)) {
+          c.link = link->name;
+          urdfCapsules.emplace_back(link->name, c);
+        }
       }
     }
     const int index = static_cast<int>(m.links_.size());

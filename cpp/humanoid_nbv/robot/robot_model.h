@@ -46,7 +46,7 @@ struct RobotFrames {
   double soleWidth = 0.138;
   /// Explicit collision capsules; when empty they come from the URDF's collision geometry
   /// (cylinder → capsule of the same axis and radius, box → capsule along its longest edge
-  /// enclosing it, sphere → capsule of zero length; meshes are skipped).
+  /// enclosing it, sphere → capsule of zero length, mesh → the box capsule of its vertex bounds).
   std::vector<Capsule> capsules;
   /// Link pairs never checked for self-collision (besides the automatic exclusions: links
   /// joined by one joint, links rigidly attached, and pairs closer than
@@ -79,9 +79,12 @@ class RobotModel {
   /// file and the problem) if it is not a valid URDF, a frame is missing or the robot has no
   /// mass.
   static RobotModel fromUrdfFile(const std::string& path, const RobotFrames& frames = {});
-  /// `sourceName` names the text in error messages.
+  /// `sourceName` names the text in error messages; relative collision-mesh filenames are
+  /// resolved against `baseDirectory` (fromUrdfFile passes the URDF's folder; see
+  /// resolveMeshFilename in mesh_bounds.h).
   static RobotModel fromUrdfString(const std::string& xml, const RobotFrames& frames = {},
-                                   const std::string& sourceName = "<URDF string>");
+                                   const std::string& sourceName = "<URDF string>",
+                                   const std::string& baseDirectory = ".");
   /// The shipped HRP-2-like humanoid (embedded copy of python/humanoid_nbv/data/hrp2_like.urdf)
   /// with RobotFrames::hrp2().
   static RobotModel hrp2Default();

@@ -113,8 +113,10 @@ class RobotModel:
         Load a URDF file. ValueError (naming the file and the problem) if it is invalid, a frame is missing or the robot has no mass; RuntimeError if it cannot be read.
         """
     @staticmethod
-    def from_urdf_string(xml: str, frames: RobotFrames = ..., source_name: str = '<URDF string>') -> RobotModel:
-        ...
+    def from_urdf_string(xml: str, frames: RobotFrames = ..., source_name: str = '<URDF string>', base_directory: str = '.') -> RobotModel:
+        """
+        Load a URDF from text; relative collision-mesh filenames are resolved against `base_directory` (package:// names through ROS_PACKAGE_PATH).
+        """
     @staticmethod
     def hrp2_default() -> RobotModel:
         """

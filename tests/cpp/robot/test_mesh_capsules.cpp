@@ -1,0 +1,161 @@
+// Capsules derived from URDF collision meshes enclose the mesh (OBJ, binary and ASCII STL,
+// ASCII PLY), and a missing mesh is an error naming the link.
+#include <gtest/gtest.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <stdexcept>
+#include <string>
+
+#include "humanoid_nbv/robot/geometry.h"
+#include "humanoid_nbv/robot/mesh_bounds.h"
+#include "humanoid_nbv/robot/robot_model.h"
+
+namespace hnbv {
+namespace {
+
+namespace fs = std::filesystem;
+
+// A box [-0.05, 0.05] × [-0.02, 0.06] × [0, 0.4] (m) given as 8 corners.
+const double kCorners[8][3] = {{-0.05, -0.02, 0.0}, {0.05, -0.02, 0.0},  {-0.05, 0.06, 0.0},
+                               {0.05, 0.06, 0.0},   {-0.05, -0.02, 0.4}, {0.05, -0.02, 0.4},
+                               {-0.05, 0.06, 0.4},  {0.05, 0.06, 0.4}};
+
+fs::path tempDir() {
+  fs::path dir = fs::temp_directory_path() / ("hnbv_mesh_test_" + std::to_string(::getpid()));
+  fs::create_directories(dir / "meshes");
+  return dir;
+}
+
+void writeObj(const fs::path& path) {
+  std::ofstream out(path);
+  out << "# box\n";
+  for (const auto& c : kCorners) out << "v " << c[0] << " " << c[1] << " " << c[2] << "\n";
+  out << "vn 0 0 1\nf 1 2 3\nf 5 6 7\n";
+}
+
+void writeBinaryStl(const fs::path& path) {
+  std::ofstream out(path, std::ios::binary);
+  char header[80] = "solid but binary";  // binary despite the "solid" header
+  out.write(header, 80);
+  const std::uint32_t count = 4;  // two triangles per z layer: all 8 corners used
+  out.write(reinterpret_cast<const char*>(&count), 4);
+  const int tris[4][3] = {{0, 1, 2}, {1, 3, 2}, {4, 5, 6}, {5, 7, 6}};
+  for (const auto& t : tris) {
+    float normal[3] = {0, 0, 1};
+    out.write(reinterpret_cast<const char*>(normal), 12);
+    for (int v : t) {
+      float xyz[3] = {float(kCorners[v][0]), float(kCorners[v][1]), float(kCorners[v][2])};
+      out.write(reinterpret_cast<const char*>(xyz), 12);
+    }
+    std::uint16_t attribute = 0;
+    out.write(reinterpret_cast<const char*>(&attribute), 2);
+  }
+}
+
+std::string urdfWithMesh(const std::string& filename, const std::string& scale) {
+  return "<robot name='m'><link name='base'><inertial><mass value='2'/><inertia ixx='0.1' "
+         "ixy='0' ixz='0' iyy='0.1' iyz='0' izz='0.1'/></inertial><collision><origin "
+         "xyz='0 0 0.1'/><geometry><mesh filename='" +
+         filename + "' scale='" + scale +
+         "'/></geometry></collision></link>"
+         "<link name='camera'/><joint name='cam' type='fixed'><parent link='base'/><child "
+         "link='camera'/><origin xyz='0 0 0.5'/></joint>"
+         "<link name='l_sole'/><joint name='ls' type='fixed'><parent link='base'/><child "
+         "link='l_sole'/></joint>"
+         "<link name='r_sole'/><joint name='rs' type='fixed'><parent link='base'/><child "
+         "link='r_sole'/></joint></robot>";
+}
+
+bool capsuleEncloses(const Capsule& c, const Eigen::Vector3d& p) {
+  const Eigen::Vector3d ab = c.b - c.a;
+  const double t =
+      ab.squaredNorm() > 0 ? std::clamp((p - c.a).dot(ab) / ab.squaredNorm(), 0.0, 1.0) : 0.0;
+  return (p - (c.a + t * ab)).norm() <= c.radius + 1e-9;
+}
+
+TEST(MeshBounds, ObjStlAndPly) {
+  const fs::path dir = tempDir();
+  writeObj(dir / "meshes/box.obj");
+  writeBinaryStl(dir / "meshes/box.stl");
+  {
+    std::ofstream ascii(dir / "meshes/ascii.stl");
+    ascii << "solid a\nfacet normal 0 0 1\nouter loop\nvertex -0.05 -0.02 0\nvertex 0.05 0.06 "
+             "0.4\nvertex 0 0 0.1\nendloop\nendfacet\nendsolid a\n";
+    std::ofstream ply(dir / "meshes/box.ply");
+    ply << "ply\nformat ascii 1.0\nelement vertex 8\nproperty float x\nproperty float y\n"
+           "property float z\nelement face 0\nproperty list uchar int vertex_indices\n"
+           "end_header\n";
+    for (const auto& c : kCorners) ply << c[0] << " " << c[1] << " " << c[2] << "\n";
+  }
+  for (const char* name : {"box.obj", "box.stl", "ascii.stl", "box.ply"}) {
+    const Eigen::AlignedBox3d box = meshVertexBounds((dir / "meshes" / name).string());
+    EXPECT_TRUE(box.min().isApprox(Eigen::Vector3d(-0.05, -0.02, 0.0), 1e-6)) << name;
+    EXPECT_TRUE(box.max().isApprox(Eigen::Vector3d(0.05, 0.06, 0.4), 1e-6)) << name;
+  }
+  std::ofstream(dir / "meshes/box.dae") << "<COLLADA/>";
+  EXPECT_THROW(meshVertexBounds((dir / "meshes/box.dae").string()), std::invalid_argument);
+  EXPECT_THROW(meshVertexBounds((dir / "meshes/none.obj").string()), std::runtime_error);
+  fs::remove_all(dir);
+}
+
+TEST(MeshBounds, UrdfMeshCapsuleEnclosesTheScaledMesh) {
+  const fs::path dir = tempDir();
+  writeBinaryStl(dir / "meshes/box.stl");
+  fs::create_directories(dir / "urdf");
+  // package://pkg/meshes/box.stl from <pkg>/urdf/robot.urdf resolves to <pkg>/meshes/box.stl.
+  {
+    std::ofstream urdf(dir / "urdf/robot.urdf");
+    urdf << urdfWithMesh("package://pkg/meshes/box.stl", "2 1 1");
+  }
+  RobotModel model = RobotModel::fromUrdfFile((dir / "urdf/robot.urdf").string());
+  ASSERT_EQ(model.capsules().size(), 1u);
+  const Capsule& c = model.capsules()[0];
+  for (const auto& corner : kCorners) {
+    // Scaled by (2, 1, 1), then moved by the collision origin (0, 0, 0.1).
+    const Eigen::Vector3d p(2 * corner[0], corner[1], corner[2] + 0.1);
+    EXPECT_TRUE(capsuleEncloses(c, p)) << p.transpose();
+  }
+  // The capsule runs along the longest (z) edge through the box centre.
+  EXPECT_NEAR(c.a.x(), 0.0, 1e-6);
+  EXPECT_NEAR(c.a.y(), 0.02, 1e-6);
+  EXPECT_NEAR(std::abs(c.b.z() - c.a.z()), 0.4, 1e-6);
+
+  // Relative filenames resolve against the URDF's folder.
+  {
+    std::ofstream urdf(dir / "relative.urdf");
+    urdf << urdfWithMesh("meshes/box.stl", "1 1 1");
+  }
+  EXPECT_EQ(RobotModel::fromUrdfFile((dir / "relative.urdf").string()).capsules().size(), 1u);
+
+  // A missing mesh names the link and the file; explicit capsules make the file unnecessary.
+  {
+    std::ofstream urdf(dir / "missing.urdf");
+    urdf << urdfWithMesh("package://pkg/meshes/gone.stl", "1 1 1");
+  }
+  try {
+    RobotModel::fromUrdfFile((dir / "missing.urdf").string());
+    FAIL() << "expected std::invalid_argument";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("link 'base'"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("gone.stl"), std::string::npos) << e.what();
+  }
+  RobotFrames frames;
+  Capsule explicitCapsule;
+  explicitCapsule.link = "base";
+  explicitCapsule.a = Eigen::Vector3d(0, 0, 0);
+  explicitCapsule.b = Eigen::Vector3d(0, 0, 0.3);
+  explicitCapsule.radius = 0.1;
+  frames.capsules = {explicitCapsule};
+  EXPECT_EQ(RobotModel::fromUrdfFile((dir / "missing.urdf").string(), frames).capsules().size(),
+            1u);
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace hnbv
