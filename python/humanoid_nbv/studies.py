@@ -352,11 +352,9 @@ def run_task(
     cache; set it before the executor's workers start to keep it elsewhere). Module-level, so
     it pickles to worker processes. Bad parameters or options raise ValueError.
 
-    Two modeling runs in two threads of one process crash the process: the posture stage's
-    Ipopt solves with sequential MUMPS (libdmumps_seq, Fortran module state), which is not
-    thread-safe (a segmentation fault in dmumps_load_mem_update, seen with a thread-based Dask
-    worker, 2026-12-14). Until the posture stage guards its solves, the runs in threads of one
-    process are serialized here.
+    Runs in threads of one process are serialized here: the posture stage serialises its Ipopt
+    solves itself (sequential MUMPS is not thread-safe), but a whole run's GL context, caches
+    and grids have not been shown safe to share a process with another run's threads.
     Parallel sweeps need process-based executors (the default pool, a Dask LocalCluster with
     ``processes=True``).
     """

@@ -185,3 +185,20 @@ def test_start_from_a_given_posture(model, generator) -> None:
     q = pt.sample_standing_postures(model, 1, seed=9)[0]
     result = generator.solve(model.camera_pose(q), q)
     assert result.success, result
+
+
+def test_solves_from_several_threads_match_sequential_solves(model) -> None:
+    """Ipopt's sequential MUMPS is not thread-safe: the generator serialises its solves, so
+    threads (solve releases the GIL) give the sequential results instead of a crash."""
+    from concurrent.futures import ThreadPoolExecutor
+
+    targets = [model.camera_pose(q) for q in pt.sample_standing_postures(model, 8, seed=7)]
+    opts = posture.PostureOptions()
+    opts.time_limit = 30.0  # waiting for the lock must not turn into a time-limit failure
+    generators = [posture.PostureGenerator(model, opts) for _ in range(2)]
+    sequential = [generators[0].solve(t) for t in targets]
+    with ThreadPoolExecutor(max_workers=2) as pool:
+        threaded = list(pool.map(lambda it: generators[it[0] % 2].solve(it[1]), enumerate(targets)))
+    for a, b in zip(sequential, threaded):
+        assert a.success == b.success and a.reason == b.reason
+        np.testing.assert_allclose(a.q, b.q, atol=1e-12)

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <limits>
+#include <mutex>
 
 #include "humanoid_nbv/core/check.h"
 #include "humanoid_nbv/robot/geometry.h"
@@ -14,6 +15,15 @@
 namespace hnbv {
 
 namespace {
+
+/// Ipopt's linear solver here is sequential MUMPS (libdmumps_seq), whose Fortran module state
+/// is shared by the whole process: two solves at once in two threads crash (seen in
+/// dmumps_load_mem_update). Every solve of every generator takes this lock, so concurrent
+/// callers are serialised instead (a waiting solve's wall-clock budget keeps running).
+std::mutex& ipoptSolveMutex() {
+  static std::mutex m;
+  return m;
+}
 
 using Clock = std::chrono::steady_clock;
 constexpr double kIpoptInf = 1e20;
@@ -399,9 +409,13 @@ PostureResult PostureGenerator::run(const CameraPose& target, const Eigen::Vecto
     // No console journal: nothing reaches stdout (not even the banner).
     Ipopt::SmartPtr<Ipopt::IpoptApplication> app = new Ipopt::IpoptApplication(false);
     configure(*app, *tnlp, left);
-    Ipopt::ApplicationReturnStatus status = app->Initialize();
-    if (status == Ipopt::Solve_Succeeded)
-      status = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(Ipopt::GetRawPtr(tnlp)));
+    Ipopt::ApplicationReturnStatus status;
+    {
+      std::lock_guard<std::mutex> lock(ipoptSolveMutex());
+      status = app->Initialize();
+      if (status == Ipopt::Solve_Succeeded)
+        status = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(Ipopt::GetRawPtr(tnlp)));
+    }
     result.iterations += tnlp->iterations();
     result.objective = tnlp->objectiveValue();
     result.q = tnlp->solution().head(model_.nq());
