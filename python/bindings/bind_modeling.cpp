@@ -61,6 +61,12 @@ void bind_modeling(py::module_ m) {
                      "m; 0: half the larger footprint side + half the camera's max range")
       .def_readwrite("centre_starts", &ModelingOptions::centreStarts,
                      "extra NBV starts at the object's centre, yaws evenly spread")
+      .def_readwrite("inner_ring_starts", &ModelingOptions::innerRingStarts,
+                     "extra NBV starts on an ellipse inside the object's footprint, looking at "
+                     "its centre")
+      .def_readwrite("inner_ring_scale", &ModelingOptions::innerRingScale,
+                     "half-axes of the inner ring as a fraction of the footprint's half sides, "
+                     "in (0, 1)")
       .def_readwrite("seed", &ModelingOptions::seed)
       .def_readwrite("initial_pose", &ModelingOptions::initialPose,
                      "first camera pose, or None for the default in front of the object")

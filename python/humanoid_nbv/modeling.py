@@ -56,8 +56,13 @@ OBSERVABLE_DEFINITION = (
 
 #: Defaults of the CLI run, tuned on the house (README "What it produces"). Where they differ
 #: from the C++ defaults: a view budget that keeps the house run under 3 minutes on 2 cores;
-#: 8 ring starts around the object and 4 at its centre besides a smaller local pattern (the
-#: paper's local starts alone leave the robot on one side of the house); d_min 0.5 m so that
+#: 8 ring starts around the object, 4 at its centre and 8 on an inner ring (0.7 of the
+#: footprint's half sides, looking at the centre: the inside walls and the ceiling, which the
+#: pitch range only shows from about 4 m away) besides a smaller local pattern (the paper's
+#: local starts alone leave the robot on one side of the house); η = 0.001 (λl·η = 1 voxel per
+#: landmark seen beyond Nlm_min instead of 10: with 10 landmarks picked per view, hundreds are
+#: in sight late in the run, and the reward led the search to known, landmark-rich poses with
+#: no unknown voxels, which stopped the run on low_gain at 78 % — issue 7); d_min 0.5 m so that
 #: the camera fits the house's 1.2 m door; z_max 1.5 m, under the robot's 1.58 m reach
 #: (higher poses fail the posture generator's pre-check); 1 restart and 150 evaluations per
 #: NEWUOA run; a minimum expected gain of 5 unknown voxels.
@@ -77,12 +82,15 @@ DEFAULT_MODELING: dict[str, Any] = {
     "ring_starts": 8,
     "ring_radius": 0.0,
     "centre_starts": 4,
+    "inner_ring_starts": 8,
+    "inner_ring_scale": 0.7,
 }
 DEFAULT_NBV: dict[str, Any] = {
     "d_min": 0.5,
     "z_max": 1.5,
     "max_restarts": 1,
     "max_evaluations_per_run": 150,
+    "eta": 0.001,
     "start_offsets": [
         [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
         [2.0, 0.0, 0.0, 0.0, 0.0, 0.0],

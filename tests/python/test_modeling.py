@@ -32,6 +32,7 @@ PARAMS = {
         "render_height": 30,
         "ring_starts": 0,
         "centre_starts": 0,
+        "inner_ring_starts": 0,
         "max_posture_attempts": 8,
     },
     # The paper's local start pattern (the C++ default: the current pose and ±1.5 m).

@@ -136,6 +136,10 @@ void ModelingOptions::validate() const {
              ringStarts);
   requireArg(centreStarts >= 0 && centreStarts <= 64, "centre_starts must be in [0, 64], got ",
              centreStarts);
+  requireArg(innerRingStarts >= 0 && innerRingStarts <= 64,
+             "inner_ring_starts must be in [0, 64], got ", innerRingStarts);
+  requireArg(std::isfinite(innerRingScale) && innerRingScale > 0 && innerRingScale < 1,
+             "inner_ring_scale must be in (0, 1), got ", innerRingScale);
   requireArg(std::isfinite(ringRadius) && ringRadius >= 0, "ring_radius must be >= 0 m, got ",
              ringRadius);
   requireArg(renderWidth > 0 && renderHeight > 0 && renderWidth <= 4096 && renderHeight <= 4096,
@@ -515,7 +519,8 @@ ViewRecord ModelingSession::step(const ModelingCallback& callback) {
 NbvParameters ModelingSession::viewParameters(const CameraPose& current, int view) const {
   NbvParameters params = nbv_;
   params.seed = viewSeed(options_.seed, view, 2);
-  if (options_.ringStarts <= 0 && options_.centreStarts <= 0) return params;
+  if (options_.ringStarts <= 0 && options_.centreStarts <= 0 && options_.innerRingStarts <= 0)
+    return params;
   const Eigen::AlignedBox3d b = scene_.objectBounds();
   const Eigen::Vector2d centre = 0.5 * (b.min().head<2>() + b.max().head<2>());
   const Eigen::Vector2d size = b.max().head<2>() - b.min().head<2>();
@@ -536,6 +541,18 @@ NbvParameters ModelingSession::viewParameters(const CameraPose& current, int vie
   for (int i = 0; i < options_.centreStarts; ++i) {
     const Eigen::Vector2d d = toYawFrame * (centre - current.position().head<2>());
     const double yaw = 2 * kPi * i / options_.centreStarts;
+    Vector6d offset;
+    offset << d.x(), d.y(), 0.0, -current.roll(), -current.pitch(), wrapAngle(yaw - current.yaw());
+    params.startOffsets.push_back(offset);
+  }
+  for (int i = 0; i < options_.innerRingStarts; ++i) {
+    const double azimuth = 2 * kPi * i / options_.innerRingStarts;
+    const Eigen::Vector2d p =
+        centre + options_.innerRingScale * 0.5 *
+                     Eigen::Vector2d(size.x() * std::cos(azimuth), size.y() * std::sin(azimuth));
+    const Eigen::Vector2d d = toYawFrame * (p - current.position().head<2>());
+    const Eigen::Vector2d toCentre = centre - p;
+    const double yaw = std::atan2(toCentre.y(), toCentre.x());
     Vector6d offset;
     offset << d.x(), d.y(), 0.0, -current.roll(), -current.pitch(), wrapAngle(yaw - current.yaw());
     params.startOffsets.push_back(offset);

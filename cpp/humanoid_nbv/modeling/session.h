@@ -79,6 +79,14 @@ struct ModelingOptions {
   /// and roll 0), `centreStarts` yaws evenly from 0: for objects the camera can enter (the
   /// house), whose inside no start around the object reaches.
   int centreStarts = 0;
+  /// Extra NBV starts inside the object's footprint, for objects the camera can enter (the
+  /// house): `innerRingStarts` poses evenly in azimuth on an ellipse around the object's centre
+  /// whose half-axes are `innerRingScale` × the footprint's half sides (x, y), at the current
+  /// camera height, looking at the centre (pitch and roll 0). Close to the walls and looking
+  /// across the inside, they reach what the centre starts miss: the far side's walls and the
+  /// ceiling, which the camera's pitch range only shows from a few metres away.
+  int innerRingStarts = 0;
+  double innerRingScale = 0.7;
   std::uint64_t seed = 1;
   /// First camera pose. Empty: the default of defaultInitialPose().
   std::optional<CameraPose> initialPose;

@@ -59,6 +59,22 @@ class ModelingOptions:
     def initial_pose(self, arg0: humanoid_nbv._core.core.CameraPose | None) -> None:
         ...
     @property
+    def inner_ring_scale(self) -> float:
+        """
+        half-axes of the inner ring as a fraction of the footprint's half sides, in (0, 1)
+        """
+    @inner_ring_scale.setter
+    def inner_ring_scale(self, arg0: float) -> None:
+        ...
+    @property
+    def inner_ring_starts(self) -> int:
+        """
+        extra NBV starts on an ellipse inside the object's footprint, looking at its centre
+        """
+    @inner_ring_starts.setter
+    def inner_ring_starts(self, arg0: int) -> None:
+        ...
+    @property
     def max_posture_attempts(self) -> int:
         """
         NBV + posture attempts per view

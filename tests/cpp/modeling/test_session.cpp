@@ -119,6 +119,36 @@ TEST(ModelingSession, BadOptionsAreRejected) {
   EXPECT_THROW(fx.make(), std::invalid_argument);
 }
 
+TEST(ModelingSession, InnerRingStartsLieInsideTheFootprintLookingAtTheCentre) {
+  Fixture fx;
+  fx.options.innerRingScale = 0.5;
+  const std::size_t base =
+      fx.make().viewParameters(fx.make().state().nextPose, 0).startOffsets.size();
+  fx.options.innerRingStarts = 4;
+  const ModelingSession s = fx.make();
+  const CameraPose current = s.state().nextPose;
+  const NbvParameters p = s.viewParameters(current, 0);
+  ASSERT_EQ(p.startOffsets.size(), base + 4);
+  const std::vector<CameraPose> starts = startingPoses(current, p);
+  ASSERT_EQ(starts.size(), p.startOffsets.size());
+  const Eigen::AlignedBox3d b = fx.scene.objectBounds();
+  const Eigen::Vector2d centre = 0.5 * (b.min().head<2>() + b.max().head<2>());
+  const Eigen::Vector2d half = 0.5 * (b.max().head<2>() - b.min().head<2>());
+  for (int i = 0; i < 4; ++i) {
+    const CameraPose& c = starts[base + i];
+    const double azimuth = M_PI / 2 * i;
+    const Eigen::Vector2d expected =
+        centre + 0.5 * Eigen::Vector2d(half.x() * std::cos(azimuth), half.y() * std::sin(azimuth));
+    EXPECT_NEAR((c.position().head<2>() - expected).norm(), 0.0, 1e-9) << i;
+    EXPECT_NEAR(c.position().z(), current.position().z(), 1e-9);
+    EXPECT_NEAR(wrapAngle(c.yaw() - (azimuth + M_PI)), 0.0, 1e-9) << i;
+    EXPECT_NEAR(c.pitch(), 0.0, 1e-9);
+    EXPECT_NEAR(c.roll(), 0.0, 1e-9);
+  }
+  fx.options.innerRingScale = 1.0;
+  EXPECT_THROW(fx.make(), std::invalid_argument);
+}
+
 TEST(ViewSeed, DependsOnEveryInput) {
   EXPECT_EQ(viewSeed(1, 2, 3), viewSeed(1, 2, 3));
   EXPECT_NE(viewSeed(1, 2, 3), viewSeed(2, 2, 3));
