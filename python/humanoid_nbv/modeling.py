@@ -56,9 +56,10 @@ OBSERVABLE_DEFINITION = (
 
 #: Defaults of the CLI run, tuned on the house (README "What it produces"). Where they differ
 #: from the C++ defaults: a view budget that keeps the house run under 3 minutes on 2 cores;
-#: 8 ring starts around the object, 4 at its centre and 8 on an inner ring (0.7 of the
-#: footprint's half sides, looking at the centre: the inside walls and the ceiling, which the
-#: pitch range only shows from about 4 m away) besides a smaller local pattern (the paper's
+#: 8 ring starts around the object and 8 on an inner ring (0.7 of the footprint's half sides,
+#: looking at the centre: the inside walls and the ceiling, which the pitch range only shows
+#: from about 4 m away; they replace the centre starts, which then no longer won and only cost
+#: time) besides a smaller local pattern (the paper's
 #: local starts alone leave the robot on one side of the house); η = 0.001 (λl·η = 1 voxel per
 #: landmark seen beyond Nlm_min instead of 10: with 10 landmarks picked per view, hundreds are
 #: in sight late in the run, and the reward led the search to known, landmark-rich poses with
@@ -81,7 +82,7 @@ DEFAULT_MODELING: dict[str, Any] = {
     "render_far_plane": -1.0,
     "ring_starts": 8,
     "ring_radius": 0.0,
-    "centre_starts": 4,
+    "centre_starts": 0,
     "inner_ring_starts": 8,
     "inner_ring_scale": 0.7,
 }
