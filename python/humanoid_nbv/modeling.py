@@ -59,8 +59,8 @@ OBSERVABLE_DEFINITION = (
 #: 8 ring starts around the object and 8 on an inner ring (0.7 of the footprint's half sides,
 #: looking at the centre: the inside walls and the ceiling, which the pitch range only shows
 #: from about 4 m away; they replace the centre starts, which then no longer won and only cost
-#: time) besides a smaller local pattern (the paper's
-#: local starts alone leave the robot on one side of the house); η = 0.001 (λl·η = 1 voxel per
+#: time) besides a smaller local pattern (the paper's local starts alone leave the robot on one
+#: side of the house); η = 0.001 (λl·η = 1 voxel per
 #: landmark seen beyond Nlm_min instead of 10: with 10 landmarks picked per view, hundreds are
 #: in sight late in the run, and the reward led the search to known, landmark-rich poses with
 #: no unknown voxels, which stopped the run on low_gain at 78 % — issue 7); d_min 0.5 m so that
