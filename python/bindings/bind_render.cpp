@@ -14,91 +14,6 @@ namespace hnbv::python {
 
 namespace {
 
-template <typename T>
-bool isRegistered() {
-  return py::detail::get_type_info(typeid(T)) != nullptr;
-}
-
-/// Shared contracts (core/camera_intrinsics.h, grid/landmark.h) that another stage may bind
-/// first: bound here only when nobody did.
-void bindContractsIfMissing(py::module_& m) {
-  if (!isRegistered<CameraIntrinsics>()) {
-    py::class_<CameraIntrinsics>(m, "CameraIntrinsics", R"doc(
-Pinhole intrinsics: image (u, v) with u right, v down, (0, 0) the top-left pixel and pixel
-centres at (u + 0.5, v + 0.5); in the head frame (x optical axis, y left, z up) the ray through
-(u, v) is (1, −(u − cx)/fx, −(v − cy)/fy).
-)doc")
-        .def(py::init([](int width, int height, double fx, double fy, double cx, double cy) {
-               CameraIntrinsics k;
-               k.width = width;
-               k.height = height;
-               k.fx = fx;
-               k.fy = fy;
-               k.cx = cx;
-               k.cy = cy;
-               k.validate();
-               return k;
-             }),
-             py::arg("width"), py::arg("height"), py::arg("fx"), py::arg("fy"), py::arg("cx"),
-             py::arg("cy"), "Size in pixels, focal lengths and principal point in pixels.")
-        .def_static("from_horizontal_fov", &CameraIntrinsics::fromHorizontalFov,
-                    py::arg("horizontal_fov_deg"), py::arg("width"), py::arg("height"),
-                    "Square pixels, centred principal point, horizontal field of view (deg).")
-        .def_readwrite("width", &CameraIntrinsics::width)
-        .def_readwrite("height", &CameraIntrinsics::height)
-        .def_readwrite("fx", &CameraIntrinsics::fx)
-        .def_readwrite("fy", &CameraIntrinsics::fy)
-        .def_readwrite("cx", &CameraIntrinsics::cx)
-        .def_readwrite("cy", &CameraIntrinsics::cy)
-        .def("horizontal_fov_deg", &CameraIntrinsics::horizontalFovDeg)
-        .def("vertical_fov_deg", &CameraIntrinsics::verticalFovDeg)
-        .def("scaled", &CameraIntrinsics::scaled, py::arg("width"), py::arg("height"),
-             "The same camera at another resolution.")
-        .def("ray_direction", &CameraIntrinsics::rayDirection, py::arg("u"), py::arg("v"),
-             "Head-frame ray (3,) with x = 1 through image point (u, v).")
-        .def("__repr__", &CameraIntrinsics::toString)
-        .def(py::pickle(
-            [](const CameraIntrinsics& k) {
-              return py::make_tuple(k.width, k.height, k.fx, k.fy, k.cx, k.cy);
-            },
-            [](const py::tuple& t) {
-              CameraIntrinsics k;
-              k.width = t[0].cast<int>();
-              k.height = t[1].cast<int>();
-              k.fx = t[2].cast<double>();
-              k.fy = t[3].cast<double>();
-              k.cx = t[4].cast<double>();
-              k.cy = t[5].cast<double>();
-              return k;
-            }));
-  }
-  if (!isRegistered<Landmark>()) {
-    py::class_<Landmark>(m, "Landmark",
-                         "A known occupied voxel that later views must keep visible (eq. 7).")
-        .def(py::init([](int id, const ArrayLike& voxel, const ArrayLike& position,
-                         const ArrayLike& normal, double minPixels, int viewIndex) {
-               Landmark l;
-               l.id = id;
-               l.voxel = toFixed<3, 1>(voxel, "voxel").cast<int>();
-               l.position = toFixed<3, 1>(position, "position");
-               l.normal = toFixed<3, 1>(normal, "normal");
-               l.minPixels = minPixels;
-               l.viewIndex = viewIndex;
-               return l;
-             }),
-             py::arg("id"), py::arg("voxel"), py::arg("position") = Eigen::Vector3d::Zero().eval(),
-             py::arg("normal") = Eigen::Vector3d::UnitZ().eval(), py::arg("min_pixels") = 1.0,
-             py::arg("view_index") = 0,
-             "id, voxel (i, j, k), position (3,) m, outward normal (3,), pmin (pixels), view.")
-        .def_readwrite("id", &Landmark::id)
-        .def_readwrite("voxel", &Landmark::voxel, "Voxel coordinates (3,) in the snapshot.")
-        .def_readwrite("position", &Landmark::position, "Voxel centre (3,), world, m.")
-        .def_readwrite("normal", &Landmark::normal, "Outward unit normal (3,), world.")
-        .def_readwrite("min_pixels", &Landmark::minPixels, "pmin_i of eq. 7, pixels.")
-        .def_readwrite("view_index", &Landmark::viewIndex);
-  }
-}
-
 CameraPose toPose(const py::handle& pose) {
   if (py::isinstance<CameraPose>(pose)) return pose.cast<CameraPose>();
   return CameraPose::fromVector(toFixed<6, 1>(pose, "pose"));
@@ -243,7 +158,6 @@ Backends: 'osmesa' and 'egl' (GL renders of the faces bordering free space, ids 
 'raycast' (exact Amanatides–Woo at pixel centres) and 'octomap' (OcTree.castRay, baseline);
 'gl' picks the GL default (environment variable HNBV_GL = osmesa | egl).
 )doc";
-  bindContractsIfMissing(m);
 
   py::enum_<GLBackend>(m, "GLBackend", "Off-screen GL backend.")
       .value("OSMESA", GLBackend::OSMesa)
