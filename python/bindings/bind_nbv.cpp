@@ -547,11 +547,7 @@ Every array has shape (ny, nx) (row iy, column ix); positions not computed hold 
       .def(py::pickle(
           [](const Landscape& l) {
             py::list arrays;
-            for (const auto* v :
-                 {&l.fE, &l.kCz, &l.kThetaX, &l.kThetaY, &l.kD, &l.kL, &l.kF, &l.weightedL,
-                  &l.weightedD, &l.weightedF, &l.unknownVoxels, &l.unknownPixels,
-                  &l.landmarkVisibility, &l.distance, &l.roll, &l.pitch, &l.yaw})
-              arrays.append(py::cast(*v));
+            for (const std::vector<double>* v : l.perPositionArrays()) arrays.append(py::cast(*v));
             return py::make_tuple(l.xs, l.ys, l.height, l.begin, l.end, arrays, l.evaluations,
                                   l.totalEvaluations, l.seconds);
           },
@@ -562,24 +558,8 @@ Every array has shape (ny, nx) (row iy, column ix); positions not computed hold 
             l.begin = t[3].cast<std::int64_t>();
             l.end = t[4].cast<std::int64_t>();
             auto arrays = t[5].cast<py::list>();
-            std::vector<double>* targets[] = {&l.fE,
-                                              &l.kCz,
-                                              &l.kThetaX,
-                                              &l.kThetaY,
-                                              &l.kD,
-                                              &l.kL,
-                                              &l.kF,
-                                              &l.weightedL,
-                                              &l.weightedD,
-                                              &l.weightedF,
-                                              &l.unknownVoxels,
-                                              &l.unknownPixels,
-                                              &l.landmarkVisibility,
-                                              &l.distance,
-                                              &l.roll,
-                                              &l.pitch,
-                                              &l.yaw};
-            for (std::size_t i = 0; i < arrays.size() && i < 17; ++i)
+            const auto targets = l.perPositionArrays();
+            for (std::size_t i = 0; i < arrays.size() && i < targets.size(); ++i)
               *targets[i] = arrays[i].cast<std::vector<double>>();
             l.evaluations = t[6].cast<std::vector<std::int64_t>>();
             l.totalEvaluations = t[7].cast<std::int64_t>();

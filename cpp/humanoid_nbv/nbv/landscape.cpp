@@ -26,27 +26,6 @@ void checkAxes(const std::vector<double>& xs, const std::vector<double>& ys, dou
   requireArg(std::isfinite(height), "landscape height must be finite, got ", height);
 }
 
-std::vector<double>* arrays(Landscape& l, int k) {
-  std::vector<double>* all[] = {&l.fE,
-                                &l.kCz,
-                                &l.kThetaX,
-                                &l.kThetaY,
-                                &l.kD,
-                                &l.kL,
-                                &l.kF,
-                                &l.weightedL,
-                                &l.weightedD,
-                                &l.weightedF,
-                                &l.unknownVoxels,
-                                &l.unknownPixels,
-                                &l.landmarkVisibility,
-                                &l.distance,
-                                &l.roll,
-                                &l.pitch,
-                                &l.yaw};
-  return k < int(sizeof(all) / sizeof(all[0])) ? all[k] : nullptr;
-}
-
 void store(Landscape& l, std::size_t i, const TermBreakdown& b, std::int64_t evaluations) {
   l.fE[i] = b.fE;
   l.kCz[i] = b.kCz;
@@ -107,12 +86,40 @@ void LandscapeOptions::validate() const {
   requireArg(yawStarts >= 1, "landscape yaw_starts must be ≥ 1, got ", yawStarts);
 }
 
+std::array<std::vector<double>*, Landscape::kPerPositionArrays> Landscape::perPositionArrays() {
+  return {&fE,
+          &kCz,
+          &kThetaX,
+          &kThetaY,
+          &kD,
+          &kL,
+          &kF,
+          &weightedL,
+          &weightedD,
+          &weightedF,
+          &unknownVoxels,
+          &unknownPixels,
+          &landmarkVisibility,
+          &distance,
+          &roll,
+          &pitch,
+          &yaw};
+}
+
+std::array<const std::vector<double>*, Landscape::kPerPositionArrays> Landscape::perPositionArrays()
+    const {
+  std::array<const std::vector<double>*, kPerPositionArrays> out;
+  const auto mutableArrays = const_cast<Landscape*>(this)->perPositionArrays();
+  std::copy(mutableArrays.begin(), mutableArrays.end(), out.begin());
+  return out;
+}
+
 void Landscape::allocate(std::vector<double> x, std::vector<double> y, double z) {
   xs = std::move(x);
   ys = std::move(y);
   height = z;
   const std::size_t n = xs.size() * ys.size();
-  for (int k = 0; arrays(*this, k); ++k) arrays(*this, k)->assign(n, kNaN);
+  for (std::vector<double>* array : perPositionArrays()) array->assign(n, kNaN);
   evaluations.assign(n, 0);
   begin = end = 0;
   totalEvaluations = 0;
@@ -162,8 +169,9 @@ void mergeLandscape(Landscape& into, const Landscape& part) {
              "mergeLandscape: the parts have different axes or heights");
   for (std::int64_t i = part.begin; i < part.end; ++i) {
     const std::size_t k = static_cast<std::size_t>(i);
-    for (int a = 0; arrays(into, a); ++a)
-      (*arrays(into, a))[k] = (*arrays(const_cast<Landscape&>(part), a))[k];
+    const auto to = into.perPositionArrays();
+    const auto from = part.perPositionArrays();
+    for (int a = 0; a < Landscape::kPerPositionArrays; ++a) (*to[a])[k] = (*from[a])[k];
     into.evaluations[k] = part.evaluations[k];
   }
   into.begin = std::min(into.begin, part.begin);

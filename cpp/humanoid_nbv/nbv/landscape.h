@@ -9,6 +9,7 @@
 // joins the parts; the Python helper humanoid_nbv.nbv.compute_landscape_parallel does this).
 // computeLandscapeThreads() runs threads in one process, each with its own counter from a
 // factory: right for the CPU ray-cast counter, which does scale with threads.
+#include <array>
 #include <functional>
 #include <memory>
 #include <vector>
@@ -44,6 +45,12 @@ struct Landscape {
   int ny() const { return static_cast<int>(ys.size()); }
   /// Allocates every array for xs × ys, filled with NaN.
   void allocate(std::vector<double> xs, std::vector<double> ys, double height);
+
+  /// Every per-position array of doubles (fE … yaw, in declaration order; not `evaluations`):
+  /// allocation, merging and serialisation walk this one list.
+  static constexpr int kPerPositionArrays = 17;
+  std::array<std::vector<double>*, kPerPositionArrays> perPositionArrays();
+  std::array<const std::vector<double>*, kPerPositionArrays> perPositionArrays() const;
 };
 
 /// Positions [begin, end) (flattened iy·nx + ix; end = −1: all) of the landscape over xs × ys
