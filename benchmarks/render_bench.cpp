@@ -6,6 +6,7 @@
 //
 //   build/dev/benchmarks/render_bench [--out benchmarks/results/render_bench.json] [--seconds 1]
 //   build/dev/benchmarks/render_bench --million [--out benchmarks/results/render_million.json]
+//   build/dev/benchmarks/render_bench --resolution 0.1 --size 160x120   (one configuration only)
 //
 // Wall-clock rates depend on what else runs on the machine; CPU-time rates (process CPU time;
 // llvmpipe renders on the calling thread, LP_NUM_THREADS=0) are the per-core figure.
@@ -233,6 +234,8 @@ int main(int argc, char** argv) {
   std::string out = "benchmarks/results/render_bench.json";
   double seconds = 1.0;
   bool doMillion = false;
+  double onlyResolution = 0;          // 0: both
+  int onlyWidth = 0, onlyHeight = 0;  // 0: every size
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--out") && i + 1 < argc)
       out = argv[++i];
@@ -240,6 +243,15 @@ int main(int argc, char** argv) {
       seconds = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--million"))
       doMillion = true;
+    else if (!std::strcmp(argv[i], "--resolution") && i + 1 < argc)
+      onlyResolution = std::atof(argv[++i]);
+    else if (!std::strcmp(argv[i], "--size") && i + 1 < argc &&
+             std::sscanf(argv[i + 1], "%dx%d", &onlyWidth, &onlyHeight) == 2)
+      ++i;
+    else {
+      std::fprintf(stderr, "render_bench: unknown or incomplete argument '%s'\n", argv[i]);
+      return 2;
+    }
   }
   if (doMillion)
     return million(out == "benchmarks/results/render_bench.json"
@@ -254,6 +266,7 @@ int main(int argc, char** argv) {
        << " cores\",\n  \"load_average_start\": " << num(load0) << ",\n  \"configs\": [\n";
   bool firstConfig = true;
   for (double r : {0.1, 0.05}) {
+    if (onlyResolution > 0 && std::abs(r - onlyResolution) > 1e-9) continue;
     const House h = carvedHouse(r);
     const auto c = h.snapshot.counts();
     VoxelFaceMesh mesh(h.snapshot, h.landmarks);
@@ -261,6 +274,7 @@ int main(int argc, char** argv) {
                 h.snapshot.dims().x(), h.snapshot.dims().y(), h.snapshot.dims().z(),
                 static_cast<long long>(c[1]), mesh.faceCount(), mesh.byteSize());
     for (const auto& s : sizes) {
+      if (onlyWidth > 0 && (s[0] != onlyWidth || s[1] != onlyHeight)) continue;
       const RenderOptions o = sized(s[0], s[1]);
       // Processes first: the parent holds no GL context when it forks.
       const Rate two = runProcesses(h, "osmesa", o, 2, seconds);
