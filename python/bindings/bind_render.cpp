@@ -155,7 +155,9 @@ void bind_render(py::module_ m) {
       R"doc(Visibility counter (paper §II-A): N_uv, unknown pixels and landmark pixels per pose.
 
 Backends: 'osmesa' and 'egl' (GL renders of the faces bordering free space, ids as colours),
-'raycast' (exact Amanatides–Woo at pixel centres) and 'octomap' (OcTree.castRay, baseline);
+'raycast' (exact Amanatides–Woo at pixel centres), 'octomap' (OcTree.castRay from the ROI box
+entry, baseline) and 'octomap_camera' (OcTree.castRay from the camera centre through the ROI's
+free surroundings, the baseline as an OctoMap user would call it);
 'gl' picks the GL default (environment variable HNBV_GL = osmesa | egl).
 )doc";
 
@@ -398,15 +400,30 @@ and corners step x, then y, then z).
            py::arg("options") = RenderOptions{})
       .def_property_readonly("intrinsics", &RaycastVisibilityCounter::intrinsics);
 
+  py::enum_<OctomapRays>(m, "OctomapRays", "Where OctomapVisibilityCounter starts its rays.")
+      .value("CLIPPED_TO_BOX", OctomapRays::ClippedToBox,
+             "From the ROI box entry (or the near plane); the tree holds the snapshot only "
+             "(backend 'octomap').")
+      .value("FROM_CAMERA", OctomapRays::FromCamera,
+             "From the camera centre, castRay(eye, dir, end, False, far plane); the tree also "
+             "holds the ROI grown by 8 m in x, y and from its bottom to 2 m above its top as "
+             "free (backend 'octomap_camera').");
+
   py::class_<OctomapVisibilityCounter, VisibilityCounter>(m, "OctomapVisibilityCounter", R"doc(
 Baseline: octomap.OcTree.castRay (ignoreUnknown = False) per pixel through a tree built from the
-snapshot (unknown voxels absent).
+snapshot (unknown voxels absent); `rays` picks where the rays start (OctomapRays).
 )doc")
       .def(py::init<const GridSnapshot&, const std::vector<Landmark>&, const CameraIntrinsics&,
-                    RenderOptions>(),
+                    RenderOptions, OctomapRays>(),
            py::arg("snapshot"), py::arg("landmarks"), py::arg("intrinsics"),
-           py::arg("options") = RenderOptions{})
-      .def_property_readonly("tree_bytes", &OctomapVisibilityCounter::treeBytes);
+           py::arg("options") = RenderOptions{}, py::arg("rays") = OctomapRays::ClippedToBox)
+      .def_property_readonly("rays", &OctomapVisibilityCounter::rays)
+      .def_property_readonly("tree_bytes", &OctomapVisibilityCounter::treeBytes,
+                             "Bytes held by the OcTree.")
+      .def_property_readonly("tree_nodes", &OctomapVisibilityCounter::treeNodes,
+                             "Nodes of the OcTree (inner and leaves).")
+      .def_property_readonly("build_seconds", &OctomapVisibilityCounter::buildSeconds,
+                             "Seconds the tree took to build, s.");
 
   m.def("visibility_backend_names", &visibilityBackendNames,
         "Backend names for make_visibility_counter.");
@@ -420,7 +437,7 @@ snapshot (unknown voxels absent).
       py::arg("backend"), py::arg("snapshot"), py::arg("landmarks"), py::arg("intrinsics"),
       py::arg("options") = RenderOptions{},
       "A counter of the named backend: 'gl' (default GL, falling back to the other), 'osmesa', "
-      "'egl', 'raycast', 'octomap'. ValueError for another name, RuntimeError when GL cannot "
+      "'egl', 'raycast', 'octomap', 'octomap_camera'. ValueError for another name, RuntimeError when GL cannot "
       "start (saying what was tried).");
   m.def("_pack_counter_inputs", &packInputs, py::arg("snapshot"), py::arg("landmarks"),
         py::arg("intrinsics"), py::arg("options"),

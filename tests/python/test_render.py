@@ -26,7 +26,7 @@ def _hand_built():
 
 def _counters(gl: bool):
     snapshot, landmarks, intrinsics, options = _hand_built()
-    names = ["raycast", "octomap"]
+    names = ["raycast", "octomap", "octomap_camera"]
     if gl:
         names += [b for b in ("osmesa", "egl") if render.gl_available(b)]
     return [
@@ -108,7 +108,7 @@ def test_gl_agrees_with_raycast_on_random_poses() -> None:
     counters = _counters(gl=True)
     ray = counters[0]
     poses = _random_poses(30, 2)
-    for gl in counters[2:]:
+    for gl in (c for c in counters if c.backend_name in ("osmesa", "egl")):
         same = sum(
             np.array_equal(gl.visible_unknown_ids(p), ray.visible_unknown_ids(p)) for p in poses
         )

@@ -7,7 +7,7 @@
 namespace hnbv {
 
 std::vector<std::string> visibilityBackendNames() {
-  return {"gl", "osmesa", "egl", "raycast", "octomap"};
+  return {"gl", "osmesa", "egl", "raycast", "octomap", "octomap_camera"};
 }
 
 std::unique_ptr<VisibilityCounter> makeVisibilityCounter(const std::string& backend,
@@ -19,6 +19,9 @@ std::unique_ptr<VisibilityCounter> makeVisibilityCounter(const std::string& back
     return std::make_unique<RaycastVisibilityCounter>(snapshot, landmarks, intrinsics, options);
   if (backend == "octomap")
     return std::make_unique<OctomapVisibilityCounter>(snapshot, landmarks, intrinsics, options);
+  if (backend == "octomap_camera")
+    return std::make_unique<OctomapVisibilityCounter>(snapshot, landmarks, intrinsics, options,
+                                                      OctomapRays::FromCamera);
   if (backend == "osmesa" || backend == "egl")
     return std::make_unique<GLVisibilityCounter>(snapshot, landmarks, intrinsics, options,
                                                  parseGLBackend(backend));

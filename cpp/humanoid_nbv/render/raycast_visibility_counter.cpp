@@ -2,6 +2,7 @@
 
 #include <octomap/OcTree.h>
 
+#include <chrono>
 #include <cmath>
 #include <limits>
 
@@ -37,16 +38,55 @@ bool clipToBox(const Eigen::Vector3d& eye, const Eigen::Vector3d& d, const Eigen
 
 }  // namespace
 
-RaycastVisibilityCounter::RaycastVisibilityCounter(const GridSnapshot& snapshot,
-                                                   const std::vector<Landmark>& landmarks,
-                                                   const CameraIntrinsics& intrinsics,
-                                                   RenderOptions options)
-    : snapshot_(snapshot),
-      intrinsics_(options.renderIntrinsics(intrinsics)),
+namespace detail {
+
+template <typename Derived>
+CpuRayCounter<Derived>::CpuRayCounter(const GridSnapshot& snapshot,
+                                      const std::vector<Landmark>& landmarks,
+                                      const CameraIntrinsics& intrinsics,
+                                      const RenderOptions& options)
+    : intrinsics_(options.renderIntrinsics(intrinsics)),
       options_(options),
       ids_(snapshot, landmarks) {
   tally_.reset(&ids_);
 }
+
+template <typename Derived>
+VisibilityCounts CpuRayCounter<Derived>::count(const CameraPose& pose) {
+  tally_.begin();
+  self().castAll(pose, [&](int, int, std::int64_t index) {
+    if (index >= 0) tally_.add(ids_.idOfVoxel(index, self().stateOf(index)));
+  });
+  return tally_.result();
+}
+
+template <typename Derived>
+std::vector<std::int64_t> CpuRayCounter<Derived>::visibleUnknownIds(const CameraPose& pose) {
+  count(pose);
+  return tally_.visibleUnknownIds();
+}
+
+template <typename Derived>
+IdImage CpuRayCounter<Derived>::renderIds(const CameraPose& pose) {
+  IdImage image;
+  image.width = intrinsics_.width;
+  image.height = intrinsics_.height;
+  image.ids.assign(static_cast<std::size_t>(image.width) * image.height, 0u);
+  self().castAll(pose, [&](int u, int v, std::int64_t index) {
+    if (index >= 0)
+      image.ids[static_cast<std::size_t>(v) * image.width + u] =
+          ids_.idOfVoxel(index, self().stateOf(index));
+  });
+  return image;
+}
+
+}  // namespace detail
+
+RaycastVisibilityCounter::RaycastVisibilityCounter(const GridSnapshot& snapshot,
+                                                   const std::vector<Landmark>& landmarks,
+                                                   const CameraIntrinsics& intrinsics,
+                                                   RenderOptions options)
+    : CpuRayCounter(snapshot, landmarks, intrinsics, options), snapshot_(snapshot) {}
 
 std::int64_t RaycastVisibilityCounter::cast(const Eigen::Vector3d& eye, const Eigen::Vector3d& d,
                                             double tNear, double tFar) const {
@@ -129,53 +169,111 @@ std::int64_t RaycastVisibilityCounter::castPixel(const CameraPose& pose, double 
               view.nearPlane, view.farPlane);
 }
 
-VisibilityCounts RaycastVisibilityCounter::count(const CameraPose& pose) {
-  tally_.begin();
-  castAll(pose, [&](int, int, std::int64_t index) {
-    if (index >= 0) tally_.add(ids_.idOfVoxel(index, stateOf(index)));
-  });
-  return tally_.result();
-}
-
-std::vector<std::int64_t> RaycastVisibilityCounter::visibleUnknownIds(const CameraPose& pose) {
-  count(pose);
-  return tally_.visibleUnknownIds();
-}
-
-IdImage RaycastVisibilityCounter::renderIds(const CameraPose& pose) {
-  IdImage image;
-  image.width = intrinsics_.width;
-  image.height = intrinsics_.height;
-  image.ids.assign(static_cast<std::size_t>(image.width) * image.height, 0u);
-  castAll(pose, [&](int u, int v, std::int64_t index) {
-    if (index >= 0)
-      image.ids[static_cast<std::size_t>(v) * image.width + u] =
-          ids_.idOfVoxel(index, stateOf(index));
-  });
-  return image;
-}
-
 // ---------------------------------------------------------------------------------------------
 
 namespace {
+
 constexpr int kKeyOffset = 32768;  // OcTreeKey of lattice coordinate 0 (tree_max_val)
-}
+constexpr int kTreeDepth = 16;     // OctoMap's fixed depth: keys 0 … 2^16 − 1
+
+/// An OcTree that takes free space as coarse leaves. OctoMap's public API inserts leaves at the
+/// finest depth only (updateNode / setNodeValue); filling the surroundings of the ROI that way
+/// would allocate one leaf per cell before prune() merges them (42 M cells at 0.05 m). Here
+/// the tree is grown top-down instead: a node whose cube lies wholly in the free region
+/// becomes a leaf at once, one that misses the region is not created, the others are split.
+/// The protected root is why this is a subclass.
+class SurroundedOcTree : public octomap::OcTree {
+ public:
+  using octomap::OcTree::OcTree;
+
+  /// Makes every cell with key in [lo, hi) (per axis, half-open) and outside [holeLo, holeHi)
+  /// a free leaf (log-odds of one miss, as updateNode(key, false) gives a new node), each
+  /// as part of the largest aligned cube that fits.
+  void insertFree(const int lo[3], const int hi[3], const int holeLo[3], const int holeHi[3]) {
+    lo_ = lo;
+    hi_ = hi;
+    holeLo_ = holeLo;
+    holeHi_ = holeHi;
+    if (root == nullptr) {
+      root = new octomap::OcTreeNode();
+      ++tree_size;
+      size_changed = true;
+    }
+    const int base[3] = {0, 0, 0};
+    grow(root, 1 << kTreeDepth, base);
+  }
+
+ private:
+  /// `node` covers keys [base, base + size) per axis.
+  void grow(octomap::OcTreeNode* node, int size, const int base[3]) {
+    const int half = size / 2;
+    for (unsigned child = 0; child < 8; ++child) {
+      // OctoMap's child index: bit 0 x, bit 1 y, bit 2 z.
+      const int c[3] = {base[0] + ((child & 1) ? half : 0), base[1] + ((child & 2) ? half : 0),
+                        base[2] + ((child & 4) ? half : 0)};
+      // B = cube ∩ region; the cube holds free cells iff B is not empty and not inside the hole.
+      bool meetsRegion = true, inRegion = true, bInHole = true, meetsHole = true;
+      for (int a = 0; a < 3; ++a) {
+        const int bLo = std::max(c[a], lo_[a]), bHi = std::min(c[a] + half, hi_[a]);
+        meetsRegion = meetsRegion && bLo < bHi;
+        inRegion = inRegion && c[a] >= lo_[a] && c[a] + half <= hi_[a];
+        bInHole = bInHole && bLo >= holeLo_[a] && bHi <= holeHi_[a];
+        meetsHole = meetsHole && c[a] < holeHi_[a] && c[a] + half > holeLo_[a];
+      }
+      if (!meetsRegion || bInHole) continue;
+      octomap::OcTreeNode* next =
+          nodeChildExists(node, child) ? getNodeChild(node, child) : createNodeChild(node, child);
+      if (inRegion && !meetsHole)
+        next->setLogOdds(getProbMissLog());
+      else
+        grow(next, half, c);  // half > 1: a single cell is either in the hole or free
+    }
+  }
+
+  const int* lo_ = nullptr;
+  const int* hi_ = nullptr;
+  const int* holeLo_ = nullptr;
+  const int* holeHi_ = nullptr;
+};
+
+}  // namespace
 
 OctomapVisibilityCounter::OctomapVisibilityCounter(const GridSnapshot& snapshot,
                                                    const std::vector<Landmark>& landmarks,
                                                    const CameraIntrinsics& intrinsics,
-                                                   RenderOptions options)
-    : origin_(snapshot.origin()),
+                                                   RenderOptions options, OctomapRays rays)
+    : CpuRayCounter(snapshot, landmarks, intrinsics, options),
+      origin_(snapshot.origin()),
       resolution_(snapshot.resolution()),
       dims_(snapshot.dims()),
       states_(snapshot.states()),
-      intrinsics_(options.renderIntrinsics(intrinsics)),
-      options_(options),
-      ids_(snapshot, landmarks),
-      tree_(std::make_unique<octomap::OcTree>(snapshot.resolution())) {
+      rays_(rays) {
   requireArg(dims_.maxCoeff() < kKeyOffset, "snapshot too large for an OcTree (at most ",
              kKeyOffset - 1, " voxels per axis)");
-  tally_.reset(&ids_);
+  const auto t0 = std::chrono::steady_clock::now();
+  auto tree = std::make_unique<SurroundedOcTree>(snapshot.resolution());
+  if (rays_ == OctomapRays::FromCamera) {
+    // The surroundings the robot stands in and looks through, free: the ROI grown by 8 m in x
+    // and y (the benchmark's and the tests' cameras stand 1–7 m outside the ROI's footprint;
+    // the modeling loop's starts and NBV poses lie within the sensor's range of the object,
+    // a few metres) and from the ROI's bottom (not below the ground, which the exact counter
+    // takes as occupied) to 2 m above its top (cameras stand at head height, ≤ 1.8 m, inside
+    // the ROI's height). Beyond it castRay meets unknown space and stops: rays that leave it
+    // see nothing, as rays that miss the ROI see nothing in the other backends.
+    const Margin m = surroundingsMargin();
+    const int grow = static_cast<int>(std::ceil(m.horizontal / resolution_ - 1e-9));
+    const int above = static_cast<int>(std::ceil(m.above / resolution_ - 1e-9));
+    const int ground = static_cast<int>(std::ceil(-origin_.z() / resolution_ - 1e-9));
+    const int lo[3] = {kKeyOffset - grow, kKeyOffset - grow, kKeyOffset + std::max(0, ground)};
+    const int hi[3] = {kKeyOffset + dims_.x() + grow, kKeyOffset + dims_.y() + grow,
+                       kKeyOffset + dims_.z() + above};
+    const int holeLo[3] = {kKeyOffset, kKeyOffset, kKeyOffset};
+    const int holeHi[3] = {kKeyOffset + dims_.x(), kKeyOffset + dims_.y(), kKeyOffset + dims_.z()};
+    requireArg(
+        lo[0] >= 0 && hi[0] <= 2 * kKeyOffset && hi[1] <= 2 * kKeyOffset && hi[2] <= 2 * kKeyOffset,
+        "snapshot and its surroundings too large for an OcTree");
+    tree->insertFree(lo, hi, holeLo, holeHi);
+  }
   for (int i = 0; i < dims_.x(); ++i)
     for (int j = 0; j < dims_.y(); ++j)
       for (int k = 0; k < dims_.z(); ++k) {
@@ -184,15 +282,18 @@ OctomapVisibilityCounter::OctomapVisibilityCounter(const GridSnapshot& snapshot,
         const octomap::OcTreeKey key(static_cast<octomap::key_type>(kKeyOffset + i),
                                      static_cast<octomap::key_type>(kKeyOffset + j),
                                      static_cast<octomap::key_type>(kKeyOffset + k));
-        tree_->updateNode(key, s == VoxelState::Occupied, /*lazy_eval=*/true);
+        tree->updateNode(key, s == VoxelState::Occupied, /*lazy_eval=*/true);
       }
-  tree_->updateInnerOccupancy();
-  tree_->prune();
+  tree->updateInnerOccupancy();
+  tree->prune();
+  tree_ = std::move(tree);
+  buildSeconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
 OctomapVisibilityCounter::~OctomapVisibilityCounter() = default;
 
 std::size_t OctomapVisibilityCounter::treeBytes() const { return tree_->memoryUsage(); }
+std::size_t OctomapVisibilityCounter::treeNodes() const { return tree_->size(); }
 
 template <typename Visit>
 void OctomapVisibilityCounter::castAll(const CameraPose& pose, Visit visit) const {
@@ -201,6 +302,42 @@ void OctomapVisibilityCounter::castAll(const CameraPose& pose, Visit visit) cons
   const CameraIntrinsics& k = intrinsics_;
   const double inv = 1.0 / resolution_;
   const std::int64_t stride[3] = {static_cast<std::int64_t>(dims_.y()) * dims_.z(), dims_.z(), 1};
+  // The hit: the voxel holding castRay's end point, when it is in the box and not free.
+  auto hitAt = [&](const octomap::point3d& end) -> std::int64_t {
+    octomap::OcTreeKey key;
+    if (!tree_->coordToKeyChecked(end, key)) return -1;
+    const int i = int(key[0]) - kKeyOffset, j = int(key[1]) - kKeyOffset,
+              l = int(key[2]) - kKeyOffset;
+    if (i < 0 || j < 0 || l < 0 || i >= dims_.x() || j >= dims_.y() || l >= dims_.z()) return -1;
+    const std::int64_t index = i * stride[0] + j * stride[1] + l;
+    return states_[index] != VoxelState::Free ? index : -1;
+  };
+  if (rays_ == OctomapRays::FromCamera) {
+    const Eigen::Vector3d eyeM = view.eye * resolution_;  // lattice frame, m
+    const octomap::point3d eye(float(eyeM.x()), float(eyeM.y()), float(eyeM.z()));
+    // castRay from a cell that is not free stops there at once (and prints an error for a
+    // point outside the tree's key range): such a camera sees nothing.
+    octomap::OcTreeKey eyeKey;
+    const octomap::OcTreeNode* eyeNode =
+        tree_->coordToKeyChecked(eye, eyeKey) ? tree_->search(eyeKey) : nullptr;
+    const bool blind = view.empty || eyeNode == nullptr || tree_->isNodeOccupied(eyeNode);
+    for (int v = 0; v < k.height; ++v) {
+      const double b = -(v + 0.5 - k.cy) / k.fy;
+      for (int u = 0; u < k.width; ++u) {
+        if (blind) {
+          visit(u, v, std::int64_t(-1));
+          continue;
+        }
+        const double a = -(u + 0.5 - k.cx) / k.fx;
+        const Eigen::Vector3d dir = view.direction(a, b, 1.0);  // m per m of depth
+        octomap::point3d end;
+        tree_->castRay(eye, octomap::point3d(float(dir.x()), float(dir.y()), float(dir.z())), end,
+                       /*ignoreUnknownCells=*/false, view.farPlane * dir.norm());
+        visit(u, v, hitAt(end));
+      }
+    }
+    return;
+  }
   for (int v = 0; v < k.height; ++v) {
     const double b = -(v + 0.5 - k.cy) / k.fy;
     for (int u = 0; u < k.width; ++u) {
@@ -221,15 +358,7 @@ void OctomapVisibilityCounter::castAll(const CameraPose& pose, Visit visit) cons
           tree_->castRay(octomap::point3d(float(start.x()), float(start.y()), float(start.z())),
                          octomap::point3d(float(dir.x()), float(dir.y()), float(dir.z())), end,
                          /*ignoreUnknownCells=*/false, range);
-          octomap::OcTreeKey key;
-          if (tree_->coordToKeyChecked(end, key)) {
-            const int i = int(key[0]) - kKeyOffset, j = int(key[1]) - kKeyOffset,
-                      kk = int(key[2]) - kKeyOffset;
-            if (i >= 0 && j >= 0 && kk >= 0 && i < dims_.x() && j < dims_.y() && kk < dims_.z()) {
-              const std::int64_t index = i * stride[0] + j * stride[1] + kk;
-              if (states_[index] != VoxelState::Free) hit = index;
-            }
-          }
+          hit = hitAt(end);
         }
       }
       visit(u, v, hit);
@@ -237,30 +366,7 @@ void OctomapVisibilityCounter::castAll(const CameraPose& pose, Visit visit) cons
   }
 }
 
-VisibilityCounts OctomapVisibilityCounter::count(const CameraPose& pose) {
-  tally_.begin();
-  castAll(pose, [&](int, int, std::int64_t index) {
-    if (index >= 0) tally_.add(ids_.idOfVoxel(index, stateOf(index)));
-  });
-  return tally_.result();
-}
-
-std::vector<std::int64_t> OctomapVisibilityCounter::visibleUnknownIds(const CameraPose& pose) {
-  count(pose);
-  return tally_.visibleUnknownIds();
-}
-
-IdImage OctomapVisibilityCounter::renderIds(const CameraPose& pose) {
-  IdImage image;
-  image.width = intrinsics_.width;
-  image.height = intrinsics_.height;
-  image.ids.assign(static_cast<std::size_t>(image.width) * image.height, 0u);
-  castAll(pose, [&](int u, int v, std::int64_t index) {
-    if (index >= 0)
-      image.ids[static_cast<std::size_t>(v) * image.width + u] =
-          ids_.idOfVoxel(index, stateOf(index));
-  });
-  return image;
-}
+template class detail::CpuRayCounter<RaycastVisibilityCounter>;
+template class detail::CpuRayCounter<OctomapVisibilityCounter>;
 
 }  // namespace hnbv

@@ -13,6 +13,39 @@ class OcTree;
 
 namespace hnbv {
 
+namespace detail {
+
+/// What the CPU ray casters share: the id numbering, the tally and the three queries, around
+/// the caster `Derived`, which provides (friend access suffices)
+///   template <typename Visit> void castAll(const CameraPose&, Visit visit) const;
+///     — calls visit(u, v, index) once per pixel, index = linear voxel index of the hit or −1;
+///   VoxelState stateOf(std::int64_t index) const;
+/// A class template (not virtual calls) so that the per-pixel visit inlines into the cast loop.
+template <typename Derived>
+class CpuRayCounter : public VisibilityCounter {
+ public:
+  VisibilityCounts count(const CameraPose& pose) override;
+  IdImage renderIds(const CameraPose& pose) override;
+  std::vector<std::int64_t> visibleUnknownIds(const CameraPose& pose) override;
+  const VoxelIds& voxelIds() const override { return ids_; }
+  /// Render intrinsics (the sensor's, rescaled to the options' resolution).
+  const CameraIntrinsics& intrinsics() const { return intrinsics_; }
+
+ protected:
+  CpuRayCounter(const GridSnapshot& snapshot, const std::vector<Landmark>& landmarks,
+                const CameraIntrinsics& intrinsics, const RenderOptions& options);
+
+  CameraIntrinsics intrinsics_;
+  RenderOptions options_;
+  VoxelIds ids_;
+  IdTally tally_;
+
+ private:
+  const Derived& self() const { return static_cast<const Derived&>(*this); }
+};
+
+}  // namespace detail
+
 /// Amanatides–Woo voxel traversal at every pixel centre, same intrinsics, resolution and near /
 /// far planes as the GL backend (the snapshot is copied). A ray hits the first voxel that it
 /// enters from a free voxel with depth t ∈ [near, far] (see visibility_counter.h): a voxel
@@ -27,22 +60,18 @@ namespace hnbv {
 /// 1/256 pixel and interpolates depth in float, so a pixel whose centre lies within ~1/500
 /// pixel of a silhouette edge, or at a concave edge where two faces' depths differ by less
 /// than the 24-bit depth resolution, can show the other face.
-class RaycastVisibilityCounter : public VisibilityCounter {
+class RaycastVisibilityCounter : public detail::CpuRayCounter<RaycastVisibilityCounter> {
  public:
   RaycastVisibilityCounter(const GridSnapshot& snapshot, const std::vector<Landmark>& landmarks,
                            const CameraIntrinsics& intrinsics, RenderOptions options = {});
 
-  VisibilityCounts count(const CameraPose& pose) override;
   const char* backendName() const override { return "raycast"; }
-  IdImage renderIds(const CameraPose& pose) override;
-  std::vector<std::int64_t> visibleUnknownIds(const CameraPose& pose) override;
-  const VoxelIds& voxelIds() const override { return ids_; }
 
   /// Linear index of the voxel seen through image point (u, v) (pixel centres: u + 0.5), or −1.
   std::int64_t castPixel(const CameraPose& pose, double u, double v) const;
-  const CameraIntrinsics& intrinsics() const { return intrinsics_; }
 
  private:
+  friend class detail::CpuRayCounter<RaycastVisibilityCounter>;
   template <typename Visit>
   void castAll(const CameraPose& pose, Visit visit) const;
   std::int64_t cast(const Eigen::Vector3d& eye, const Eigen::Vector3d& direction, double tNear,
@@ -50,10 +79,16 @@ class RaycastVisibilityCounter : public VisibilityCounter {
 
   VoxelState stateOf(std::int64_t index) const { return snapshot_.states()[index]; }
   GridSnapshot snapshot_;
-  CameraIntrinsics intrinsics_;
-  RenderOptions options_;
-  VoxelIds ids_;
-  IdTally tally_;
+};
+
+/// Where OctomapVisibilityCounter starts its rays, and so what its tree must hold.
+enum class OctomapRays {
+  /// From the ROI box entry (or the near plane); the tree holds the snapshot only. Backend
+  /// "octomap".
+  ClippedToBox,
+  /// From the camera centre, as an OctoMap user would call castRay, through a tree that also
+  /// holds the surroundings of the ROI as free space. Backend "octomap_camera".
+  FromCamera,
 };
 
 /// octomap::OcTree::castRay at every pixel centre. The tree is built once from the snapshot, in
@@ -64,29 +99,56 @@ class RaycastVisibilityCounter : public VisibilityCounter {
 /// castRay(ignoreUnknown = false) stops at the first occupied cell (returns true) or at the
 /// first absent, i.e. unknown, cell (returns false with `end` at that cell's centre); it also
 /// returns false at the maximum range. The hit is the voxel holding `end` when it is inside the
-/// box and not free. Rays start at the box entry or the near plane, whichever is farther (the
-/// tree holds nothing outside the box, which castRay would take as unknown). Differences from
-/// the exact counter: castRay reports the voxel holding its start point when that voxel is not
-/// free (the exact counter only counts voxels entered from free space beyond the near plane),
-/// it checks its maximum range after stepping into the next cell (so it may report the cell
-/// just beyond the far plane), and its own float DDA decides ties. For cameras in free space
-/// with the default far plane (none) it agrees with the exact counter (tests: 25 of 25 house
-/// poses identical). Slow by design: the comparison baseline.
-class OctomapVisibilityCounter : public VisibilityCounter {
+/// box and not free.
+///
+/// OctomapRays::ClippedToBox ("octomap"): rays start at the box entry or the near plane,
+/// whichever is farther, and end at the box exit or the far plane (the tree holds nothing
+/// outside the box, which castRay would take as unknown). Differences from the exact counter:
+/// castRay reports the voxel holding its start point when that voxel is not free (the exact
+/// counter only counts voxels entered from free space beyond the near plane), it checks its
+/// maximum range after stepping into the next cell (so it may report the cell just beyond the
+/// far plane), and its own float DDA decides ties. For cameras in free space with the default
+/// far plane (none) it agrees with the exact counter (tests: 25 of 25 house poses identical).
+///
+/// OctomapRays::FromCamera ("octomap_camera"): castRay(eye, direction, end, false, maxRange =
+/// the far plane's distance along the ray) from the camera centre, the way an OctoMap user
+/// calls it and the way design.md §9 measured it. The tree then also holds the space around
+/// the ROI as free (see surroundingsMargin()), inserted as coarse nodes (the largest cubes
+/// that fit), so it costs a few hundred KB, not one leaf per cell. Rays walk every cell from
+/// the camera to the house at the finest resolution (castRay's DDA does not skip large free
+/// nodes), which is what makes this baseline several times slower than ClippedToBox. Beyond
+/// the differences above: the near plane is not applied (a voxel within `nearPlane` of the
+/// camera counts), and a camera outside the surroundings (or in a non-free cell) sees nothing.
+/// Slow by design: the comparison baselines.
+class OctomapVisibilityCounter : public detail::CpuRayCounter<OctomapVisibilityCounter> {
  public:
   OctomapVisibilityCounter(const GridSnapshot& snapshot, const std::vector<Landmark>& landmarks,
-                           const CameraIntrinsics& intrinsics, RenderOptions options = {});
+                           const CameraIntrinsics& intrinsics, RenderOptions options = {},
+                           OctomapRays rays = OctomapRays::ClippedToBox);
   ~OctomapVisibilityCounter() override;
 
-  VisibilityCounts count(const CameraPose& pose) override;
-  const char* backendName() const override { return "octomap"; }
-  IdImage renderIds(const CameraPose& pose) override;
-  std::vector<std::int64_t> visibleUnknownIds(const CameraPose& pose) override;
-  const VoxelIds& voxelIds() const override { return ids_; }
+  const char* backendName() const override {
+    return rays_ == OctomapRays::FromCamera ? "octomap_camera" : "octomap";
+  }
+  OctomapRays rays() const { return rays_; }
   /// Bytes held by the OcTree.
   std::size_t treeBytes() const;
+  /// Nodes of the OcTree (inner and leaves).
+  std::size_t treeNodes() const;
+  /// Seconds the constructor took to build (and prune) the tree.
+  double buildSeconds() const { return buildSeconds_; }
+
+  /// Free space around the ROI in OctomapRays::FromCamera, m: the ROI box grown by
+  /// `horizontal` in x and y, and in z from the ROI's bottom (not below the ground, z = 0)
+  /// to its top + `above`.
+  struct Margin {
+    double horizontal;
+    double above;
+  };
+  static constexpr Margin surroundingsMargin() { return {8.0, 2.0}; }
 
  private:
+  friend class detail::CpuRayCounter<OctomapVisibilityCounter>;
   template <typename Visit>
   void castAll(const CameraPose& pose, Visit visit) const;
 
@@ -95,10 +157,8 @@ class OctomapVisibilityCounter : public VisibilityCounter {
   double resolution_;
   Eigen::Vector3i dims_;
   std::vector<VoxelState> states_;
-  CameraIntrinsics intrinsics_;
-  RenderOptions options_;
-  VoxelIds ids_;
-  IdTally tally_;
+  OctomapRays rays_;
+  double buildSeconds_ = 0.0;
   std::unique_ptr<octomap::OcTree> tree_;
 };
 

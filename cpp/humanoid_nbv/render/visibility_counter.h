@@ -148,7 +148,7 @@ class VisibilityCounter {
  public:
   virtual ~VisibilityCounter();
   virtual VisibilityCounts count(const CameraPose& pose) = 0;
-  /// Name of the backend ("osmesa", "egl", "raycast", "octomap").
+  /// Name of the backend ("osmesa", "egl", "raycast", "octomap", "octomap_camera").
   virtual const char* backendName() const = 0;
 
   /// The per-pixel ids of one view (the render backends implement it; the default throws
@@ -166,7 +166,9 @@ std::vector<VisibilityCounts> countBatch(VisibilityCounter& counter,
                                          const std::vector<CameraPose>& poses);
 
 /// Names accepted by makeVisibilityCounter: "gl" (defaultGLBackend(), falling back to the other
-/// GL backend), "osmesa", "egl", "raycast", "octomap".
+/// GL backend), "osmesa", "egl", "raycast", "octomap" (castRay from the ROI box entry through a
+/// tree of the snapshot) and "octomap_camera" (castRay from the camera centre through a tree of
+/// the snapshot and its free surroundings; see OctomapRays in raycast_visibility_counter.h).
 std::vector<std::string> visibilityBackendNames();
 
 /// A counter of the named backend (std::invalid_argument listing the valid names otherwise;

@@ -2,7 +2,9 @@
 Visibility counter (paper §II-A): N_uv, unknown pixels and landmark pixels per pose.
 
 Backends: 'osmesa' and 'egl' (GL renders of the faces bordering free space, ids as colours),
-'raycast' (exact Amanatides–Woo at pixel centres) and 'octomap' (OcTree.castRay, baseline);
+'raycast' (exact Amanatides–Woo at pixel centres), 'octomap' (OcTree.castRay from the ROI box
+entry, baseline) and 'octomap_camera' (OcTree.castRay from the camera centre through the ROI's
+free surroundings, the baseline as an OctoMap user would call it);
 'gl' picks the GL default (environment variable HNBV_GL = osmesa | egl).
 """
 from __future__ import annotations
@@ -11,7 +13,7 @@ import humanoid_nbv._core.grid
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['GLBackend', 'GLVisibilityCounter', 'OctomapVisibilityCounter', 'RaycastVisibilityCounter', 'RenderOptions', 'VisibilityCounter', 'VisibilityCounts', 'VoxelFaceMesh', 'VoxelIds', 'default_gl_backend', 'gl_backend_compiled', 'gl_renderer', 'make_visibility_counter', 'visibility_backend_names']
+__all__: list[str] = ['GLBackend', 'GLVisibilityCounter', 'OctomapRays', 'OctomapVisibilityCounter', 'RaycastVisibilityCounter', 'RenderOptions', 'VisibilityCounter', 'VisibilityCounts', 'VoxelFaceMesh', 'VoxelIds', 'default_gl_backend', 'gl_backend_compiled', 'gl_renderer', 'make_visibility_counter', 'visibility_backend_names']
 class GLBackend:
     """
     Off-screen GL backend.
@@ -230,16 +232,70 @@ class RaycastVisibilityCounter(VisibilityCounter):
     @property
     def intrinsics(self) -> humanoid_nbv._core.core.CameraIntrinsics:
         ...
+class OctomapRays:
+    """
+    Where OctomapVisibilityCounter starts its rays.
+    
+    Members:
+    
+      CLIPPED_TO_BOX : From the ROI box entry (or the near plane); the tree holds the snapshot only (backend 'octomap').
+    
+      FROM_CAMERA : From the camera centre, castRay(eye, dir, end, False, far plane); the tree also holds the ROI grown by 8 m in x, y and from its bottom to 2 m above its top as free (backend 'octomap_camera').
+    """
+    CLIPPED_TO_BOX: typing.ClassVar[OctomapRays]
+    FROM_CAMERA: typing.ClassVar[OctomapRays]
+    __members__: typing.ClassVar[dict[str, OctomapRays]]
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    def __init__(self, value: int) -> None:
+        ...
+    def __int__(self) -> int:
+        ...
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: int) -> None:
+        ...
+    def __str__(self) -> str:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
 class OctomapVisibilityCounter(VisibilityCounter):
     """
     Baseline: octomap.OcTree.castRay (ignoreUnknown = False) per pixel through a tree built from the
-    snapshot (unknown voxels absent).
+    snapshot (unknown voxels absent); `rays` picks where the rays start (OctomapRays).
     """
-    def __init__(self, snapshot: humanoid_nbv._core.grid.GridSnapshot, landmarks: list[humanoid_nbv._core.grid.Landmark], intrinsics: humanoid_nbv._core.core.CameraIntrinsics, options: RenderOptions = ...) -> None:
+    def __init__(self, snapshot: humanoid_nbv._core.grid.GridSnapshot, landmarks: list[humanoid_nbv._core.grid.Landmark], intrinsics: humanoid_nbv._core.core.CameraIntrinsics, options: RenderOptions = ..., rays: OctomapRays = ...) -> None:
+        ...
+    @property
+    def build_seconds(self) -> float:
+        """
+        Seconds the tree took to build, s.
+        """
+    @property
+    def rays(self) -> OctomapRays:
         ...
     @property
     def tree_bytes(self) -> int:
-        ...
+        """
+        Bytes held by the OcTree.
+        """
+    @property
+    def tree_nodes(self) -> int:
+        """
+        Nodes of the OcTree (inner and leaves).
+        """
 def _counter_from_packed(data: bytes, backend: str) -> VisibilityCounter:
     """
     A counter from _pack_counter_inputs() bytes.
@@ -262,7 +318,7 @@ def gl_renderer(backend: GLBackend) -> str:
     """
 def make_visibility_counter(backend: str, snapshot: humanoid_nbv._core.grid.GridSnapshot, landmarks: list[humanoid_nbv._core.grid.Landmark], intrinsics: humanoid_nbv._core.core.CameraIntrinsics, options: RenderOptions = ...) -> VisibilityCounter:
     """
-    A counter of the named backend: 'gl' (default GL, falling back to the other), 'osmesa', 'egl', 'raycast', 'octomap'. ValueError for another name, RuntimeError when GL cannot start (saying what was tried).
+    A counter of the named backend: 'gl' (default GL, falling back to the other), 'osmesa', 'egl', 'raycast', 'octomap', 'octomap_camera'. ValueError for another name, RuntimeError when GL cannot start (saying what was tried).
     """
 def visibility_backend_names() -> list[str]:
     """

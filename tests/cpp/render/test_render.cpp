@@ -95,6 +95,8 @@ std::vector<std::unique_ptr<VisibilityCounter>> allCounters(const GridSnapshot& 
   std::vector<std::unique_ptr<VisibilityCounter>> counters;
   counters.push_back(std::make_unique<RaycastVisibilityCounter>(s, l, k, o));
   counters.push_back(std::make_unique<OctomapVisibilityCounter>(s, l, k, o));
+  counters.push_back(
+      std::make_unique<OctomapVisibilityCounter>(s, l, k, o, OctomapRays::FromCamera));
   for (GLBackend b : {GLBackend::OSMesa, GLBackend::EGL})
     if (auto gl = tryGL(b, s, l, k, o)) counters.push_back(std::move(gl));
   return counters;
@@ -155,7 +157,7 @@ TEST(RenderHandBuilt, BackFacesAndClipping) {
       SCOPED_TRACE(c->backendName());
       // castRay reports the cell holding its start point, and checks its range after stepping
       // into the next cell (documented in raycast_visibility_counter.h): not this test's rule.
-      if (std::string(c->backendName()) == "octomap") continue;
+      if (std::string(c->backendName()).rfind("octomap", 0) == 0) continue;
       if (opt == &o) {
         EXPECT_FALSE(sees(*c, inside));
         EXPECT_TRUE(sees(*c, behind));
@@ -187,6 +189,21 @@ TEST(RenderHouse, GLAndOctomapAgreeWithRaycast) {
   for (std::size_t n = 0; n < poses.size(); n += 4)  // castRay is slow: every 4th pose
     octomapSame += octomap.visibleUnknownIds(poses[n]) == reference[n];
   EXPECT_GE(octomapSame, 23) << "of 25";
+  // castRay from the camera centre through the snapshot and its free surroundings: the same
+  // sets but at ties (its float DDA runs from the camera, not from the box entry).
+  OctomapVisibilityCounter camera(h.snapshot, h.landmarks, h.intrinsics, {},
+                                  OctomapRays::FromCamera);
+  EXPECT_STREQ(camera.backendName(), "octomap_camera");
+  EXPECT_LT(camera.treeBytes(), 4u << 20) << "the surroundings should be coarse nodes";
+  int cameraSame = 0;
+  for (std::size_t n = 2; n < poses.size(); n += 5) {  // 20 poses
+    const auto ids = camera.visibleUnknownIds(poses[n]);
+    cameraSame += ids == reference[n];
+    EXPECT_NEAR(double(ids.size()), double(reference[n].size()), 2.0 + 0.01 * reference[n].size());
+  }
+  std::cout << "[ info ] octomap_camera: identical sets in " << cameraSame << " of 20 poses; tree "
+            << camera.treeBytes() << " bytes, built in " << camera.buildSeconds() << " s\n";
+  EXPECT_GE(cameraSame, 18) << "of 20";
   for (GLBackend b : {GLBackend::OSMesa, GLBackend::EGL}) {
     auto gl = tryGL(b, h.snapshot, h.landmarks, h.intrinsics);
     if (!gl) continue;
@@ -229,7 +246,8 @@ TEST(RenderErrors, UnknownBackendNamesTheValidOnes) {
     FAIL() << "expected std::invalid_argument";
   } catch (const std::invalid_argument& e) {
     const std::string what = e.what();
-    for (const char* name : {"'gl'", "'osmesa'", "'egl'", "'raycast'", "'octomap'"})
+    for (const char* name :
+         {"'gl'", "'osmesa'", "'egl'", "'raycast'", "'octomap'", "'octomap_camera'"})
       EXPECT_NE(what.find(name), std::string::npos) << what;
   }
   EnvVar env("HNBV_GL", "directx");
