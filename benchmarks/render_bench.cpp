@@ -1,8 +1,11 @@
 // Benchmark of the visibility counter (issue 4): evaluations per second on the built-in house
 // after one carving, at 0.1 m and 0.05 m, at 64×48, 160×120 and 640×480, for every backend
-// (osmesa, egl, raycast, octomap) in the same run, one process and two processes (one context
-// each), two threads of one process for comparison, the ratio to OctoMap castRay, and the face
-// mesh's bytes. Optional: a million evaluations in one process with the RSS sampled.
+// (osmesa, egl, raycast, octomap, octomap_camera) in the same run, one process and two processes
+// (one context each), two threads of one process for comparison, the ratio of each to both
+// OctoMap castRay baselines (x_castray_roi: rays clipped to the ROI box, backend "octomap";
+// x_castray_camera: rays from the camera centre through the ROI and its free surroundings,
+// backend "octomap_camera"), the face mesh's bytes and both OcTrees' bytes and build times.
+// Optional: a million evaluations in one process with the RSS sampled.
 //
 //   build/dev/benchmarks/render_bench [--out benchmarks/results/render_bench.json] [--seconds 1]
 //   build/dev/benchmarks/render_bench --million [--out benchmarks/results/render_million.json]
@@ -25,6 +28,7 @@
 #include <thread>
 #include <vector>
 
+#include "humanoid_nbv/core/check.h"
 #include "humanoid_nbv/grid/occupancy_grid.h"
 #include "humanoid_nbv/render/gl_visibility_counter.h"
 #include "humanoid_nbv/render/raycast_visibility_counter.h"
@@ -260,7 +264,7 @@ int main(int argc, char** argv) {
 
   const double load0 = loadAverage();
   const int sizes[3][2] = {{64, 48}, {160, 120}, {640, 480}};
-  std::vector<std::string> backends = {"osmesa", "egl", "raycast", "octomap"};
+  std::vector<std::string> backends = {"osmesa", "egl", "raycast", "octomap", "octomap_camera"};
   std::ostringstream json;
   json << "{\n  \"machine\": \"" << std::thread::hardware_concurrency()
        << " cores\",\n  \"load_average_start\": " << num(load0) << ",\n  \"configs\": [\n";
@@ -273,6 +277,16 @@ int main(int argc, char** argv) {
     std::printf("house at %.2f m: %d×%d×%d voxels (%lld unknown), %zu faces, mesh %zu bytes\n", r,
                 h.snapshot.dims().x(), h.snapshot.dims().y(), h.snapshot.dims().z(),
                 static_cast<long long>(c[1]), mesh.faceCount(), mesh.byteSize());
+    // Both castRay baselines' trees (independent of the image size).
+    std::ostringstream trees;
+    for (OctomapRays rays : {OctomapRays::ClippedToBox, OctomapRays::FromCamera}) {
+      const OctomapVisibilityCounter t(h.snapshot, h.landmarks, h.intrinsics, {}, rays);
+      trees << (rays == OctomapRays::ClippedToBox ? "" : ", ") << "\"" << t.backendName()
+            << "\": {\"tree_bytes\": " << t.treeBytes() << ", \"tree_nodes\": " << t.treeNodes()
+            << ", \"build_s\": " << num(t.buildSeconds()) << "}";
+      std::printf("  %-14s OcTree %zu nodes, %zu bytes, built in %.3f s\n", t.backendName(),
+                  t.treeNodes(), t.treeBytes(), t.buildSeconds());
+    }
     for (const auto& s : sizes) {
       if (onlyWidth > 0 && (s[0] != onlyWidth || s[1] != onlyHeight)) continue;
       const RenderOptions o = sized(s[0], s[1]);
@@ -284,39 +298,50 @@ int main(int argc, char** argv) {
       json << (firstConfig ? "" : ",\n") << "    {\"resolution_m\": " << r << ", \"image\": ["
            << s[0] << ", " << s[1] << "], \"voxels\": " << h.snapshot.size()
            << ", \"unknown_voxels\": " << c[1] << ", \"faces\": " << mesh.faceCount()
-           << ", \"mesh_bytes\": " << mesh.byteSize() << ",\n     \"backends\": {";
+           << ", \"mesh_bytes\": " << mesh.byteSize() << ",\n     \"octrees\": {" << trees.str()
+           << "},\n     \"backends\": {";
       firstConfig = false;
-      double octomapRate = 0;
+      double roiRate = 0, cameraRate = 0;  // the two castRay baselines, evaluations per s
       std::vector<std::pair<std::string, Rate>> rates;
       for (const std::string& b : backends) {
-        const bool slow = b == "raycast" || b == "octomap";
         auto counter = makeVisibilityCounter(b, h.snapshot, h.landmarks, h.intrinsics, o);
-        const Rate rate = run(*counter, h.poses, slow ? 0.5 * seconds : seconds);
-        if (b == "octomap") octomapRate = rate.perWall();
+        const Rate rate = run(*counter, h.poses, seconds);
+        if (b == "octomap") roiRate = rate.perWall();
+        if (b == "octomap_camera") cameraRate = rate.perWall();
         rates.emplace_back(b, rate);
       }
+      auto ratios = [&](double perS) {
+        return concat(", \"x_castray_roi\": ", num(perS / roiRate),
+                      ", \"x_castray_camera\": ", num(perS / cameraRate));
+      };
       bool firstBackend = true;
       for (const auto& [b, rate] : rates) {
         json << (firstBackend ? "" : ",") << "\n       \"" << b
              << "\": {\"evaluations\": " << rate.evaluations
              << ", \"per_s_wall\": " << num(rate.perWall())
-             << ", \"per_s_cpu\": " << num(rate.perCpu()) << ", \"mean_nuv\": " << num(rate.nuv)
-             << ", \"x_castray\": " << num(rate.perWall() / octomapRate) << "}";
+             << ", \"per_s_cpu\": " << num(rate.perCpu())
+             << ", \"ms_per_view_wall\": " << num(1e3 / rate.perWall())
+             << ", \"mean_nuv\": " << num(rate.nuv) << ratios(rate.perWall()) << "}";
         firstBackend = false;
-        std::printf("  %3d×%3d %-8s %9.1f /s wall %9.1f /s cpu  (%.0f× castRay)  N_uv %.1f\n", s[0],
-                    s[1], b.c_str(), rate.perWall(), rate.perCpu(), rate.perWall() / octomapRate,
-                    rate.nuv);
+        std::printf(
+            "  %3d×%3d %-14s %9.1f /s wall %9.1f /s cpu %8.3f ms  ×%.1f castray_roi  ×%.1f "
+            "castray_camera  N_uv %.1f\n",
+            s[0], s[1], b.c_str(), rate.perWall(), rate.perCpu(), 1e3 / rate.perWall(),
+            rate.perWall() / roiRate, rate.perWall() / cameraRate, rate.nuv);
       }
       json << ",\n       \"osmesa_2_processes\": {\"per_s_wall\": " << num(two.perWall())
-           << ", \"per_s_cpu_sum\": " << num(two.perCpu())
-           << ", \"x_castray\": " << num(two.perWall() / octomapRate) << "}";
+           << ", \"per_s_cpu_sum\": " << num(two.perCpu()) << ratios(two.perWall()) << "}";
       json << ",\n       \"egl_2_processes\": {\"per_s_wall\": " << num(twoEgl.perWall())
-           << ", \"per_s_cpu_sum\": " << num(twoEgl.perCpu()) << "}";
-      std::printf("  %3d×%3d osmesa×2 processes %9.1f /s wall (%.0f× castRay); egl×2 %9.1f /s\n",
-                  s[0], s[1], two.perWall(), two.perWall() / octomapRate, twoEgl.perWall());
+           << ", \"per_s_cpu_sum\": " << num(twoEgl.perCpu()) << ratios(twoEgl.perWall()) << "}";
+      std::printf(
+          "  %3d×%3d osmesa×2 processes %9.1f /s wall (×%.1f castray_roi, ×%.1f castray_camera); "
+          "egl×2 %9.1f /s (×%.1f, ×%.1f)\n",
+          s[0], s[1], two.perWall(), two.perWall() / roiRate, two.perWall() / cameraRate,
+          twoEgl.perWall(), twoEgl.perWall() / roiRate, twoEgl.perWall() / cameraRate);
       if (s[0] == 160) {
         json << ",\n       \"osmesa_2_threads\": {\"per_s_wall\": " << num(threads.perWall())
-             << ", \"per_s_cpu_sum\": " << num(threads.perCpu()) << "}";
+             << ", \"per_s_cpu_sum\": " << num(threads.perCpu()) << ratios(threads.perWall())
+             << "}";
         std::printf("  %3d×%3d osmesa×2 threads   %9.1f /s wall\n", s[0], s[1], threads.perWall());
       }
       json << "}}";
