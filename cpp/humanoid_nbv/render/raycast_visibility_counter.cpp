@@ -264,9 +264,17 @@ OctomapVisibilityCounter::OctomapVisibilityCounter(const GridSnapshot& snapshot,
     const int grow = static_cast<int>(std::ceil(m.horizontal / resolution_ - 1e-9));
     const int above = static_cast<int>(std::ceil(m.above / resolution_ - 1e-9));
     const int ground = static_cast<int>(std::ceil(-origin_.z() / resolution_ - 1e-9));
-    const int lo[3] = {kKeyOffset - grow, kKeyOffset - grow, kKeyOffset + std::max(0, ground)};
-    const int hi[3] = {kKeyOffset + dims_.x() + grow, kKeyOffset + dims_.y() + grow,
-                       kKeyOffset + dims_.z() + above};
+    // Outer faces rounded outward to multiples of kAlign cells (keys: lattice 0 is key 2^15),
+    // so that they fall on the faces of 32³-cell nodes: the tree then needs finest-level
+    // nodes along the ROI's faces only, not along the surroundings' (at 0.05 m: 15 MB → a
+    // few MB). The margins grow by less than kAlign cells (1.6 m at 0.05 m, 3.2 m at 0.1 m).
+    constexpr int kAlign = 32;
+    auto down = [](int key) { return key / kAlign * kAlign; };  // keys are ≥ 0
+    auto up = [](int key) { return (key + kAlign - 1) / kAlign * kAlign; };
+    const int lo[3] = {down(kKeyOffset - grow), down(kKeyOffset - grow),
+                       kKeyOffset + std::max(0, ground)};
+    const int hi[3] = {up(kKeyOffset + dims_.x() + grow), up(kKeyOffset + dims_.y() + grow),
+                       up(kKeyOffset + dims_.z() + above)};
     const int holeLo[3] = {kKeyOffset, kKeyOffset, kKeyOffset};
     const int holeHi[3] = {kKeyOffset + dims_.x(), kKeyOffset + dims_.y(), kKeyOffset + dims_.z()};
     requireArg(

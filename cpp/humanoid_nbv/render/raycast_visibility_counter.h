@@ -114,7 +114,8 @@ enum class OctomapRays {
 /// the far plane's distance along the ray) from the camera centre, the way an OctoMap user
 /// calls it and the way design.md §9 measured it. The tree then also holds the space around
 /// the ROI as free (see surroundingsMargin()), inserted as coarse nodes (the largest cubes
-/// that fit), so it costs a few hundred KB, not one leaf per cell. Rays walk every cell from
+/// that fit), so it costs 0.26 MB at 0.1 m and 2.1 MB at 0.05 m on the house, not one leaf
+/// per cell (5 M and 42 M cells), and builds in milliseconds. Rays walk every cell from
 /// the camera to the house at the finest resolution (castRay's DDA does not skip large free
 /// nodes), which is what makes this baseline several times slower than ClippedToBox. Beyond
 /// the differences above: the near plane is not applied (a voxel within `nearPlane` of the
@@ -138,13 +139,10 @@ class OctomapVisibilityCounter : public detail::CpuRayCounter<OctomapVisibilityC
   /// Seconds the constructor took to build (and prune) the tree.
   double buildSeconds() const { return buildSeconds_; }
 
-  /// Free space around the ROI in OctomapRays::FromCamera, m: the ROI box grown by
+  /// Free space around the ROI in OctomapRays::FromCamera, m: the ROI box grown by at least
   /// `horizontal` in x and y, and in z from the ROI's bottom (not below the ground, z = 0)
-  /// to its top + `above`.
-  struct Margin {
-    double horizontal;
-    double above;
-  };
+  /// to at least its top + `above` (the outer faces are rounded outward to multiples of 32
+  /// cells, so that coarse nodes tile them).
   static constexpr Margin surroundingsMargin() { return {8.0, 2.0}; }
 
  private:
