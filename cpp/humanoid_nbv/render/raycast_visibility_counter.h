@@ -143,6 +143,10 @@ class OctomapVisibilityCounter : public detail::CpuRayCounter<OctomapVisibilityC
   /// `horizontal` in x and y, and in z from the ROI's bottom (not below the ground, z = 0)
   /// to at least its top + `above` (the outer faces are rounded outward to multiples of 32
   /// cells, so that coarse nodes tile them).
+  struct Margin {
+    double horizontal;
+    double above;
+  };
   static constexpr Margin surroundingsMargin() { return {8.0, 2.0}; }
 
  private:
