@@ -52,7 +52,7 @@ GLBackend defaultGLBackend();
   X(glDeleteProgram) X(glGetUniformLocation) X(glUniform1f) X(glUniform1i) X(glUniform3i) X(glUniform3f)                 \
   X(glUniformMatrix3fv) X(glUniformMatrix4fv) X(glVertexAttribIPointer)                      \
   X(glEnableVertexAttribArray) X(glGenVertexArrays) X(glBindVertexArray)                     \
-  X(glDeleteVertexArrays)
+  X(glDeleteVertexArrays) X(glClearBufferuiv)
 // clang-format on
 
 struct GLFunctions {
@@ -61,8 +61,9 @@ struct GLFunctions {
 #undef HNBV_GL_DECLARE
 };
 
-/// One off-screen GL context with a width×height RGBA8 colour buffer and a 24-bit depth buffer
-/// (OSMesa: a client buffer; EGL: a framebuffer object). RAII; not copyable.
+/// One off-screen GL context with a width×height GL_R32UI colour buffer and a 24-bit depth
+/// buffer, a framebuffer object for both backends (OSMesa's own RGBA8 client buffer is only
+/// made current, not drawn). RAII; not copyable.
 ///
 /// Threads: a context may be used by one thread at a time; llvmpipe renders on the calling
 /// thread (LP_NUM_THREADS is set to 0 unless the user set it), so parallelism comes from
@@ -88,8 +89,8 @@ class GLContext {
   /// The GL functions of this context; valid while it is current.
   const GLFunctions& gl() const { return gl_; }
 
-  /// Waits for rendering and returns the colour buffer: width×height RGBA8 pixels as
-  /// little-endian uint32 (R in the low byte), rows bottom-up (row 0 is the image's last row).
+  /// Waits for rendering and returns the colour buffer (GL_R32UI): width×height uint32
+  /// values, rows bottom-up (row 0 is the image's last row).
   /// The pointer stays valid until the next call.
   const std::uint32_t* readPixels();
 
@@ -101,6 +102,7 @@ class GLContext {
   std::string renderer_;
   GLFunctions gl_;
   std::vector<std::uint32_t> pixels_;
+  std::vector<std::uint32_t> osmesaBuffer_;  // OSMesa's own RGBA8 buffer (needed, not drawn)
   std::unique_ptr<Impl> impl_;
 };
 

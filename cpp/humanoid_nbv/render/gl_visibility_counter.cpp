@@ -87,7 +87,7 @@ in vec2 square;
 flat in uint faceId;
 flat in ivec2 extent;
 flat in ivec2 stride;
-layout(location = 0) out vec4 colour;
+layout(location = 0) out uint colour;
 void main() {
   // The tolerance closes cracks where two quads meet: their interpolations round
   // independently, so a centre on the shared edge could fall outside both.
@@ -96,7 +96,7 @@ void main() {
     discard;
   ivec2 cell = clamp(ivec2(floor(square)), ivec2(0), extent - 1);
   uint id = faceId + uint(cell.x * stride.x + cell.y * stride.y);
-  colour = vec4(uvec4(id & 255u, (id >> 8) & 255u, (id >> 16) & 255u, id >> 24)) / 255.0;
+  colour = id;
 }
 )glsl";
 
@@ -279,7 +279,9 @@ const std::uint32_t* GLVisibilityCounter::render(const CameraPose& pose) {
     }
   }
 
-  gl.glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  const GLuint zero[4] = {0, 0, 0, 0};
+  gl.glClearBufferuiv(GL_COLOR, 0, zero);
+  gl.glClear(GL_DEPTH_BUFFER_BIT);
   if (!firsts_.empty()) {
     const Eigen::Matrix4f clipF = clip.cast<float>();
     gl.glUniformMatrix4fv(uLatticeToClip_, 1, GL_FALSE, clipF.data());
