@@ -221,7 +221,8 @@ struct GLContext::Impl {
 #endif
   // The render target of both backends: ids as GL_R32UI (the fragment shader writes the id as
   // an unsigned integer: no float → unorm8 conversion and packing per fragment; on llvmpipe
-  // 8–11 % more evaluations per second than RGBA8 at 160×120, 23 % at 640×480) + DEPTH24.
+  // up to 11 % more evaluations per second than RGBA8 at 160×120, 16–23 % at 640×480; see
+  // BENCHMARKS.md) + DEPTH24.
   GLuint framebuffer = 0, colour = 0, depth = 0;
 
   /// Creates and binds the id framebuffer in the current context; an empty string, else why not.
