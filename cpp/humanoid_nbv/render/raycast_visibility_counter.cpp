@@ -255,11 +255,12 @@ OctomapVisibilityCounter::OctomapVisibilityCounter(const GridSnapshot& snapshot,
   if (rays_ == OctomapRays::FromCamera) {
     // The surroundings the robot stands in and looks through, free: the ROI grown by 8 m in x
     // and y (the benchmark's and the tests' cameras stand 1–7 m outside the ROI's footprint;
-    // the modeling loop's starts and NBV poses lie within the sensor's range of the object,
-    // a few metres) and from the ROI's bottom (not below the ground, which the exact counter
-    // takes as occupied) to 2 m above its top (cameras stand at head height, ≤ 1.8 m, inside
-    // the ROI's height). Beyond it castRay meets unknown space and stops: rays that leave it
-    // see nothing, as rays that miss the ROI see nothing in the other backends.
+    // the modeling loop's first view 5.4 m from the house's ROI; its NBV search is unbounded,
+    // and a camera beyond the margin sees nothing here) and from the ROI's bottom (not below the
+    // ground, which the exact counter takes as occupied) to 2 m above its top (cameras stand at
+    // head height, ≤ 1.8 m, inside the ROI's height). Beyond it castRay meets unknown space and
+    // stops: rays that leave it see nothing, as rays that miss the ROI see nothing in the other
+    // backends.
     const Margin m = surroundingsMargin();
     const int grow = static_cast<int>(std::ceil(m.horizontal / resolution_ - 1e-9));
     const int above = static_cast<int>(std::ceil(m.above / resolution_ - 1e-9));
