@@ -417,9 +417,11 @@ std::vector<Landmark> OccupancyGrid::pickLandmarks(const PointCloud& view, const
     Eigen::Vector3d nrm = normalSum[c];
     l.normal = nrm.norm() > 0 ? nrm.normalized()
                               : Eigen::Vector3d(-(l.position - view.origin).normalized());
-    const double z = (Rt * (l.position - pose.position())).x();
+    const Eigen::Vector3d ray = l.position - pose.position();
+    const double z = (Rt * ray).x();
     const double side = z > 1e-9 ? resolution_ / z : 0.0;
-    l.minPixels = std::max(1.0, pminFraction * (k.fx * side) * (k.fy * side));
+    const double foreshortening = std::max(0.1, std::abs(l.normal.dot(ray.normalized())));
+    l.minPixels = std::max(1.0, pminFraction * (k.fx * side) * (k.fy * side) * foreshortening);
     l.viewIndex = viewIndex;
     out.push_back(l);
     landmarks_.push_back(l);

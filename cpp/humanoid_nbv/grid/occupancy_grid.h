@@ -123,8 +123,11 @@ class OccupancyGrid {
   /// that already hold a landmark of this grid: `count` of them at random (std::mt19937_64
   /// seeded with `seed`; fewer if fewer candidates). Each gets id firstId, firstId + 1, …, the
   /// mean of its points' normals (outward: the source triangle's normal turned to the camera),
-  /// and pmin = max(1, pminFraction · (fx·r/Z)·(fy·r/Z)), the fraction of the voxel's face area
-  /// in pixels seen at depth Z (its centre's distance along the optical axis of `viewPose`).
+  /// and pmin = max(1, pminFraction · (fx·r/Z)·(fy·r/Z) · max(0.1, |N·u|)): the fraction of the
+  /// pixels its face covered in this view — the face's area at depth Z (the centre's distance
+  /// along the optical axis of `viewPose`), foreshortened by the angle between the normal N and
+  /// the ray u from the camera (a face seen at a grazing angle covered few pixels; asking for
+  /// its frontal area would make it count as visible from head-on views only).
   /// The landmarks are also appended to landmarks().
   std::vector<Landmark> pickLandmarks(const PointCloud& lastView, const CameraPose& viewPose,
                                       const CameraIntrinsics& intrinsics, int count,

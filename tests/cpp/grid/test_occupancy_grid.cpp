@@ -216,9 +216,12 @@ TEST(OccupancyGrid, LandmarksAreSeenOccupiedVoxelsWithOutwardNormals) {
     EXPECT_EQ(f.grid.voxelState(a[n].voxel.x(), a[n].voxel.y(), a[n].voxel.z()),
               VoxelState::Occupied);
     EXPECT_NEAR(a[n].normal.x(), 1.0, 1e-9);  // the +x face
-    // Voxel face 0.1 m at Z ≈ 3 m with f = fx: (f·0.1/3)² px, half of it.
+    // Voxel face 0.1 m at Z ≈ 3 m with f = fx: (f·0.1/3)² px, half of it, foreshortened by
+    // the cosine between the face normal (+x) and the ray from the camera.
     const double side = k.fx * 0.1 / (pose.position().x() - a[n].position.x());
-    EXPECT_NEAR(a[n].minPixels, 0.5 * side * side, 1e-6);
+    const double cosine = std::abs((a[n].position - pose.position()).normalized().x());
+    EXPECT_GT(cosine, 0.95);
+    EXPECT_NEAR(a[n].minPixels, 0.5 * side * side * cosine, 1e-6);
     EXPECT_EQ(a[n].viewIndex, 0);
   }
   // Seeded; excludes voxels already taken.
