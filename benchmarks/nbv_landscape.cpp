@@ -12,7 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "humanoid_nbv/grid/occupancy_grid.h"
+#include "carved_house.h"
+#include "humanoid_nbv/grid/distance_field.h"
 #include "humanoid_nbv/nbv/landscape.h"
 #include "humanoid_nbv/render/visibility_counter.h"
 #include "humanoid_nbv/scene/scene.h"
@@ -27,23 +28,13 @@ int main(int argc, char** argv) {
     if (!std::strcmp(argv[i], "--out")) out = argv[i + 1];
     if (!std::strcmp(argv[i], "--n")) n = std::atoi(argv[i + 1]);
   }
-  constexpr double kPi = 3.14159265358979323846;
-  const Scene scene = builtinScene("house");
-  const StereoCamera camera = StereoCamera::hrp2Default();
-  const StereoSensor sensor(scene, camera);
-  OccupancyGrid grid(OccupancyGrid::regionAround(scene), 0.1);
-  const CameraPose view({0.0, -9.0, 1.3}, {0.0, -0.05, kPi / 2});
-  const PointCloud cloud = sensor.capture(view, 1);
-  grid.carve(cloud);
-  const std::vector<Landmark> landmarks =
-      grid.pickLandmarks(cloud, view, camera.intrinsics, 10, 1, 0, 0);
-  const GridSnapshot snapshot = grid.snapshot();
+  const bench::CarvedHouse house;
+  const StereoCamera& camera = house.camera;
+  const std::vector<Landmark>& landmarks = house.landmarks;
+  const GridSnapshot& snapshot = house.snapshot;
   const DistanceField field(snapshot);
-  RenderOptions render;
-  render.farPlane = camera.maxRange;
+  const RenderOptions& render = house.render;
   NbvParameters p;
-  p.landmarkPixelScale =
-      double(render.width * render.height) / (camera.intrinsics.width * camera.intrinsics.height);
   p.maxRestarts = 1;
   LandscapeOptions o;  // look at the house centre
   o.lookAt = {0.0, 0.0, 2.0};

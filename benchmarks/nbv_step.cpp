@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "carved_house.h"
 #include "humanoid_nbv/grid/distance_field.h"
 #include "humanoid_nbv/grid/occupancy_grid.h"
 #include "humanoid_nbv/nbv/search.h"
@@ -58,33 +59,22 @@ int main(int argc, char** argv) {
     if (!std::strcmp(argv[i], "--repeats")) repeats = std::atoi(argv[i + 1]);
   }
 
-  // The house after one view: the robot 6 m in front of the door, looking at it.
-  const Scene scene = builtinScene("house");
-  const StereoCamera camera = StereoCamera::hrp2Default();
-  const StereoSensor sensor(scene, camera);
-  OccupancyGrid grid(OccupancyGrid::regionAround(scene), 0.1);
-  const CameraPose view({0.0, -9.0, 1.3}, {0.0, -0.05, kPi / 2});
-  const PointCloud cloud = sensor.capture(view, 1);
-  grid.carve(cloud);
-  const std::vector<Landmark> landmarks =
-      grid.pickLandmarks(cloud, view, camera.intrinsics, 10, 1, 0, 0);
-  const GridSnapshot snapshot = grid.snapshot();
+  const bench::CarvedHouse house;
+  const StereoCamera& camera = house.camera;
+  const CameraPose& view = house.view;
+  const std::vector<Landmark>& landmarks = house.landmarks;
+  const GridSnapshot& snapshot = house.snapshot;
   const auto c = snapshot.counts();
   std::printf("house after one view: %ld free, %ld unknown, %ld occupied voxels, %zu landmarks\n",
               long(c[0]), long(c[1]), long(c[2]), landmarks.size());
 
   const auto tSetup = std::chrono::steady_clock::now();
   const DistanceField field(snapshot);
-  RenderOptions render;  // 160×120
-  // Nothing beyond the stereo range can be carved: do not count it as visible either.
-  render.farPlane = camera.maxRange;
+  const RenderOptions& render = house.render;  // 160×120
   auto counter = makeVisibilityCounter(backend, snapshot, landmarks, camera.intrinsics, render);
   const double setupSeconds = seconds(tSetup);
 
   NbvParameters defaults;
-  // pmin_i was measured at the sensor's 320×240; the counter renders at 160×120.
-  defaults.landmarkPixelScale =
-      double(render.width * render.height) / (camera.intrinsics.width * camera.intrinsics.height);
   EvaluationFunction f(*counter, field, landmarks, {}, defaults);
 
   // Counter speed alone on this problem.
@@ -119,9 +109,12 @@ int main(int argc, char** argv) {
   small.width = 80;
   small.height = 60;
   auto smallCounter = makeVisibilityCounter(backend, snapshot, landmarks, camera.intrinsics, small);
-  NbvParameters smallParameters = defaults;
-  smallParameters.landmarkPixelScale = defaults.landmarkPixelScale / 4;
-  EvaluationFunction fSmall(*smallCounter, field, landmarks, {}, smallParameters);
+  // pmin_i in the 80×60 render's pixels: a quarter of the 160×120 ones (both picks would give
+  // the same voxels; only the projected area differs).
+  std::vector<Landmark> smallLandmarks = landmarks;
+  for (Landmark& l : smallLandmarks) l.minPixels = std::max(1.0, l.minPixels / 4);
+  const NbvParameters& smallParameters = defaults;
+  EvaluationFunction fSmall(*smallCounter, field, smallLandmarks, {}, smallParameters);
   const double cSmall = threadCpuSeconds();
   const NbvSearchResult stepSmall = searchNextBestView(fSmall, view, smallParameters);
   const double cpuSmall = threadCpuSeconds() - cSmall;

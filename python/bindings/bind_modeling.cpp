@@ -67,6 +67,9 @@ void bind_modeling(py::module_ m) {
       .def_readwrite("inner_ring_scale", &ModelingOptions::innerRingScale,
                      "half-axes of the inner ring as a fraction of the footprint's half sides, "
                      "in (0, 1)")
+      .def_readwrite("fit_camera_height_to_robot", &ModelingOptions::fitCameraHeightToRobot,
+                     "lower nbv.z_max to the highest camera height the robot reaches at every "
+                     "pitch of [pitch_min, pitch_max] (posture generator, free space)")
       .def_readwrite("seed", &ModelingOptions::seed)
       .def_readwrite("initial_pose", &ModelingOptions::initialPose,
                      "first camera pose, or None for the default in front of the object")

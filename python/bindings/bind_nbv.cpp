@@ -310,8 +310,6 @@ See cpp/humanoid_nbv/nbv/parameters.h for the meaning and default of each field.
   HNBV_FIELD("phi", phi, "φ, offset of the normal sigmoid (eq. 8).");
   HNBV_FIELD("eta", eta, "η, reward per landmark beyond nlm_min (eq. 10).");
   HNBV_FIELD("nlm_min", nlmMin, "Nlm_min, landmarks to keep visible (eq. 9, 11).");
-  HNBV_FIELD("landmark_pixel_scale", landmarkPixelScale,
-             "pv_i is compared with pmin_i × this: (render pixels)/(sensor pixels).");
   HNBV_FIELD("delta", delta, "δ, sensitivity of K_f, 1/(m + rad) (eq. 12).");
   HNBV_FIELD("criterion", criterion, "Criterion.UNKNOWN_VOXELS (default) or UNKNOWN_PIXELS.");
   HNBV_FIELD("method", method, "Method.NEWUOA (default), BOBYQA, ... or RANDOM_SAMPLING.");

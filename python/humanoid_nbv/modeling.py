@@ -64,9 +64,9 @@ OBSERVABLE_DEFINITION = (
 #: landmark seen beyond Nlm_min instead of 10: with 10 landmarks picked per view, hundreds are
 #: in sight late in the run, and the reward led the search to known, landmark-rich poses with
 #: no unknown voxels, which stopped the run on low_gain at 78 % — issue 7); d_min 0.5 m so that
-#: the camera fits the house's 1.2 m door; z_max 1.5 m, under the robot's 1.58 m reach
-#: (higher poses fail the posture generator's pre-check); 1 restart and 150 evaluations per
-#: NEWUOA run; a minimum expected gain of 5 unknown voxels.
+#: the camera fits the house's 1.2 m door; 1 restart and 150 evaluations per NEWUOA run; a
+#: minimum expected gain of 5 unknown voxels. z_max is fitted to the robot
+#: (modeling.fit_camera_height_to_robot, as in C++).
 DEFAULT_MODELING: dict[str, Any] = {
     "resolution": 0.1,
     "roi_margin": 0.5,
@@ -85,10 +85,10 @@ DEFAULT_MODELING: dict[str, Any] = {
     "centre_starts": 0,
     "inner_ring_starts": 8,
     "inner_ring_scale": 0.7,
+    "fit_camera_height_to_robot": True,
 }
 DEFAULT_NBV: dict[str, Any] = {
     "d_min": 0.5,
-    "z_max": 1.5,
     "max_restarts": 1,
     "max_evaluations_per_run": 150,
     "eta": 0.001,
@@ -580,7 +580,15 @@ def run_modeling(
         "schema_version": SCHEMA_VERSION,
         "software": {"humanoid_nbv": __version__},
         "config": full,
-        "robot": {"name": session.robot.name, "nq": int(session.robot.nq)},
+        "robot": {
+            "name": session.robot.name,
+            "nq": int(session.robot.nq),
+            # The NBV's camera height range after modeling.fit_camera_height_to_robot.
+            "camera_height_range": [
+                float(session.nbv_parameters.z_min),
+                float(session.nbv_parameters.z_max),
+            ],
+        },
         "grid": {
             "origin": [float(x) for x in session.grid_origin],
             "resolution": float(session.grid_resolution),

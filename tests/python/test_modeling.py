@@ -35,10 +35,10 @@ PARAMS = {
         "inner_ring_starts": 0,
         "max_posture_attempts": 8,
     },
-    # The paper's local start pattern (the C++ default: the current pose and ±1.5 m).
+    # The paper's local start pattern (the C++ default: the current pose and ±1.5 m); z_max
+    # stays the C++ default 1.6 m, which the session lowers to the robot's reach (about 1.3 m).
     "nbv": {
         "d_min": 0.5,
-        "z_max": 1.6,
         "max_restarts": 1,
         "max_evaluations_per_run": 60,
         "start_offsets": [

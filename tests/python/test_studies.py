@@ -192,7 +192,8 @@ _RUN_OPTIONS = {
     },
     "posture": {"time_limit": 60.0},
     "camera": {"width": 160, "height": 120},
-    "observable": {"position_spacing": 1.0, "heights": 1, "reach": 3.0, "points_per_voxel": 1},
+    # Two heights (z_min and the fitted z_max): the first view's object top is observable.
+    "observable": {"position_spacing": 1.0, "heights": 2, "reach": 3.0, "points_per_voxel": 1},
 }
 _RUN_PARAMETERS = {
     "d_min": 0.5,

@@ -41,12 +41,8 @@ std::uint64_t splitMix(std::uint64_t x) {
 std::unique_ptr<VisibilityCounter> makeCounter(const std::string& backend,
                                                const GridSnapshot& snapshot,
                                                const std::vector<Landmark>& landmarks,
-                                               const CameraIntrinsics& intrinsics, int width,
-                                               int height, double farPlane, std::string& used) {
-  RenderOptions render;
-  render.width = width;
-  render.height = height;
-  render.farPlane = farPlane;
+                                               const CameraIntrinsics& intrinsics,
+                                               const RenderOptions& render, std::string& used) {
   if (backend == "auto") {
     try {
       auto counter = makeVisibilityCounter("gl", snapshot, landmarks, intrinsics, render);
@@ -269,6 +265,19 @@ ModelingSession::ModelingSession(const Scene& scene, const RobotModel& robot,
   sensor_ = std::make_unique<StereoSensor>(scene_, camera_);
   posture_ = std::make_unique<PostureGenerator>(robot_, posture);
   posture_->setObstacles(scene_.obstacles);
+  if (options_.fitCameraHeightToRobot) {
+    std::vector<double> pitches;
+    for (int i = 0; i < 5; ++i)
+      pitches.push_back(nbv_.pitchMin + 0.25 * i * (nbv_.pitchMax - nbv_.pitchMin));
+    try {
+      nbv_.zMax = posture_->reachableCameraHeight(pitches, nbv_.zMin, nbv_.zMax);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(
+          concat("NBV ranges beyond the robot: ", e.what(),
+                 "; lower nbv.z_min or narrow nbv.pitch_min/pitch_max, or set "
+                 "modeling.fit_camera_height_to_robot = false"));
+    }
+  }
 
   if (options_.initialPose) {
     const CameraPose target = *options_.initialPose;
@@ -404,10 +413,12 @@ ViewRecord ModelingSession::step(const ModelingCallback& callback) {
   // Landmarks.
   report("landmarks");
   t0 = Clock::now();
+  // pmin_i (eq. 7) in the pixels that the visibility counter counts pv_i in: its render
+  // intrinsics, not the sensor's (a 160×120 render of a 320×240 sensor has 1/4 the pixels).
   const std::vector<Landmark> picked = grid_.pickLandmarks(
-      cloud, rec.achieved, camera_.intrinsics, options_.landmarksPerView,
-      viewSeed(options_.seed, v, 1), v, static_cast<int>(state_.landmarks.size()),
-      options_.landmarkMinPixelsFraction);
+      cloud, rec.achieved, renderOptions().renderIntrinsics(camera_.intrinsics),
+      options_.landmarksPerView, viewSeed(options_.seed, v, 1), v,
+      static_cast<int>(state_.landmarks.size()), options_.landmarkMinPixelsFraction);
   state_.landmarks.insert(state_.landmarks.end(), picked.begin(), picked.end());
   rec.landmarksPicked = static_cast<int>(picked.size());
   rec.landmarksTotal = static_cast<int>(state_.landmarks.size());
@@ -453,10 +464,9 @@ ViewRecord ModelingSession::step(const ModelingCallback& callback) {
   }
 
   auto field = std::make_shared<const DistanceField>(snapshot);
-  std::unique_ptr<VisibilityCounter> counter = makeCounter(
-      options_.backend, snapshot, state_.landmarks, camera_.intrinsics, options_.renderWidth,
-      options_.renderHeight,
-      options_.renderFarPlane < 0 ? camera_.maxRange : options_.renderFarPlane, backendUsed_);
+  std::unique_ptr<VisibilityCounter> counter =
+      makeCounter(options_.backend, snapshot, state_.landmarks, camera_.intrinsics, renderOptions(),
+                  backendUsed_);
   posture_->setDistanceField(field);
   rec.seconds.snapshot = since(t0);
 
@@ -514,6 +524,14 @@ ViewRecord ModelingSession::step(const ModelingCallback& callback) {
   }
   finish("posture_failed");
   return rec;
+}
+
+RenderOptions ModelingSession::renderOptions() const {
+  RenderOptions render;
+  render.width = options_.renderWidth;
+  render.height = options_.renderHeight;
+  render.farPlane = options_.renderFarPlane < 0 ? camera_.maxRange : options_.renderFarPlane;
+  return render;
 }
 
 NbvParameters ModelingSession::viewParameters(const CameraPose& current, int view) const {

@@ -39,6 +39,7 @@
 #include "humanoid_nbv/nbv/parameters.h"
 #include "humanoid_nbv/nbv/search.h"
 #include "humanoid_nbv/posture/posture_generator.h"
+#include "humanoid_nbv/render/visibility_counter.h"
 #include "humanoid_nbv/robot/robot_model.h"
 #include "humanoid_nbv/scene/scene.h"
 #include "humanoid_nbv/sensor/stereo.h"
@@ -87,6 +88,12 @@ struct ModelingOptions {
   /// ceiling, which the camera's pitch range only shows from a few metres away.
   int innerRingStarts = 0;
   double innerRingScale = 0.7;
+  /// Lower the NBV's z_max (eq. 1) to the highest camera height at which the robot reaches
+  /// every pitch of 5 spread over [pitch_min, pitch_max] in free space
+  /// (PostureGenerator::reachableCameraHeight; about a second at session start): a box of
+  /// heights × pitches beyond the robot's reach makes the search pick poses that the posture
+  /// generator can only refuse (the shipped robot: z_max 1.6 → about 1.3 m).
+  bool fitCameraHeightToRobot = true;
   std::uint64_t seed = 1;
   /// First camera pose. Empty: the default of defaultInitialPose().
   std::optional<CameraPose> initialPose;
@@ -263,6 +270,9 @@ class ModelingSession {
   /// The NBV parameters of one view from `current`: nbvParameters() with the ring starts of
   /// ModelingOptions appended to startOffsets (as offsets in current's yaw frame).
   NbvParameters viewParameters(const CameraPose& current, int view) const;
+  /// The visibility counter's render size and far plane (ModelingOptions.render_*); landmarks
+  /// are picked in the same pixels (pmin_i and pv_i of eq. 7 in one unit).
+  RenderOptions renderOptions() const;
   /// Name of the visibility backend that ran ("" before the first planning step).
   const std::string& backendUsed() const { return backendUsed_; }
 

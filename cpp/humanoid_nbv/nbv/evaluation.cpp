@@ -118,8 +118,7 @@ TermBreakdown EvaluationFunction::evaluate(const CameraPose& pose) {
   const Eigen::Vector3d view = pose.viewDirection();
   double sum = 0.0;
   for (std::size_t i = 0; i < landmarks_.size(); ++i) {
-    const double ls = terms::landmarkSurface(counts.landmarkPixels[i],
-                                             landmarks_[i].minPixels * p.landmarkPixelScale);
+    const double ls = terms::landmarkSurface(counts.landmarkPixels[i], landmarks_[i].minPixels);
     const double ln = terms::landmarkNormal(view.dot(landmarks_[i].normal), p.beta, p.phi);
     sum += ls * ln;
   }

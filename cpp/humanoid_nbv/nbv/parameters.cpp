@@ -50,7 +50,6 @@ const std::vector<Field>& fields() {
       {"phi", Kind::Real, &P::phi},
       {"eta", Kind::Real, &P::eta},
       {"nlm_min", Kind::Real, &P::nlmMin},
-      {"landmark_pixel_scale", Kind::Real, &P::landmarkPixelScale},
       {"delta", Kind::Real, &P::delta},
       {"criterion", Kind::Criterion},
       {"method", Kind::Method},
@@ -154,7 +153,7 @@ void NbvParameters::validate() const {
     requireArg(get(name) >= 0.0, "NBV parameter ", name, " must be ≥ 0, got ", get(name));
   for (const char* name :
        {"z_scale", "roll_scale", "pitch_scale", "position_scale", "angle_scale", "initial_radius",
-        "final_radius", "nlm_min", "landmark_pixel_scale", "position_agreement", "angle_agreement"})
+        "final_radius", "nlm_min", "position_agreement", "angle_agreement"})
     requireArg(get(name) > 0.0, "NBV parameter ", name, " must be > 0, got ", get(name));
   requireArg(zMin <= zMax, "NBV parameters: z_min (", zMin, ") must be ≤ z_max (", zMax, ")");
   requireArg(rollMin <= rollMax, "NBV parameters: roll_min (", rollMin, ") must be ≤ roll_max (",

@@ -78,11 +78,8 @@ struct NbvParameters {
   double phi = 0.3;     ///< φ: ln_i = ½ where C_view·N_i = −φ (≈ 73° off the normal)
   double eta = 0.01;    ///< η: reward per landmark beyond Nlm_min (eq. 10): λl·η = 10 voxels
   double nlmMin = 3.0;  ///< Nlm_min (eq. 9, 11), > 0
-  /// pmin_i is given in the pixels of the view where the landmark was found (the sensor's
-  /// resolution); the counter may render at another one. pv_i is compared with
-  /// pmin_i × landmarkPixelScale: set it to (render width·height)/(sensor width·height), e.g.
-  /// 0.25 for a 160×120 render of a 320×240 sensor.
-  double landmarkPixelScale = 1.0;
+  // pmin_i (Landmark::minPixels) is compared with pv_i as it stands: both must be in the
+  // visibility counter's pixels (pick landmarks with its render intrinsics).
 
   // --- forbidden poses (eq. 12) ---------------------------------------------------------------
   double delta = 5.0;  ///< δ: sensitivity, 1/(m + rad); exp(−δ·D_fp)

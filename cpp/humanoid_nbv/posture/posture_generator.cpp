@@ -614,4 +614,32 @@ bool PostureGenerator::feasible(const std::map<std::string, double>& r) const {
   return true;
 }
 
+double PostureGenerator::reachableCameraHeight(const std::vector<double>& pitches, double zLow,
+                                               double zHigh, double tolerance) const {
+  requireArg(!pitches.empty(), "reachableCameraHeight: no pitch given");
+  requireArg(std::isfinite(zLow) && std::isfinite(zHigh) && zLow <= zHigh,
+             "reachableCameraHeight: need finite z_low <= z_high, got [", zLow, ", ", zHigh, "]");
+  requireArg(std::isfinite(tolerance) && tolerance > 0,
+             "reachableCameraHeight: tolerance must be > 0 m, got ", tolerance);
+  PostureGenerator free(model_, options_);  // no obstacles, no distance field
+  // The first pitch that fails at z (NaN when all solve).
+  auto failingPitch = [&](double z) {
+    for (double pitch : pitches) {
+      requireArg(std::isfinite(pitch), "reachableCameraHeight: pitch must be finite");
+      if (!free.solve(CameraPose({0.0, 0.0, z}, {0.0, pitch, 0.0})).success) return pitch;
+    }
+    return std::numeric_limits<double>::quiet_NaN();
+  };
+  const double atLow = failingPitch(zLow);
+  requireArg(std::isnan(atLow), "the robot reaches no camera pose at z = ", zLow, " m with pitch ",
+             atLow, " rad (posture generator, free space)");
+  if (std::isnan(failingPitch(zHigh))) return zHigh;
+  double lo = zLow, hi = zHigh;  // lo reachable at every pitch, hi not
+  while (hi - lo > tolerance) {
+    const double mid = 0.5 * (lo + hi);
+    (std::isnan(failingPitch(mid)) ? lo : hi) = mid;
+  }
+  return lo;
+}
+
 }  // namespace hnbv

@@ -89,6 +89,15 @@ class PostureGenerator {
   /// offsets along the chain from a sole to the camera (an upper bound used as a pre-check).
   double maxCameraHeight() const { return maxCameraHeight_; }
 
+  /// Highest camera height z in [zLow, zHigh] (m) at which a posture exists in free space (no
+  /// obstacles, no distance field) for EVERY pitch of `pitches` (rad; roll 0, any yaw: the feet
+  /// are free), by bisection to `tolerance` (m) — the top of the box of heights × pitches the
+  /// robot really reaches, which the next-best-view ranges of eq. 1 and 4 should not exceed.
+  /// Returns zHigh when every pitch solves there; throws std::invalid_argument when some pitch
+  /// fails already at zLow (naming it). About 5–10 solves per pitch.
+  double reachableCameraHeight(const std::vector<double>& pitches, double zLow, double zHigh,
+                               double tolerance = 0.01) const;
+
  private:
   PostureResult run(const CameraPose& target, const Eigen::VectorXd* start) const;
   void configure(Ipopt::IpoptApplication& app, PostureTnlp& tnlp, double timeLimit) const;

@@ -51,6 +51,14 @@ class ModelingOptions:
     def coverage_target(self, arg0: float) -> None:
         ...
     @property
+    def fit_camera_height_to_robot(self) -> bool:
+        """
+        lower nbv.z_max to the highest camera height the robot reaches at every pitch of [pitch_min, pitch_max] (posture generator, free space)
+        """
+    @fit_camera_height_to_robot.setter
+    def fit_camera_height_to_robot(self, arg0: bool) -> None:
+        ...
+    @property
     def initial_pose(self) -> humanoid_nbv._core.core.CameraPose | None:
         """
         first camera pose, or None for the default in front of the object

@@ -297,14 +297,6 @@ class NbvParameters:
     def lambda_z(self, arg0: float) -> None:
         ...
     @property
-    def landmark_pixel_scale(self) -> float:
-        """
-        pv_i is compared with pmin_i × this: (render pixels)/(sensor pixels).
-        """
-    @landmark_pixel_scale.setter
-    def landmark_pixel_scale(self, arg0: float) -> None:
-        ...
-    @property
     def max_evaluations_per_run(self) -> int:
         """
         NLopt maxeval of one run.

@@ -65,7 +65,9 @@ TEST(ModelingSession, LoopInvariantsOnTheSmallScene) {
     EXPECT_GE(r.coverageAll, lastCoverage);  // occupied is final: coverage never drops
     lastCoverage = r.coverageAll;
     EXPECT_GE(r.revealed, 0);
-    if (v > 0) EXPECT_GE(r.predictedUnknown, 0);
+    if (v > 0) {
+      EXPECT_GE(r.predictedUnknown, 0);
+    }
     if (v + 1 < records.size()) {
       ASSERT_FALSE(r.attempts.empty());
       EXPECT_TRUE(r.attempts.back().success);

@@ -142,14 +142,14 @@ TEST(EvaluationFunction, LandmarkRewardAboveThreshold) {
   ASSERT_GT(lv, 0.0);
   EXPECT_NEAR(t.kL, -p.eta * lv, 1e-12);
   EXPECT_LT(t.weightedL, 0.0);
-  // A render at a quarter of the sensor's pixels: pmin_i is scaled before the comparison.
-  p.landmarkPixelScale = 0.25;
+  // pmin_i is compared as it stands (render pixels): 0.5 here.
+  for (auto& l : lms) l.minPixels = 0.5;
   p.nlmMin = 6.0;  // lv < 0 now: the penalty side
-  f.setParameters(p);
+  EvaluationFunction f2(fx.counter, fx.field, lms, {}, p);
   fx.counter.counts.landmarkPixels = {1, 1, 1, 1, 1};
   const double ls = 1 / (1 + std::exp(2.0 * 0.25 - 1.0));
   const double lv2 = 5 * ls * ln - 6.0;
-  EXPECT_NEAR(f.evaluate(CameraPose({3.0, 0.0, 1.3}, {0, 0, 0})).kL, (lv2 / 6) * (lv2 / 6), 1e-12);
+  EXPECT_NEAR(f2.evaluate(CameraPose({3.0, 0.0, 1.3}, {0, 0, 0})).kL, (lv2 / 6) * (lv2 / 6), 1e-12);
 }
 
 TEST(EvaluationFunction, NonFiniteNeverLeavesTheGuard) {

@@ -1,0 +1,46 @@
+#pragma once
+// The benchmarks' common problem: the built-in house after one view from (0, −9, 1.3), 6 m in
+// front of the door, looking at it — carved, 10 landmarks picked (seed 1), snapshot taken.
+// Landmarks are picked in the pixels of `render` (the counter's render intrinsics), so that
+// pmin_i and the counted pv_i of eq. 7 are in one unit, as the modeling loop does.
+#include <vector>
+
+#include "humanoid_nbv/grid/occupancy_grid.h"
+#include "humanoid_nbv/render/visibility_counter.h"
+#include "humanoid_nbv/scene/scene.h"
+#include "humanoid_nbv/sensor/stereo.h"
+
+namespace hnbv::bench {
+
+/// 160×120 with the far plane at the stereo range: nothing beyond it can be carved.
+inline RenderOptions houseRender(const StereoCamera& camera) {
+  RenderOptions render;
+  render.farPlane = camera.maxRange;
+  return render;
+}
+
+struct CarvedHouse {
+  explicit CarvedHouse(double resolution = 0.1)
+      : scene(builtinScene("house")),
+        camera(StereoCamera::hrp2Default()),
+        render(houseRender(camera)),
+        view({0.0, -9.0, 1.3}, {0.0, -0.05, 1.5707963267948966}),
+        grid(OccupancyGrid::regionAround(scene), resolution) {
+    cloud = StereoSensor(scene, camera).capture(view, 1);
+    grid.carve(cloud);
+    landmarks =
+        grid.pickLandmarks(cloud, view, render.renderIntrinsics(camera.intrinsics), 10, 1, 0, 0);
+    snapshot = grid.snapshot();
+  }
+
+  Scene scene;
+  StereoCamera camera;
+  RenderOptions render;  ///< what the landmarks' pmin_i are measured in
+  CameraPose view;
+  OccupancyGrid grid;
+  PointCloud cloud;
+  std::vector<Landmark> landmarks;
+  GridSnapshot snapshot;
+};
+
+}  // namespace hnbv::bench
