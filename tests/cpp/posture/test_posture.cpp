@@ -116,5 +116,28 @@ TEST(PostureGenerator, BadInput) {
   EXPECT_THROW(gen.setObstacles({empty}), std::invalid_argument);
 }
 
+TEST(PostureGenerator, ReachableCameraHeightBracketsTheReach) {
+  PostureGenerator gen(hrp2());
+  gen.setObstacles({ObstacleBox{Eigen::AlignedBox3d(
+      Eigen::Vector3d(-5, -5, 0), Eigen::Vector3d(5, 5, 3))}});  // ignored: the probe is free space
+  const std::vector<double> pitches = {-0.4, 0.2, 0.8};
+  const double tol = 0.01;
+  const double z = gen.reachableCameraHeight(pitches, 1.0, 1.7, tol);
+  ASSERT_GT(z, 1.0);
+  ASSERT_LT(z, 1.7);
+  PostureGenerator free(hrp2());
+  bool someFailsAbove = false;
+  for (double pitch : pitches) {
+    EXPECT_TRUE(free.solve(CameraPose({0, 0, z}, {0.0, pitch, 0.0})).success) << pitch;
+    someFailsAbove |= !free.solve(CameraPose({0, 0, z + tol}, {0.0, pitch, 0.0})).success;
+  }
+  EXPECT_TRUE(someFailsAbove);
+  // Every pitch reachable at the top: the top itself; one pitch impossible at the bottom: error.
+  EXPECT_DOUBLE_EQ(gen.reachableCameraHeight({0.0}, 1.0, 1.2), 1.2);
+  EXPECT_THROW(gen.reachableCameraHeight({0.0}, 1.8, 1.9), std::invalid_argument);
+  EXPECT_THROW(gen.reachableCameraHeight({}, 1.0, 1.2), std::invalid_argument);
+  EXPECT_THROW(gen.reachableCameraHeight({0.0}, 1.2, 1.0), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace hnbv
