@@ -146,14 +146,27 @@ def plot_coverage(log: Mapping[str, Any], path: str | os.PathLike[str]) -> None:
     views = log["views"]
     x = [v["index"] + 1 for v in views]
     fig, ax = plt.subplots(figsize=(5, 3.5), dpi=100)
-    ax.plot(x, [100 * v["coverage_observable"] for v in views], "o-", label="observable surface")
-    ax.plot(x, [100 * v["coverage_all"] for v in views], "s--", label="all surface voxels")
+    marker = len(views) <= 30  # markers only while they stay apart
+    ax.plot(
+        x,
+        [100 * v["coverage_observable"] for v in views],
+        "o-" if marker else "-",
+        label="observable surface",
+    )
+    ax.plot(
+        x,
+        [100 * v["coverage_all"] for v in views],
+        "s--" if marker else "--",
+        label="all surface voxels",
+    )
     target = 100 * float(log["config"]["modeling"]["coverage_target"])
     ax.axhline(target, color="gray", linewidth=0.8, linestyle=":", label="target")
     ax.set_xlabel("views")
     ax.set_ylabel("coverage (%)")
     ax.set_ylim(0, 100)
-    ax.set_xticks(x)
+    from matplotlib.ticker import MaxNLocator
+
+    ax.xaxis.set_major_locator(MaxNLocator(nbins=10, integer=True))  # readable at 100+ views
     ax.grid(alpha=0.3)
     ax.legend(loc="lower right", fontsize=8)
     ax.set_title(f"{log['config']['scene']}: coverage against views", fontsize=10)
