@@ -152,11 +152,11 @@ size) documented in posture_problem.h. For inspection and derivative tests.)doc"
           },
           py::arg("x"), "∂g/∂x (m, n), dense");
 
-  py::class_<PostureGenerator>(m, "PostureGenerator", R"doc(
+  py::class_<PostureGenerator> gen(m, "PostureGenerator", R"doc(
 Whole-body posture generator for a RobotModel (copied). solve(target) starts from the
-half-sitting posture moved to the target position and yaw (paper §II-F).)doc")
-      .def(py::init<const RobotModel&, const PostureOptions&>(), py::arg("model"),
-           py::arg("options") = PostureOptions())
+half-sitting posture moved to the target position and yaw (paper §II-F).)doc");
+  gen.def(py::init<const RobotModel&, const PostureOptions&>(), py::arg("model"),
+          py::arg("options") = PostureOptions())
       .def_property_readonly("model", &PostureGenerator::model)
       .def_property("options", &PostureGenerator::options, &PostureGenerator::setOptions)
       .def(
@@ -206,6 +206,17 @@ half-sitting posture moved to the target position and yaw (paper §II-F).)doc")
       .def("feasible", &PostureGenerator::feasible, py::arg("residuals"))
       .def_property_readonly("max_camera_height", &PostureGenerator::maxCameraHeight,
                              "m, upper bound used by the out-of-reach pre-check");
+  gen.def(
+      "reachable_camera_height",
+      [](const PostureGenerator& g, const std::vector<double>& pitches, double zLow, double zHigh,
+         double tolerance) {
+        py::gil_scoped_release release;
+        return g.reachableCameraHeight(pitches, zLow, zHigh, tolerance);
+      },
+      py::arg("pitches"), py::arg("z_low"), py::arg("z_high"), py::arg("tolerance") = 0.01,
+      "Highest camera height in [z_low, z_high] (m) at which a posture exists in free space for "
+      "every pitch of `pitches` (rad; roll 0), by bisection to `tolerance` m; z_high when all "
+      "solve there; ValueError when a pitch fails already at z_low.");
 }
 
 }  // namespace hnbv::python

@@ -202,3 +202,17 @@ def test_solves_from_several_threads_match_sequential_solves(model) -> None:
     for a, b in zip(sequential, threaded):
         assert a.success == b.success and a.reason == b.reason
         np.testing.assert_allclose(a.q, b.q, atol=1e-12)
+
+
+def test_reachable_camera_height_brackets_the_reach(model, generator) -> None:
+    from humanoid_nbv.core import CameraPose
+
+    pitches = [-0.4, 0.2, 0.8]
+    z = generator.reachable_camera_height(pitches, 1.0, 1.7, tolerance=0.02)
+    assert 1.0 < z < 1.7
+    assert all(generator.solve(CameraPose([0, 0, z], [0, p, 0])).success for p in pitches)
+    assert not all(
+        generator.solve(CameraPose([0, 0, z + 0.02], [0, p, 0])).success for p in pitches
+    )
+    with pytest.raises(ValueError, match="reaches no camera pose at z = 1.8"):
+        generator.reachable_camera_height([0.0], 1.8, 1.9)

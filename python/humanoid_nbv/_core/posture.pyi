@@ -273,6 +273,10 @@ class PostureGenerator:
         """
         The NLP for a target with every constraint row (no active set).
         """
+    def reachable_camera_height(self, pitches: list[float], z_low: float, z_high: float, tolerance: float = 0.01) -> float:
+        """
+        Highest camera height in [z_low, z_high] (m) at which a posture exists in free space for every pitch of `pitches` (rad; roll 0), by bisection to `tolerance` m; z_high when all solve there; ValueError when a pitch fails already at z_low.
+        """
     def residuals(self, target: humanoid_nbv._core.core.CameraPose, q: numpy.typing.ArrayLike) -> dict[str, float]:
         """
         Worst violation per constraint block of q.
