@@ -1,2 +1,3 @@
 hnbv_add_stage(grid SOURCES snapshot.cpp distance_field.cpp occupancy_grid.cpp ground_truth.cpp
+               silence_streams.cpp
                DEPS hnbv::core hnbv::scene hnbv::sensor hnbv::dep::octomap)

@@ -46,15 +46,14 @@ void squaredDistance1d(double* data, int n, std::int64_t stride, std::vector<dou
 }
 }  // namespace
 
-DistanceField::DistanceField(const GridSnapshot& snapshot, Obstacles obstacles,
-                             bool includeGround)
+DistanceField::DistanceField(const GridSnapshot& snapshot, Obstacles obstacles, bool includeGround)
     : snapshot_(snapshot), includeGround_(includeGround) {
   const Eigen::Vector3i n = snapshot.dims();
   values_.assign(snapshot.states().size(), kInf);
   for (std::size_t idx = 0; idx < values_.size(); ++idx) {
     const VoxelState s = snapshot.states()[idx];
-    const bool obstacle = obstacles == Obstacles::NonFree ? s != VoxelState::Free
-                                                          : s == VoxelState::Occupied;
+    const bool obstacle =
+        obstacles == Obstacles::NonFree ? s != VoxelState::Free : s == VoxelState::Occupied;
     if (obstacle) values_[idx] = 0.0;
   }
   const int maxN = n.maxCoeff();
@@ -145,7 +144,8 @@ double DistanceField::distance(const Eigen::Vector3d& p, Eigen::Vector3d* gradie
   }
   if (includeGround_ && p.z() < best) {
     best = std::max(0.0, p.z());
-    bestGradient = p.z() > 0.0 ? Eigen::Vector3d(Eigen::Vector3d::UnitZ()) : Eigen::Vector3d::Zero().eval();
+    bestGradient =
+        p.z() > 0.0 ? Eigen::Vector3d(Eigen::Vector3d::UnitZ()) : Eigen::Vector3d::Zero().eval();
   }
   if (gradient) *gradient = bestGradient;
   return best;

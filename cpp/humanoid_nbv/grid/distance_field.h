@@ -30,9 +30,7 @@ class DistanceField {
 
   /// Distance (m) at the centre of voxel (i, j, k) to the nearest obstacle voxel's centre
   /// (0 on obstacles); the grid of values that distance() interpolates.
-  double centreDistance(int i, int j, int k) const {
-    return values_[snapshot_.index(i, j, k)];
-  }
+  double centreDistance(int i, int j, int k) const { return values_[snapshot_.index(i, j, k)]; }
   const GridSnapshot& snapshot() const { return snapshot_; }
   bool empty() const { return values_.empty(); }
 

@@ -11,6 +11,7 @@
 #include <unordered_map>
 
 #include "humanoid_nbv/core/check.h"
+#include "humanoid_nbv/grid/silence_streams.h"
 
 namespace hnbv {
 
@@ -484,7 +485,11 @@ void OccupancyGrid::save(const std::string& path) const {
   const std::string ext = extensionOf(path);
   requireArg(ext == ".bt" || ext == ".ot", "grid files must end in .bt or .ot, got '", path, "'");
   syncOctree();
-  const bool ok = ext == ".bt" ? tree_->writeBinaryConst(path) : tree_->write(path);
+  bool ok;
+  {
+    detail::SilenceStreams quiet;
+    ok = ext == ".bt" ? tree_->writeBinaryConst(path) : tree_->write(path);
+  }
   if (!ok) throw std::runtime_error(concat("could not write the grid to '", path, "'"));
 }
 
@@ -505,14 +510,23 @@ std::unique_ptr<octomap::OcTree> readTree(const std::string& path) {
   if (first.rfind("# Octomap OcTree binary file", 0) == 0) {
     auto tree = std::make_unique<octomap::OcTree>(0.1);
     std::ifstream s(path, std::ios::binary);
-    if (!tree->readBinary(s) || !consumedExactly(s))
+    bool read;
+    {
+      detail::SilenceStreams quiet;
+      read = tree->readBinary(s);
+    }
+    if (!read || !consumedExactly(s))
       throw std::invalid_argument(
           concat("'", path, "' is not a valid OctoMap .bt file (corrupt or truncated)"));
     return tree;
   }
   if (first.rfind("# Octomap OcTree file", 0) == 0) {
     std::ifstream s(path, std::ios::binary);
-    std::unique_ptr<octomap::AbstractOcTree> abstract(octomap::AbstractOcTree::read(s));
+    std::unique_ptr<octomap::AbstractOcTree> abstract;
+    {
+      detail::SilenceStreams quiet;
+      abstract.reset(octomap::AbstractOcTree::read(s));
+    }
     if (!abstract || !consumedExactly(s))
       throw std::invalid_argument(
           concat("'", path, "' is not a valid OctoMap .ot file (corrupt or truncated)"));

@@ -24,14 +24,14 @@ GridSnapshot::GridSnapshot(const Eigen::Vector3d& origin, double resolution,
   requireArg(origin.allFinite(), "snapshot origin holds NaN or infinity");
   requireArg(std::isfinite(resolution) && resolution > 0.0,
              "grid resolution must be positive and finite, got ", resolution, " m");
-  requireArg(dims.minCoeff() > 0, "snapshot dims must be positive, got (", dims.x(), ", ",
-             dims.y(), ", ", dims.z(), ")");
+  requireArg(dims.minCoeff() > 0, "snapshot dims must be positive, got (", dims.x(), ", ", dims.y(),
+             ", ", dims.z(), ")");
   const std::int64_t expected = static_cast<std::int64_t>(dims.x()) * dims.y() * dims.z();
   requireArg(static_cast<std::int64_t>(states_.size()) == expected, "snapshot holds ",
              states_.size(), " states, expected nx·ny·nz = ", expected);
   for (VoxelState s : states_)
-    requireArg(static_cast<std::uint8_t>(s) <= 2, "invalid voxel state value ",
-               static_cast<int>(s), " (0 free, 1 unknown, 2 occupied)");
+    requireArg(static_cast<std::uint8_t>(s) <= 2, "invalid voxel state value ", static_cast<int>(s),
+               " (0 free, 1 unknown, 2 occupied)");
 }
 
 GridSnapshot GridSnapshot::filled(const Eigen::Vector3d& origin, double resolution,
@@ -64,8 +64,8 @@ std::array<std::int64_t, 3> GridSnapshot::counts() const {
 
 bool GridSnapshot::isBorder(int i, int j, int k) const {
   if (state(i, j, k) == VoxelState::Free) return false;
-  static constexpr int kOffsets[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0},
-                                         {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+  static constexpr int kOffsets[6][3] = {{1, 0, 0},  {-1, 0, 0}, {0, 1, 0},
+                                         {0, -1, 0}, {0, 0, 1},  {0, 0, -1}};
   for (const auto& o : kOffsets)
     if (state(i + o[0], j + o[1], k + o[2]) == VoxelState::Free) return true;
   return false;

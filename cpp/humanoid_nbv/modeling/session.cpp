@@ -1,15 +1,10 @@
 #include "humanoid_nbv/modeling/session.h"
 
-#include <fcntl.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <iostream>
 #include <stdexcept>
-#include <streambuf>
 #include <thread>
 #include <unordered_set>
 
@@ -58,46 +53,6 @@ std::unique_ptr<VisibilityCounter> makeCounter(const std::string& backend,
   used = counter->backendName();
   return counter;
 }
-
-// Swaps std::cout and std::cerr for a null buffer (OctoMap reports file I/O on them).
-// OctoMap also writes with printf-style calls: fds 1 and 2 go to /dev/null meanwhile.
-class SilenceStreams {
- public:
-  SilenceStreams() : out_(std::cout.rdbuf(&null_)), err_(std::cerr.rdbuf(&null_)) {
-    std::fflush(stdout);
-    std::fflush(stderr);
-    savedOut_ = ::dup(1);
-    savedErr_ = ::dup(2);
-    const int devNull = ::open("/dev/null", O_WRONLY);
-    if (devNull >= 0) {
-      ::dup2(devNull, 1);
-      ::dup2(devNull, 2);
-      ::close(devNull);
-    }
-  }
-  ~SilenceStreams() {
-    std::cout.rdbuf(out_);
-    std::cerr.rdbuf(err_);
-    std::fflush(stdout);
-    std::fflush(stderr);
-    if (savedOut_ >= 0) {
-      ::dup2(savedOut_, 1);
-      ::close(savedOut_);
-    }
-    if (savedErr_ >= 0) {
-      ::dup2(savedErr_, 2);
-      ::close(savedErr_);
-    }
-  }
-
- private:
-  int savedOut_ = -1, savedErr_ = -1;
-  struct NullBuffer : std::streambuf {
-    int overflow(int c) override { return traits_type::not_eof(c); }
-  } null_;
-  std::streambuf* out_;
-  std::streambuf* err_;
-};
 
 }  // namespace
 
@@ -343,22 +298,12 @@ void ModelingSession::restore(const OccupancyGrid& grid, const SessionState& sta
   state_ = state;
 }
 
-OccupancyGrid ModelingSession::gridCopy() const {
-  SilenceStreams quiet;
-  return grid_;
-}
+OccupancyGrid ModelingSession::gridCopy() const { return grid_; }
 
-void ModelingSession::saveGrid(const std::string& path) const {
-  SilenceStreams quiet;
-  grid_.save(path);
-}
+void ModelingSession::saveGrid(const std::string& path) const { grid_.save(path); }
 
 void ModelingSession::restoreFromFile(const std::string& gridPath, const SessionState& state) {
-  OccupancyGrid loaded = [&] {
-    SilenceStreams quiet;
-    return OccupancyGrid::load(gridPath, grid_.region());
-  }();
-  restore(loaded, state);
+  restore(OccupancyGrid::load(gridPath, grid_.region()), state);
 }
 
 ViewRecord ModelingSession::step(const ModelingCallback& callback) {
