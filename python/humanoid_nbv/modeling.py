@@ -558,9 +558,10 @@ def run_modeling(
     after_view: Callable[[dict[str, Any]], None] | None = None,
 ) -> RunResult:
     """Run (or resume) the modeling loop of `config`, writing everything under `out`."""
-    from tqdm.auto import tqdm
-
     from . import __version__
+    from ._progress import tqdm_class
+
+    tqdm = tqdm_class()
 
     t_start = time.perf_counter()
     out = Path(out)

@@ -36,6 +36,8 @@ from typing import Any
 
 import numpy as np
 
+from ._progress import tqdm_class
+
 __all__ = [
     "CarvedScene",
     "CarvingSetup",
@@ -478,17 +480,6 @@ def default_executor(max_workers: int | None = None) -> _cf.ProcessPoolExecutor:
     )
 
 
-def _tqdm():
-    """tqdm's notebook bar where ipywidgets is installed (tqdm.auto would warn without it),
-    else the text bar."""
-    try:
-        import ipywidgets  # noqa: F401
-        from tqdm.auto import tqdm
-    except ImportError:
-        from tqdm import tqdm
-    return tqdm
-
-
 def _write_json(path: Path, record: dict[str, Any]) -> None:
     temporary = path.with_suffix(f".tmp{os.getpid()}")
     temporary.write_text(json.dumps(record, sort_keys=True, allow_nan=True))
@@ -577,7 +568,9 @@ def sweep(
         executor = default_executor(min(len(pending), os.cpu_count() or 1))
     bar = None
     if progress:
-        bar = _tqdm()(total=len(tasks), initial=len(tasks) - len(pending), desc="sweep", unit="run")
+        bar = tqdm_class()(
+            total=len(tasks), initial=len(tasks) - len(pending), desc="sweep", unit="run"
+        )
     try:
         futures = {
             executor.submit(task, p, s, seed, options): key  # type: ignore[union-attr]
