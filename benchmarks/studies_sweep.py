@@ -4,10 +4,11 @@ same sweep read back from its cache.
 
     PYTHONPATH=build/rel/python .venv/bin/python benchmarks/studies_sweep.py [--workers 2]
 
-Each task is studies.run_task: one humanoid_nbv.modeling.run_modeling run without pictures, at
-most 3 views, 32×24 ray-cast visibility renders, the local NBV starts (current pose, ±1.5 m in
-x) with NEWUOA without restarts (60 evaluations per run), a posture per view, a coarse
-observable lattice (computed once, then read from a temporary HNBV_CACHE_DIR). Writes
+Each task is studies.run_task with the package's quick preset (studies.QUICK_RUN_OPTIONS and
+QUICK_RUN_PARAMETERS): one humanoid_nbv.modeling.run_modeling run without pictures, at most 4
+views, 32×24 ray-cast visibility renders, 3 local NBV starts without restarts, a posture per
+view, a coarse observable lattice (computed once, then read from a temporary HNBV_CACHE_DIR) —
+the configuration tests/python/test_studies.py sweeps. Writes
 benchmarks/results/studies_sweep.json.
 """
 
@@ -21,28 +22,6 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-OPTIONS = {
-    "modeling": {
-        "max_views": 3,
-        "coverage_target": 0.9,
-        "landmarks_per_view": 5,
-        "backend": "raycast",
-        "render_width": 32,
-        "render_height": 24,
-        "ring_starts": 0,
-        "centre_starts": 0,
-    },
-    "posture": {"time_limit": 60.0},
-    "camera": {"width": 160, "height": 120},
-    "observable": {"position_spacing": 1.0, "heights": 1, "reach": 3.0, "points_per_voxel": 1},
-}
-PARAMETERS = {
-    "d_min": 0.5,
-    "z_max": 1.6,
-    "max_restarts": 0,
-    "max_evaluations_per_run": 60,
-    "start_offsets": [[0.0] * 6, [1.5, 0.0, 0.0, 0.0, 0.0, 0.0], [-1.5, 0.0, 0.0, 0.0, 0.0, 0.0]],
-}
 
 
 def main() -> None:
@@ -57,6 +36,8 @@ def main() -> None:
 
 def run(args: argparse.Namespace) -> None:
     from humanoid_nbv import studies
+
+    OPTIONS, PARAMETERS = studies.QUICK_RUN_OPTIONS, studies.QUICK_RUN_PARAMETERS
 
     sets = studies.parameter_grid(lambda_l=[10.0, 100.0, 1000.0], eta=[0.0, 0.05, 1.0])
     sets = [{**PARAMETERS, **s} for s in sets]

@@ -43,6 +43,8 @@ __all__ = [
     "CarvingSetup",
     "OPTION_SECTIONS",
     "OUTCOME_COLUMNS",
+    "QUICK_RUN_OPTIONS",
+    "QUICK_RUN_PARAMETERS",
     "carve_once",
     "compute_landscape",
     "default_executor",
@@ -318,6 +320,38 @@ OUTCOME_COLUMNS = (
 #: the parameter set, the scene and the seed from the sweep's axes).
 OPTION_SECTIONS = ("modeling", "posture", "observable", "camera", "obstacles")
 
+
+#: A modeling run of the "small" scene that takes about 0.3 s (for smoke tests, benchmarks and
+#: trying a sweep): at most 4 views, the exact ray-cast counter at 32×24 (no GL context, so
+#: threads of one process may share it), 3 local NBV starts without restarts, a coarse
+#: observable lattice (2 heights: z_min and the fitted z_max). The posture time limit is far
+#: above what a solve takes, so that Ipopt's iteration limit, not the wall clock, ends a solve
+#: (results must not depend on the load). Use as ``sweep(..., options=QUICK_RUN_OPTIONS)`` with
+#: parameter sets built on QUICK_RUN_PARAMETERS.
+QUICK_RUN_OPTIONS: dict[str, Any] = {
+    "modeling": {
+        "max_views": 4,
+        "coverage_target": 0.55,
+        "min_expected_gain": 1.0,
+        "max_posture_attempts": 8,
+        "landmarks_per_view": 5,
+        "backend": "raycast",
+        "render_width": 32,
+        "render_height": 24,
+        "ring_starts": 0,
+        "centre_starts": 0,
+    },
+    "posture": {"time_limit": 60.0},
+    "camera": {"width": 160, "height": 120},
+    "observable": {"position_spacing": 1.0, "heights": 2, "reach": 3.0, "points_per_voxel": 1},
+}
+#: The NBV parameters that go with QUICK_RUN_OPTIONS.
+QUICK_RUN_PARAMETERS: dict[str, Any] = {
+    "d_min": 0.5,
+    "max_restarts": 0,
+    "max_evaluations_per_run": 25,
+    "start_offsets": [[0.0] * 6, [1.5, 0.0, 0.0, 0.0, 0.0, 0.0], [-1.5, 0.0, 0.0, 0.0, 0.0, 0.0]],
+}
 
 #: Serializes run_task within a process (see its docstring).
 _RUN_LOCK = threading.Lock()

@@ -172,36 +172,9 @@ def test_landscape_over_processes_equals_one_process() -> None:
     np.testing.assert_array_equal(one.unknown_voxels, two.unknown_voxels)
 
 
-# Modeling-stage runs kept short (about 0.3 s each): the "small" scene, at most 4 views, the
-# exact ray-cast counter at 32×24 (no GL context shared between the Dask worker's threads),
-# local NBV starts only, a coarse observable lattice. The posture time limit is far above what
-# a solve takes here, so that Ipopt's iteration limit, not the wall clock, ends a solve (tables
-# must not depend on the load).
-_RUN_OPTIONS = {
-    "modeling": {
-        "max_views": 4,
-        "coverage_target": 0.55,
-        "min_expected_gain": 1.0,
-        "max_posture_attempts": 8,
-        "landmarks_per_view": 5,
-        "backend": "raycast",
-        "render_width": 32,
-        "render_height": 24,
-        "ring_starts": 0,
-        "centre_starts": 0,
-    },
-    "posture": {"time_limit": 60.0},
-    "camera": {"width": 160, "height": 120},
-    # Two heights (z_min and the fitted z_max): the first view's object top is observable.
-    "observable": {"position_spacing": 1.0, "heights": 2, "reach": 3.0, "points_per_voxel": 1},
-}
-_RUN_PARAMETERS = {
-    "d_min": 0.5,
-    "z_max": 1.6,
-    "max_restarts": 0,
-    "max_evaluations_per_run": 25,
-    "start_offsets": [[0.0] * 6, [1.5, 0.0, 0.0, 0.0, 0.0, 0.0], [-1.5, 0.0, 0.0, 0.0, 0.0, 0.0]],
-}
+# Modeling-stage runs kept short (about 0.3 s each; see the preset's comment).
+_RUN_OPTIONS = studies.QUICK_RUN_OPTIONS
+_RUN_PARAMETERS = studies.QUICK_RUN_PARAMETERS
 
 needs_modeling = pytest.mark.skipif(
     not hasattr(hn, "modeling"), reason="humanoid_nbv built without the modeling stage"
