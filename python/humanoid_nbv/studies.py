@@ -324,7 +324,9 @@ OPTION_SECTIONS = ("modeling", "posture", "observable", "camera", "obstacles")
 #: A modeling run of the "small" scene that takes about 0.3 s (for smoke tests, benchmarks and
 #: trying a sweep): at most 4 views, the exact ray-cast counter at 32×24 (no GL context, so
 #: threads of one process may share it), 3 local NBV starts without restarts, a coarse
-#: observable lattice (2 heights: z_min and the fitted z_max). The posture time limit is far
+#: observable lattice (2 heights: z_min and z_max), z_max set to 1.3 m (the shipped robot's
+#: reach at every pitch, rounded down) instead of fitted at each run's start, which would cost
+#: 0.6 s of the 0.9 (modeling.fit_camera_height_to_robot). The posture time limit is far
 #: above what a solve takes, so that Ipopt's iteration limit, not the wall clock, ends a solve
 #: (results must not depend on the load). Use as ``sweep(..., options=QUICK_RUN_OPTIONS)`` with
 #: parameter sets built on QUICK_RUN_PARAMETERS.
@@ -340,6 +342,7 @@ QUICK_RUN_OPTIONS: dict[str, Any] = {
         "render_height": 24,
         "ring_starts": 0,
         "centre_starts": 0,
+        "fit_camera_height_to_robot": False,
     },
     "posture": {"time_limit": 60.0},
     "camera": {"width": 160, "height": 120},
@@ -348,6 +351,7 @@ QUICK_RUN_OPTIONS: dict[str, Any] = {
 #: The NBV parameters that go with QUICK_RUN_OPTIONS.
 QUICK_RUN_PARAMETERS: dict[str, Any] = {
     "d_min": 0.5,
+    "z_max": 1.3,
     "max_restarts": 0,
     "max_evaluations_per_run": 25,
     "start_offsets": [[0.0] * 6, [1.5, 0.0, 0.0, 0.0, 0.0, 0.0], [-1.5, 0.0, 0.0, 0.0, 0.0, 0.0]],

@@ -621,12 +621,19 @@ double PostureGenerator::reachableCameraHeight(const std::vector<double>& pitche
              "reachableCameraHeight: need finite z_low <= z_high, got [", zLow, ", ", zHigh, "]");
   requireArg(std::isfinite(tolerance) && tolerance > 0,
              "reachableCameraHeight: tolerance must be > 0 m, got ", tolerance);
+  for (double pitch : pitches)
+    requireArg(std::isfinite(pitch), "reachableCameraHeight: pitch must be finite");
   PostureGenerator free(model_, options_);  // no obstacles, no distance field
-  // The first pitch that fails at z (NaN when all solve).
+  // A pitch that fails at z (NaN when all solve). The pitch that failed last is tried first:
+  // the same one usually bounds the reach, and a height above it is then refused in one solve.
+  std::size_t lastFailed = 0;
   auto failingPitch = [&](double z) {
-    for (double pitch : pitches) {
-      requireArg(std::isfinite(pitch), "reachableCameraHeight: pitch must be finite");
-      if (!free.solve(CameraPose({0.0, 0.0, z}, {0.0, pitch, 0.0})).success) return pitch;
+    for (std::size_t n = 0; n < pitches.size(); ++n) {
+      const std::size_t i = (lastFailed + n) % pitches.size();
+      if (!free.solve(CameraPose({0.0, 0.0, z}, {0.0, pitches[i], 0.0})).success) {
+        lastFailed = i;
+        return pitches[i];
+      }
     }
     return std::numeric_limits<double>::quiet_NaN();
   };
