@@ -36,11 +36,15 @@ from typing import Any
 
 import numpy as np
 
+from ._progress import tqdm_class
+
 __all__ = [
     "CarvedScene",
     "CarvingSetup",
     "OPTION_SECTIONS",
     "OUTCOME_COLUMNS",
+    "QUICK_RUN_OPTIONS",
+    "QUICK_RUN_PARAMETERS",
     "carve_once",
     "compute_landscape",
     "default_executor",
@@ -317,6 +321,42 @@ OUTCOME_COLUMNS = (
 OPTION_SECTIONS = ("modeling", "posture", "observable", "camera", "obstacles")
 
 
+#: A modeling run of the "small" scene that takes about 0.3 s (for smoke tests, benchmarks and
+#: trying a sweep): at most 4 views, the exact ray-cast counter at 32×24 (no GL context, so
+#: threads of one process may share it), 3 local NBV starts without restarts, a coarse
+#: observable lattice (2 heights: z_min and z_max), z_max set to 1.3 m (the shipped robot's
+#: reach at every pitch, rounded down) instead of fitted at each run's start, which would cost
+#: 0.6 s of the 0.9 (modeling.fit_camera_height_to_robot). The posture time limit is far
+#: above what a solve takes, so that Ipopt's iteration limit, not the wall clock, ends a solve
+#: (results must not depend on the load). Use as ``sweep(..., options=QUICK_RUN_OPTIONS)`` with
+#: parameter sets built on QUICK_RUN_PARAMETERS.
+QUICK_RUN_OPTIONS: dict[str, Any] = {
+    "modeling": {
+        "max_views": 4,
+        "coverage_target": 0.55,
+        "min_expected_gain": 1.0,
+        "max_posture_attempts": 8,
+        "landmarks_per_view": 5,
+        "backend": "raycast",
+        "render_width": 32,
+        "render_height": 24,
+        "ring_starts": 0,
+        "centre_starts": 0,
+        "fit_camera_height_to_robot": False,
+    },
+    "posture": {"time_limit": 60.0},
+    "camera": {"width": 160, "height": 120},
+    "observable": {"position_spacing": 1.0, "heights": 2, "reach": 3.0, "points_per_voxel": 1},
+}
+#: The NBV parameters that go with QUICK_RUN_OPTIONS.
+QUICK_RUN_PARAMETERS: dict[str, Any] = {
+    "d_min": 0.5,
+    "z_max": 1.3,
+    "max_restarts": 0,
+    "max_evaluations_per_run": 25,
+    "start_offsets": [[0.0] * 6, [1.5, 0.0, 0.0, 0.0, 0.0, 0.0], [-1.5, 0.0, 0.0, 0.0, 0.0, 0.0]],
+}
+
 #: Serializes run_task within a process (see its docstring).
 _RUN_LOCK = threading.Lock()
 
@@ -478,17 +518,6 @@ def default_executor(max_workers: int | None = None) -> _cf.ProcessPoolExecutor:
     )
 
 
-def _tqdm():
-    """tqdm's notebook bar where ipywidgets is installed (tqdm.auto would warn without it),
-    else the text bar."""
-    try:
-        import ipywidgets  # noqa: F401
-        from tqdm.auto import tqdm
-    except ImportError:
-        from tqdm import tqdm
-    return tqdm
-
-
 def _write_json(path: Path, record: dict[str, Any]) -> None:
     temporary = path.with_suffix(f".tmp{os.getpid()}")
     temporary.write_text(json.dumps(record, sort_keys=True, allow_nan=True))
@@ -577,7 +606,9 @@ def sweep(
         executor = default_executor(min(len(pending), os.cpu_count() or 1))
     bar = None
     if progress:
-        bar = _tqdm()(total=len(tasks), initial=len(tasks) - len(pending), desc="sweep", unit="run")
+        bar = tqdm_class()(
+            total=len(tasks), initial=len(tasks) - len(pending), desc="sweep", unit="run"
+        )
     try:
         futures = {
             executor.submit(task, p, s, seed, options): key  # type: ignore[union-attr]

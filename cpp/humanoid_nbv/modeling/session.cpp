@@ -1,15 +1,10 @@
 #include "humanoid_nbv/modeling/session.h"
 
-#include <fcntl.h>
-#include <unistd.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <iostream>
 #include <stdexcept>
-#include <streambuf>
 #include <thread>
 #include <unordered_set>
 
@@ -41,12 +36,8 @@ std::uint64_t splitMix(std::uint64_t x) {
 std::unique_ptr<VisibilityCounter> makeCounter(const std::string& backend,
                                                const GridSnapshot& snapshot,
                                                const std::vector<Landmark>& landmarks,
-                                               const CameraIntrinsics& intrinsics, int width,
-                                               int height, double farPlane, std::string& used) {
-  RenderOptions render;
-  render.width = width;
-  render.height = height;
-  render.farPlane = farPlane;
+                                               const CameraIntrinsics& intrinsics,
+                                               const RenderOptions& render, std::string& used) {
   if (backend == "auto") {
     try {
       auto counter = makeVisibilityCounter("gl", snapshot, landmarks, intrinsics, render);
@@ -62,46 +53,6 @@ std::unique_ptr<VisibilityCounter> makeCounter(const std::string& backend,
   used = counter->backendName();
   return counter;
 }
-
-// Swaps std::cout and std::cerr for a null buffer (OctoMap reports file I/O on them).
-// OctoMap also writes with printf-style calls: fds 1 and 2 go to /dev/null meanwhile.
-class SilenceStreams {
- public:
-  SilenceStreams() : out_(std::cout.rdbuf(&null_)), err_(std::cerr.rdbuf(&null_)) {
-    std::fflush(stdout);
-    std::fflush(stderr);
-    savedOut_ = ::dup(1);
-    savedErr_ = ::dup(2);
-    const int devNull = ::open("/dev/null", O_WRONLY);
-    if (devNull >= 0) {
-      ::dup2(devNull, 1);
-      ::dup2(devNull, 2);
-      ::close(devNull);
-    }
-  }
-  ~SilenceStreams() {
-    std::cout.rdbuf(out_);
-    std::cerr.rdbuf(err_);
-    std::fflush(stdout);
-    std::fflush(stderr);
-    if (savedOut_ >= 0) {
-      ::dup2(savedOut_, 1);
-      ::close(savedOut_);
-    }
-    if (savedErr_ >= 0) {
-      ::dup2(savedErr_, 2);
-      ::close(savedErr_);
-    }
-  }
-
- private:
-  int savedOut_ = -1, savedErr_ = -1;
-  struct NullBuffer : std::streambuf {
-    int overflow(int c) override { return traits_type::not_eof(c); }
-  } null_;
-  std::streambuf* out_;
-  std::streambuf* err_;
-};
 
 }  // namespace
 
@@ -269,6 +220,19 @@ ModelingSession::ModelingSession(const Scene& scene, const RobotModel& robot,
   sensor_ = std::make_unique<StereoSensor>(scene_, camera_);
   posture_ = std::make_unique<PostureGenerator>(robot_, posture);
   posture_->setObstacles(scene_.obstacles);
+  if (options_.fitCameraHeightToRobot) {
+    std::vector<double> pitches;
+    for (int i = 0; i < 5; ++i)
+      pitches.push_back(nbv_.pitchMin + 0.25 * i * (nbv_.pitchMax - nbv_.pitchMin));
+    try {
+      nbv_.zMax = posture_->reachableCameraHeight(pitches, nbv_.zMin, nbv_.zMax);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(
+          concat("NBV ranges beyond the robot: ", e.what(),
+                 "; lower nbv.z_min or narrow nbv.pitch_min/pitch_max, or set "
+                 "modeling.fit_camera_height_to_robot = false"));
+    }
+  }
 
   if (options_.initialPose) {
     const CameraPose target = *options_.initialPose;
@@ -334,22 +298,12 @@ void ModelingSession::restore(const OccupancyGrid& grid, const SessionState& sta
   state_ = state;
 }
 
-OccupancyGrid ModelingSession::gridCopy() const {
-  SilenceStreams quiet;
-  return grid_;
-}
+OccupancyGrid ModelingSession::gridCopy() const { return grid_; }
 
-void ModelingSession::saveGrid(const std::string& path) const {
-  SilenceStreams quiet;
-  grid_.save(path);
-}
+void ModelingSession::saveGrid(const std::string& path) const { grid_.save(path); }
 
 void ModelingSession::restoreFromFile(const std::string& gridPath, const SessionState& state) {
-  OccupancyGrid loaded = [&] {
-    SilenceStreams quiet;
-    return OccupancyGrid::load(gridPath, grid_.region());
-  }();
-  restore(loaded, state);
+  restore(OccupancyGrid::load(gridPath, grid_.region()), state);
 }
 
 ViewRecord ModelingSession::step(const ModelingCallback& callback) {
@@ -404,10 +358,12 @@ ViewRecord ModelingSession::step(const ModelingCallback& callback) {
   // Landmarks.
   report("landmarks");
   t0 = Clock::now();
+  // pmin_i (eq. 7) in the pixels that the visibility counter counts pv_i in: its render
+  // intrinsics, not the sensor's (a 160×120 render of a 320×240 sensor has 1/4 the pixels).
   const std::vector<Landmark> picked = grid_.pickLandmarks(
-      cloud, rec.achieved, camera_.intrinsics, options_.landmarksPerView,
-      viewSeed(options_.seed, v, 1), v, static_cast<int>(state_.landmarks.size()),
-      options_.landmarkMinPixelsFraction);
+      cloud, rec.achieved, renderOptions().renderIntrinsics(camera_.intrinsics),
+      options_.landmarksPerView, viewSeed(options_.seed, v, 1), v,
+      static_cast<int>(state_.landmarks.size()), options_.landmarkMinPixelsFraction);
   state_.landmarks.insert(state_.landmarks.end(), picked.begin(), picked.end());
   rec.landmarksPicked = static_cast<int>(picked.size());
   rec.landmarksTotal = static_cast<int>(state_.landmarks.size());
@@ -453,10 +409,9 @@ ViewRecord ModelingSession::step(const ModelingCallback& callback) {
   }
 
   auto field = std::make_shared<const DistanceField>(snapshot);
-  std::unique_ptr<VisibilityCounter> counter = makeCounter(
-      options_.backend, snapshot, state_.landmarks, camera_.intrinsics, options_.renderWidth,
-      options_.renderHeight,
-      options_.renderFarPlane < 0 ? camera_.maxRange : options_.renderFarPlane, backendUsed_);
+  std::unique_ptr<VisibilityCounter> counter =
+      makeCounter(options_.backend, snapshot, state_.landmarks, camera_.intrinsics, renderOptions(),
+                  backendUsed_);
   posture_->setDistanceField(field);
   rec.seconds.snapshot = since(t0);
 
@@ -514,6 +469,14 @@ ViewRecord ModelingSession::step(const ModelingCallback& callback) {
   }
   finish("posture_failed");
   return rec;
+}
+
+RenderOptions ModelingSession::renderOptions() const {
+  RenderOptions render;
+  render.width = options_.renderWidth;
+  render.height = options_.renderHeight;
+  render.farPlane = options_.renderFarPlane < 0 ? camera_.maxRange : options_.renderFarPlane;
+  return render;
 }
 
 NbvParameters ModelingSession::viewParameters(const CameraPose& current, int view) const {
