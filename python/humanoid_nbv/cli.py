@@ -68,6 +68,8 @@ def _stages() -> list[str]:
 
 
 def build_parser() -> argparse.ArgumentParser:
+    render = getattr(_core, "render", None)  # a build without the render stage has none
+    backends = render.visibility_backend_names() if render is not None else []
     parser = argparse.ArgumentParser(
         prog="humanoid-nbv",
         description="Autonomous visual modeling of an object by a humanoid robot "
@@ -138,7 +140,7 @@ parameter file (JSON or TOML), every section optional, e.g. params.toml:
     model.add_argument(
         "--backend",
         default=None,
-        choices=["auto", "gl", "osmesa", "egl", "raycast", "octomap"],
+        choices=["auto", *backends],
         help="visibility counter for N_uv (default auto: GL, else the exact CPU ray cast)",
     )
     model.add_argument(

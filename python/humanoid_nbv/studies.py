@@ -73,7 +73,7 @@ class CarvingSetup:
         landmarks: landmarks picked in the carving view (seeded).
         seed: seed of the sensor noise and the landmark choice.
         backend: visibility counter backend ("raycast" is exact and needs no GL; "gl", "osmesa",
-            "egl", "octomap").
+            "egl", "octomap", "octomap_camera": render.visibility_backend_names()).
         render_width, render_height: pixels of the visibility renders.
         parameters: NbvParameters fields by name (defaults for the rest).
         forbidden: forbidden poses (K × 6) of eq. 12.

@@ -77,9 +77,11 @@ void ModelingOptions::validate() const {
   requireArg(maxPostureAttempts >= 1, "max_posture_attempts must be >= 1, got ",
              maxPostureAttempts);
   std::vector<std::string> names = visibilityBackendNames();
-  names.push_back("auto");
+  names.insert(names.begin(), "auto");
+  std::string choices;
+  for (const std::string& n : names) choices += (choices.empty() ? "" : ", ") + n;
   requireArg(std::find(names.begin(), names.end(), backend) != names.end(), "unknown backend '",
-             backend, "' (choose one of auto, gl, osmesa, egl, raycast, octomap)");
+             backend, "' (choose one of ", choices, ")");
   requireArg(std::isfinite(renderFarPlane) && (renderFarPlane >= 0 || renderFarPlane == -1.0),
              "render_far_plane must be -1 (the camera's max range), 0 (no limit) or > 0 m, got ",
              renderFarPlane);
