@@ -191,10 +191,11 @@ free surroundings, the baseline as an OctoMap user would call it);
              o.validate();
              return o;
            }),
-           py::arg("width") = 160, py::arg("height") = 120, py::arg("scale") = 0.0,
+           py::arg("width") = 0, py::arg("height") = 0, py::arg("scale") = 0.0,
            py::arg("near_plane") = 0.05, py::arg("far_plane") = 0.0,
-           "width × height pixels (the sensor intrinsics are rescaled), or scale > 0: the "
-           "sensor's size times scale; near/far planes (m of depth; far 0 = no limit).")
+           "width × height pixels (the sensor intrinsics are rescaled; both 0, the default: "
+           "the sensor's own), or scale > 0: the sensor's size times scale; near/far planes "
+           "(m of depth; far 0 = no limit).")
       .def_readwrite("width", &RenderOptions::width)
       .def_readwrite("height", &RenderOptions::height)
       .def_readwrite("scale", &RenderOptions::scale)
@@ -437,7 +438,8 @@ snapshot (unknown voxels absent); `rays` picks where the rays start (OctomapRays
       py::arg("backend"), py::arg("snapshot"), py::arg("landmarks"), py::arg("intrinsics"),
       py::arg("options") = RenderOptions{},
       "A counter of the named backend: 'gl' (default GL, falling back to the other), 'osmesa', "
-      "'egl', 'raycast', 'octomap', 'octomap_camera'. ValueError for another name, RuntimeError when GL cannot "
+      "'egl', 'raycast', 'octomap', 'octomap_camera'. ValueError for another name, RuntimeError "
+      "when GL cannot "
       "start (saying what was tried).");
   m.def("_pack_counter_inputs", &packInputs, py::arg("snapshot"), py::arg("landmarks"),
         py::arg("intrinsics"), py::arg("options"),

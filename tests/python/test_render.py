@@ -181,3 +181,15 @@ def test_parallel_counter_matches_one_counter() -> None:
             np.testing.assert_array_equal(got[key], value)
         one = pool.count(poses[5])
         assert one["unknown_voxels"][0] == expected["unknown_voxels"][5]
+
+
+def test_render_options_default_to_the_sensor_intrinsics() -> None:
+    sensor = core.CameraIntrinsics(320, 240, 300.0, 300.0, 160.0, 120.0)
+    k = render.RenderOptions().render_intrinsics(sensor)
+    assert (k.width, k.height, k.fx, k.cx) == (320, 240, 300.0, 160.0)
+    half = render.RenderOptions(scale=0.5).render_intrinsics(sensor)
+    assert (half.width, half.height, half.fx) == (160, 120, 150.0)
+    small = render.RenderOptions(80, 60).render_intrinsics(sensor)
+    assert (small.width, small.height, small.fx) == (80, 60, 75.0)
+    with pytest.raises(ValueError, match="both be 0"):
+        render.RenderOptions(0, 120)

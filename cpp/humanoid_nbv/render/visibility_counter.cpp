@@ -11,9 +11,11 @@ namespace hnbv {
 void RenderOptions::validate() const {
   requireArg(std::isfinite(scale) && scale >= 0.0 && scale <= 16.0,
              "RenderOptions.scale must be 0 (use width/height) or in (0, 16], got ", scale);
-  if (scale == 0.0)
+  if (scale == 0.0 && !(width == 0 && height == 0))
     requireArg(width > 0 && height > 0 && width <= 8192 && height <= 8192,
-               "RenderOptions width and height must be within 1..8192, got ", width, "×", height);
+               "RenderOptions width and height must both be 0 (the sensor's size) or within "
+               "1..8192, got ",
+               width, "×", height);
   requireArg(std::isfinite(nearPlane) && nearPlane > 0.0,
              "RenderOptions.nearPlane must be positive, got ", nearPlane, " m");
   requireArg(std::isfinite(farPlane) && (farPlane == 0.0 || farPlane > nearPlane),
@@ -31,6 +33,7 @@ CameraIntrinsics RenderOptions::renderIntrinsics(const CameraIntrinsics& sensor)
                " pixels, more than 8192");
     return sensor.scaled(w, h);
   }
+  if (width == 0 && height == 0) return sensor;
   return sensor.scaled(width, height);
 }
 

@@ -28,8 +28,11 @@ struct VisibilityCounts {
 
 /// Resolution and clipping of the visibility render.
 struct RenderOptions {
-  int width = 160;   ///< pixels (the sensor intrinsics are rescaled to width × height)
-  int height = 120;  ///< pixels
+  /// Pixels: the sensor intrinsics are rescaled to width × height. Both 0 (the default): the
+  /// sensor's own intrinsics. NBV searches usually render smaller than the sensor (160×120 for
+  /// a 320×240 camera: a quarter of the cost, BENCHMARKS.md).
+  int width = 0;
+  int height = 0;
   /// When > 0, overrides width/height: the sensor's own resolution times `scale`
   /// (e.g. 0.5 for half the sensor's size), rounded.
   double scale = 0.0;

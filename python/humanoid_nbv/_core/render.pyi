@@ -64,9 +64,9 @@ class RenderOptions:
     width: int
     def __getstate__(self) -> tuple:
         ...
-    def __init__(self, width: int = 160, height: int = 120, scale: float = 0.0, near_plane: float = 0.05, far_plane: float = 0.0) -> None:
+    def __init__(self, width: int = 0, height: int = 0, scale: float = 0.0, near_plane: float = 0.05, far_plane: float = 0.0) -> None:
         """
-        width × height pixels (the sensor intrinsics are rescaled), or scale > 0: the sensor's size times scale; near/far planes (m of depth; far 0 = no limit).
+        width × height pixels (the sensor intrinsics are rescaled; both 0, the default: the sensor's own), or scale > 0: the sensor's size times scale; near/far planes (m of depth; far 0 = no limit).
         """
     def __repr__(self) -> str:
         ...
