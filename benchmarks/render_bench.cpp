@@ -28,6 +28,7 @@
 #include <thread>
 #include <vector>
 
+#include "carved_house.h"
 #include "humanoid_nbv/core/check.h"
 #include "humanoid_nbv/grid/occupancy_grid.h"
 #include "humanoid_nbv/render/gl_visibility_counter.h"
@@ -74,21 +75,11 @@ struct House {
   std::vector<CameraPose> poses;
 };
 
-/// The house after one view from 6 m in front of the door (as benchmarks/nbv_step.cpp), and 500
+/// The house after one view from 6 m in front of the door (benchmarks/carved_house.h), and 500
 /// seeded poses 1–7 m around the ROI at head height looking at the house.
 House carvedHouse(double r) {
-  const Scene scene = builtinScene("house");
-  const StereoCamera camera = StereoCamera::hrp2Default();
-  const StereoSensor sensor(scene, camera);
-  OccupancyGrid grid(OccupancyGrid::regionAround(scene), r);
-  const CameraPose view({0.0, -9.0, 1.3}, {0.0, -0.05, 1.5707963267948966});
-  const PointCloud cloud = sensor.capture(view, 1);
-  grid.carve(cloud);
-  House h{r,
-          grid.snapshot(),
-          grid.pickLandmarks(cloud, view, camera.intrinsics, 10, 1, 0, 0),
-          camera.intrinsics,
-          {}};
+  const bench::CarvedHouse carved(r);
+  House h{r, carved.snapshot, carved.landmarks, carved.camera.intrinsics, {}};
   std::mt19937 rng(11);
   const Eigen::Vector3d lo = h.snapshot.origin(), hi = h.snapshot.upperCorner(),
                         mid = 0.5 * (lo + hi);
