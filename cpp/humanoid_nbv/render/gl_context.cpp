@@ -60,10 +60,14 @@ std::string glString(const GLFunctions& gl, GLenum name) {
 
 #ifdef HNBV_HAVE_EGL
 // One EGLDisplay per process (eglGetPlatformDisplay returns the same handle for the same
-// arguments, and eglTerminate would end every context on it): reference-counted.
+// arguments, and eglTerminate would end every context on it), initialised by the first EGL
+// context and never terminated: re-initialising loads the driver (and llvmpipe's LLVM) again,
+// about 21 ms per new counter instead of 11-12 ms when the display is kept (one counter per
+// modeling view), and a driver unloaded before exit turns its one-time allocations into
+// LeakSanitizer reports without module names. The process's exit reclaims it.
 std::mutex gEglMutex;
 EGLDisplay gEglDisplay = EGL_NO_DISPLAY;
-int gEglUsers = 0;
+int gEglUsers = 0;  // contexts on gEglDisplay now (for the record; the display outlives them)
 std::string gEglPlatform;
 
 const char* eglErrorName(EGLint e) {
@@ -102,7 +106,7 @@ std::string eglError() {
 /// (EGL_EXT_platform_device: NVIDIA's driver), then the default display.
 EGLDisplay acquireEglDisplay(std::string& why) {
   std::lock_guard<std::mutex> lock(gEglMutex);
-  if (gEglUsers > 0) {
+  if (gEglDisplay != EGL_NO_DISPLAY) {
     ++gEglUsers;
     return gEglDisplay;
   }
@@ -151,10 +155,7 @@ EGLDisplay acquireEglDisplay(std::string& why) {
 
 void releaseEglDisplay() {
   std::lock_guard<std::mutex> lock(gEglMutex);
-  if (--gEglUsers == 0) {
-    eglTerminate(gEglDisplay);
-    gEglDisplay = EGL_NO_DISPLAY;
-  }
+  --gEglUsers;
 }
 #endif
 
@@ -361,6 +362,19 @@ GLContext::GLContext(GLBackend backend, int width, int height)
 GLContext::~GLContext() {
 #ifdef HNBV_HAVE_OSMESA
   if (impl_->osmesa) {
+    // Free the id framebuffer in its own context, then release the context before destroying
+    // it: destroying a context that is still current leaves its buffers allocated (LSan).
+    try {
+      makeCurrent();
+      if (impl_->framebuffer) {
+        gl_.glBindFramebuffer(GL_FRAMEBUFFER, 0);
+        gl_.glDeleteFramebuffers(1, &impl_->framebuffer);
+        gl_.glDeleteRenderbuffers(1, &impl_->colour);
+        gl_.glDeleteRenderbuffers(1, &impl_->depth);
+      }
+    } catch (const std::exception&) {  // cannot be made current: destroy it anyway
+    }
+    OSMesaMakeCurrent(nullptr, nullptr, 0, 0, 0);
     OSMesaDestroyContext(impl_->osmesa);
   }
 #endif

@@ -295,6 +295,9 @@ long rssKiB() {
 }
 
 TEST(RenderMemory, LongLoopDoesNotGrow) {
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "AddressSanitizer's quarantine holds freed memory: RSS says nothing here";
+#endif
   // 100 000 evaluations (the benchmark runs a million) at 16 × 12 on the hand-made house.
   const GridSnapshot s = test::houseLikeSnapshot(0.2);
   RenderOptions o;
