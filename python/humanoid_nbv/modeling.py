@@ -65,7 +65,10 @@ OBSERVABLE_DEFINITION = (
 #: in sight late in the run, and the reward led the search to known, landmark-rich poses with
 #: no unknown voxels, which stopped the run on low_gain at 78 % — issue 7); d_min 0.5 m so that
 #: the camera fits the house's 1.2 m door; 1 restart and 150 evaluations per NEWUOA run; a
-#: minimum expected gain of 5 unknown voxels. z_max is fitted to the robot
+#: minimum expected gain of 5 unknown voxels; δ = 2 per m or rad (eq. 12; 5 in C++): after a
+#: failed posture the search moves about 0.5 m or rad away instead of 0.2, so that 8 attempts
+#: do not all land by the same wall (house_obstacle, seed 1: δ = 5 stopped on posture_failed at
+#: view 42, δ = 2 completes in 59 views with 3 failures). z_max is fitted to the robot
 #: (modeling.fit_camera_height_to_robot, as in C++).
 DEFAULT_MODELING: dict[str, Any] = {
     "resolution": 0.1,
@@ -92,6 +95,7 @@ DEFAULT_NBV: dict[str, Any] = {
     "max_restarts": 1,
     "max_evaluations_per_run": 150,
     "eta": 0.001,
+    "delta": 2.0,
     "start_offsets": [
         [0.0, 0.0, 0.0, 0.0, 0.0, 0.0],
         [2.0, 0.0, 0.0, 0.0, 0.0, 0.0],
