@@ -109,6 +109,37 @@ TEST(ModelingSession, SameSeedSameRunAndResumeFromCheckpoint) {
   EXPECT_EQ(a.stopReason(), c.stopReason());
 }
 
+TEST(ModelingSession, LandmarkThresholdsAreInTheRenderPixels) {
+  // pmin_i (eq. 7) must be in the pixels pv_i is counted in: the visibility render's. The same
+  // first view at 40×30 and at 80×60 picks the same landmarks with 4× the pixels at 80×60.
+  Fixture fx;
+  fx.options.maxViews = 1;
+  ModelingSession small = fx.make();
+  small.step();
+  fx.options.renderWidth = 80;
+  fx.options.renderHeight = 60;
+  ModelingSession large = fx.make();
+  large.step();
+  const auto& a = small.state().landmarks;
+  const auto& b = large.state().landmarks;
+  ASSERT_EQ(a.size(), b.size());
+  ASSERT_FALSE(a.empty());
+  int compared = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    EXPECT_EQ(a[i].voxel, b[i].voxel);
+    if (a[i].minPixels > 1.0) {  // not clamped to the 1-pixel floor
+      EXPECT_NEAR(b[i].minPixels / a[i].minPixels, 4.0, 1e-9);
+      ++compared;
+    }
+  }
+  EXPECT_GT(compared, 0);
+  // The render has 1/16 of the 160×120 sensor's pixels: so has pmin (the sensor's fx would
+  // give 16× the threshold).
+  const CameraIntrinsics render = small.renderOptions().renderIntrinsics(fx.camera.intrinsics);
+  EXPECT_EQ(render.width, 40);
+  EXPECT_NEAR(render.fx * 4, fx.camera.intrinsics.fx, 1e-9);
+}
+
 TEST(ModelingSession, BadOptionsAreRejected) {
   Fixture fx;
   fx.options.maxViews = 0;
