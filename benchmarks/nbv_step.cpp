@@ -26,8 +26,6 @@ using namespace hnbv;
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
 // CPU time of the calling thread (s): llvmpipe with LP_NUM_THREADS=0 renders on it, so this is
 // the step's own work even when other processes load the machine.
 double threadCpuSeconds() {

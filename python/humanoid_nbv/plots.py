@@ -18,6 +18,8 @@ from typing import Any
 
 import numpy as np
 
+from .core import _pose_vector
+
 __all__ = [
     "LANDSCAPE_STYLES",
     "STATE_COLOURS",
@@ -295,15 +297,6 @@ def plot_landscape(
         bar = ax.figure.colorbar(image, ax=ax, shrink=0.85)
         bar.set_label(label, fontsize=8)
     return ax
-
-
-def _pose_vector(pose: Any) -> np.ndarray:
-    if hasattr(pose, "position") and hasattr(pose, "angles"):
-        return np.concatenate([np.asarray(pose.position, float), np.asarray(pose.angles, float)])
-    v = np.asarray(pose, dtype=float).ravel()
-    if v.shape != (6,):
-        raise ValueError(f"a pose must be a CameraPose or a (6,) vector, got shape {v.shape}")
-    return v
 
 
 def plot_scene(scene: Any, ax: Any = None, *, carving_pose: Any = None, title: str | None = None):

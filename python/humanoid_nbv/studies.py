@@ -37,6 +37,7 @@ from typing import Any
 import numpy as np
 
 from ._progress import tqdm_class
+from .core import _pose_vector
 
 __all__ = [
     "CarvedScene",
@@ -125,15 +126,6 @@ class CarvedScene:
     def object_centre(self) -> np.ndarray:
         lo, hi = (np.asarray(b, float) for b in self.scene.object_bounds())
         return 0.5 * (lo + hi)
-
-
-def _pose_vector(pose: Any) -> np.ndarray:
-    if hasattr(pose, "position") and hasattr(pose, "angles"):
-        return np.concatenate([np.asarray(pose.position, float), np.asarray(pose.angles, float)])
-    v = np.asarray(pose, dtype=float).ravel()
-    if v.shape != (6,):
-        raise ValueError(f"a pose must be a CameraPose or a (6,) vector, got shape {v.shape}")
-    return v
 
 
 def _camera_pose(vector: Any):

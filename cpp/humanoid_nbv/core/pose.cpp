@@ -7,7 +7,6 @@
 namespace hnbv {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
 
 bool allFinite(const Eigen::Ref<const Eigen::MatrixXd>& values) { return values.allFinite(); }
 }  // namespace
@@ -28,9 +27,11 @@ Eigen::Matrix3d rotationFromEuler(const Eigen::Vector3d& angles) {
 Eigen::Vector3d eulerFromRotation(const Eigen::Matrix3d& r, double tolerance) {
   requireArg(allFinite(r), "rotation matrix holds NaN or infinity");
   requireArg(tolerance > 0.0, "tolerance must be positive, got ", tolerance);
-  const double orthogonality = (r.transpose() * r - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
-  requireArg(orthogonality <= tolerance, "rotation matrix is not orthonormal: max |RᵀR − I| = ",
-             orthogonality, " > tolerance ", tolerance);
+  const double orthogonality =
+      (r.transpose() * r - Eigen::Matrix3d::Identity()).cwiseAbs().maxCoeff();
+  requireArg(orthogonality <= tolerance,
+             "rotation matrix is not orthonormal: max |RᵀR − I| = ", orthogonality, " > tolerance ",
+             tolerance);
   requireArg(r.determinant() > 0.0, "rotation matrix has determinant ", r.determinant(),
              " (a reflection, not a rotation)");
   // R = Rz(γ)Ry(β)Rx(α): R(2,0) = −sin β, R(2,1) = cos β sin α, R(2,2) = cos β cos α,

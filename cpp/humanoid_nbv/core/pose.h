@@ -12,6 +12,9 @@
 
 namespace hnbv {
 
+/// π, for the angles of every stage (rad).
+inline constexpr double kPi = 3.14159265358979323846;
+
 using Vector6d = Eigen::Matrix<double, 6, 1>;
 
 /// Wraps an angle (rad) to [-π, π).

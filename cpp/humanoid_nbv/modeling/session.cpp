@@ -9,6 +9,7 @@
 #include <unordered_set>
 
 #include "humanoid_nbv/core/check.h"
+#include "humanoid_nbv/core/timing.h"
 #include "humanoid_nbv/grid/distance_field.h"
 #include "humanoid_nbv/nbv/evaluation.h"
 #include "humanoid_nbv/render/visibility_counter.h"
@@ -18,13 +19,7 @@ namespace hnbv {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
-using Clock = std::chrono::steady_clock;
-
-double since(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
+using Clock = SteadyClock;
 
 std::uint64_t splitMix(std::uint64_t x) {
   x += 0x9E3779B97F4A7C15ull;
@@ -329,7 +324,7 @@ ViewRecord ModelingSession::step(const ModelingCallback& callback) {
   auto t0 = Clock::now();
   const PointCloud cloud = sensor_->capture(rec.achieved, viewSeed(options_.seed, v, 0));
   rec.points = cloud.size();
-  rec.seconds.sense = since(t0);
+  rec.seconds.sense = secondsSince(t0);
 
   // Landmarks seen again: earlier landmarks whose voxel holds an object point of this view.
   {
@@ -355,7 +350,7 @@ ViewRecord ModelingSession::step(const ModelingCallback& callback) {
   const CarveStats carve = grid_.carve(cloud);
   rec.revealed = carve.revealed;
   rec.newlyOccupied = carve.newlyOccupied;
-  rec.seconds.carve = since(t0);
+  rec.seconds.carve = secondsSince(t0);
 
   // Landmarks.
   report("landmarks");
@@ -369,7 +364,7 @@ ViewRecord ModelingSession::step(const ModelingCallback& callback) {
   state_.landmarks.insert(state_.landmarks.end(), picked.begin(), picked.end());
   rec.landmarksPicked = static_cast<int>(picked.size());
   rec.landmarksTotal = static_cast<int>(state_.landmarks.size());
-  rec.seconds.landmarks = since(t0);
+  rec.seconds.landmarks = secondsSince(t0);
 
   // Snapshot and coverage.
   report("snapshot");
@@ -397,15 +392,15 @@ ViewRecord ModelingSession::step(const ModelingCallback& callback) {
     state_.finished = true;
     state_.stopReason = reason;
     rec.stopReason = reason;
-    rec.seconds.total = since(tView);
+    rec.seconds.total = secondsSince(tView);
   };
   if (rec.coverageObservable >= options_.coverageTarget) {
-    rec.seconds.snapshot = since(t0);
+    rec.seconds.snapshot = secondsSince(t0);
     finish("coverage_target");
     return rec;
   }
   if (v + 1 >= options_.maxViews) {
-    rec.seconds.snapshot = since(t0);
+    rec.seconds.snapshot = secondsSince(t0);
     finish("max_views");
     return rec;
   }
@@ -415,7 +410,7 @@ ViewRecord ModelingSession::step(const ModelingCallback& callback) {
       makeCounter(options_.backend, snapshot, state_.landmarks, camera_.intrinsics, renderOptions(),
                   backendUsed_);
   posture_->setDistanceField(field);
-  rec.seconds.snapshot = since(t0);
+  rec.seconds.snapshot = secondsSince(t0);
 
   const NbvParameters params = viewParameters(rec.achieved, v);
   EvaluationFunction f(*counter, *field, state_.landmarks, state_.forbidden, params);
@@ -424,7 +419,7 @@ ViewRecord ModelingSession::step(const ModelingCallback& callback) {
     t0 = Clock::now();
     const NbvSearchResult nbvResult = searchNextBestView(
         f, rec.achieved, params, [&](const SearchProgress& p) { report("nbv", attempt, &p); });
-    const double nbvSeconds = since(t0);
+    const double nbvSeconds = secondsSince(t0);
     rec.seconds.nbv += nbvSeconds;
 
     PostureAttempt a;
@@ -448,7 +443,7 @@ ViewRecord ModelingSession::step(const ModelingCallback& callback) {
     report("posture", attempt);
     t0 = Clock::now();
     const PostureResult pr = posture_->solve(nbvResult.best);
-    const double postureSeconds = since(t0);
+    const double postureSeconds = secondsSince(t0);
     rec.seconds.posture += postureSeconds;
     a.success = pr.success;
     a.reason = pr.reason;
@@ -463,7 +458,7 @@ ViewRecord ModelingSession::step(const ModelingCallback& callback) {
       state_.nextQ = pr.q;
       state_.nextPredicted = nbvResult.breakdown.unknownVoxels;
       state_.nextPredictedAtAchieved = counter->count(state_.nextPose).unknownVoxels;
-      rec.seconds.total = since(tView);
+      rec.seconds.total = secondsSince(tView);
       return rec;
     }
     state_.forbidden.push_back(nbvResult.best);

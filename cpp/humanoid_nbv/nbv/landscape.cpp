@@ -10,12 +10,12 @@
 #include <thread>
 
 #include "humanoid_nbv/core/check.h"
+#include "humanoid_nbv/core/timing.h"
 
 namespace hnbv {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 void checkAxes(const std::vector<double>& xs, const std::vector<double>& ys, double height) {
@@ -140,7 +140,7 @@ Landscape computeLandscape(EvaluationFunction& f, const std::vector<double>& xs,
   requireArg(begin >= 0 && begin <= end && end <= n, "landscape range [", begin, ", ", end,
              ") is not inside [0, ", n, ")");
   const ScopedParameters scoped(f, parameters);
-  const auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = SteadyClock::now();
   Landscape l;
   l.allocate(xs, ys, height);
   l.begin = begin;
@@ -155,7 +155,7 @@ Landscape computeLandscape(EvaluationFunction& f, const std::vector<double>& xs,
     store(l, static_cast<std::size_t>(i), b, f.evaluations() - before);
   }
   l.totalEvaluations = f.evaluations() - e0;
-  l.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  l.seconds = secondsSince(t0);
   return l;
 }
 
@@ -191,7 +191,7 @@ Landscape computeLandscapeThreads(const CounterFactory& factory, const DistanceF
   options.validate();
   requireArg(threads >= 1, "landscape threads must be ≥ 1, got ", threads);
   requireArg(static_cast<bool>(factory), "landscape counter factory is empty");
-  const auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = SteadyClock::now();
   std::vector<std::unique_ptr<VisibilityCounter>> counters;
   std::vector<std::unique_ptr<EvaluationFunction>> functions;
   for (int t = 0; t < threads; ++t) {
@@ -228,7 +228,7 @@ Landscape computeLandscapeThreads(const CounterFactory& factory, const DistanceF
   if (error) std::rethrow_exception(error);
   l.begin = 0;
   l.end = static_cast<std::int64_t>(xs.size() * ys.size());
-  l.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  l.seconds = secondsSince(t0);
   return l;
 }
 

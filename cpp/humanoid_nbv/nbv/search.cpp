@@ -10,17 +10,13 @@
 #include <random>
 
 #include "humanoid_nbv/core/check.h"
+#include "humanoid_nbv/core/timing.h"
 
 namespace hnbv {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-using Clock = std::chrono::steady_clock;
-
-double secondsSince(Clock::time_point t0) {
-  return std::chrono::duration<double>(Clock::now() - t0).count();
-}
+using Clock = SteadyClock;
 
 nlopt_algorithm algorithmOf(NbvMethod method) {
   switch (method) {

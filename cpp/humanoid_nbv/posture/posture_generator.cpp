@@ -10,6 +10,7 @@
 #include <mutex>
 
 #include "humanoid_nbv/core/check.h"
+#include "humanoid_nbv/core/timing.h"
 #include "humanoid_nbv/robot/geometry.h"
 
 namespace hnbv {
@@ -25,7 +26,7 @@ std::mutex& ipoptSolveMutex() {
   return m;
 }
 
-using Clock = std::chrono::steady_clock;
+using Clock = SteadyClock;
 constexpr double kIpoptInf = 1e20;
 
 double toIpopt(double v) { return std::isfinite(v) ? v : (v > 0 ? kIpoptInf : -kIpoptInf); }
@@ -366,7 +367,7 @@ PostureResult PostureGenerator::run(const CameraPose& target, const Eigen::Vecto
   auto finish = [&](PostureResult& r) {
     r.achievedCamera = CameraPose::fromMatrix(model_.framePose(r.q, model_.cameraFrame()).matrix());
     r.residuals = residuals(target, r.q);
-    r.seconds = std::chrono::duration<double>(Clock::now() - t0).count();
+    r.seconds = secondsSince(t0);
     return r;
   };
 
@@ -393,8 +394,7 @@ PostureResult PostureGenerator::run(const CameraPose& target, const Eigen::Vecto
   std::vector<Eigen::VectorXd> activeAt{x0.head(model_.nq())};
   std::string reason;
   for (int pass = 0; pass < options_.maxActiveSetPasses; ++pass) {
-    const double left =
-        options_.timeLimit - std::chrono::duration<double>(Clock::now() - t0).count();
+    const double left = options_.timeLimit - secondsSince(t0);
     if (left <= 0) {
       reason = "time limit";
       break;

@@ -7,6 +7,7 @@
 #include <limits>
 
 #include "humanoid_nbv/core/check.h"
+#include "humanoid_nbv/core/timing.h"
 #include "humanoid_nbv/render/view_geometry.h"
 
 namespace hnbv {
@@ -250,7 +251,7 @@ OctomapVisibilityCounter::OctomapVisibilityCounter(const GridSnapshot& snapshot,
       rays_(rays) {
   requireArg(dims_.maxCoeff() < kKeyOffset, "snapshot too large for an OcTree (at most ",
              kKeyOffset - 1, " voxels per axis)");
-  const auto t0 = std::chrono::steady_clock::now();
+  const auto t0 = SteadyClock::now();
   auto tree = std::make_unique<SurroundedOcTree>(snapshot.resolution());
   if (rays_ == OctomapRays::FromCamera) {
     // The surroundings the robot stands in and looks through, free: the ROI grown by 8 m in x
@@ -296,7 +297,7 @@ OctomapVisibilityCounter::OctomapVisibilityCounter(const GridSnapshot& snapshot,
   tree->updateInnerOccupancy();
   tree->prune();
   tree_ = std::move(tree);
-  buildSeconds_ = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  buildSeconds_ = secondsSince(t0);
 }
 
 OctomapVisibilityCounter::~OctomapVisibilityCounter() = default;

@@ -3,13 +3,12 @@
 #include <cmath>
 
 #include "humanoid_nbv/core/check.h"
+#include "humanoid_nbv/core/pose.h"
 #include "humanoid_nbv/scene/scene.h"
 
 namespace hnbv {
 
 namespace {
-
-constexpr double kPi = 3.14159265358979323846;
 
 TriangleMesh box(double x0, double y0, double z0, double x1, double y1, double z1) {
   return TriangleMesh::box(

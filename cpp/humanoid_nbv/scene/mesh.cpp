@@ -5,6 +5,7 @@
 #include <utility>
 
 #include "humanoid_nbv/core/check.h"
+#include "humanoid_nbv/core/pose.h"
 
 namespace hnbv {
 
@@ -160,7 +161,6 @@ TriangleMesh TriangleMesh::cylinder(const Eigen::Vector3d& base, double radius, 
   requireArg(segments >= 3, "cylinder needs at least 3 segments, got ", segments);
   TriangleMesh m;
   m.vertices.resize(2 * segments + 2, 3);
-  const double kPi = 3.14159265358979323846;
   for (int s = 0; s < segments; ++s) {
     const double a = 2.0 * kPi * s / segments;
     const Eigen::Vector3d p = base + Eigen::Vector3d(radius * std::cos(a), radius * std::sin(a), 0);

@@ -10,8 +10,6 @@
 namespace hnbv {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
 TEST(WrapAngle, MapsIntoHalfOpenInterval) {
   EXPECT_NEAR(wrapAngle(0.0), 0.0, 1e-15);
   EXPECT_NEAR(wrapAngle(kPi), -kPi, 1e-12);

@@ -20,7 +20,7 @@ TEST(GridSnapshot, IndexingAndOutsideRule) {
   GridSnapshot s = GridSnapshot::filled({0, 0, 0}, 0.5, {2, 3, 4}, VoxelState::Unknown);
   EXPECT_EQ(s.size(), 24);
   EXPECT_EQ(s.index(1, 2, 3), (1 * 3 + 2) * 4 + 3);
-  EXPECT_EQ(s.state(-1, 0, 0), VoxelState::Free);     // outside, above ground
+  EXPECT_EQ(s.state(-1, 0, 0), VoxelState::Free);      // outside, above ground
   EXPECT_EQ(s.state(0, 0, -1), VoxelState::Occupied);  // outside, below ground
   EXPECT_EQ(s.stateAt({0.7, 1.2, 1.9}), VoxelState::Unknown);
   EXPECT_TRUE(s.center(0, 0, 0).isApprox(Eigen::Vector3d(0.25, 0.25, 0.25)));
@@ -29,12 +29,10 @@ TEST(GridSnapshot, IndexingAndOutsideRule) {
   EXPECT_EQ(counts[1], 24);
   // Every voxel touching the free outside (above ground) is a border voxel.
   EXPECT_TRUE(s.isBorder(0, 1, 1));
-  EXPECT_FALSE(GridSnapshot::filled({0, 0, 0}, 0.5, {3, 3, 3}, VoxelState::Unknown)
-                   .isBorder(1, 1, 1));
-  EXPECT_THROW(GridSnapshot({0, 0, 0}, 0.0, {1, 1, 1}, {VoxelState::Free}),
-               std::invalid_argument);
-  EXPECT_THROW(GridSnapshot({0, 0, 0}, 0.1, {2, 1, 1}, {VoxelState::Free}),
-               std::invalid_argument);
+  EXPECT_FALSE(
+      GridSnapshot::filled({0, 0, 0}, 0.5, {3, 3, 3}, VoxelState::Unknown).isBorder(1, 1, 1));
+  EXPECT_THROW(GridSnapshot({0, 0, 0}, 0.0, {1, 1, 1}, {VoxelState::Free}), std::invalid_argument);
+  EXPECT_THROW(GridSnapshot({0, 0, 0}, 0.1, {2, 1, 1}, {VoxelState::Free}), std::invalid_argument);
 }
 
 TEST(DistanceField, MatchesBruteForceAtVoxelCentres) {

@@ -14,8 +14,6 @@
 namespace hnbv {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
 // The render stage's exact CPU ray cast at the scene's 32×24 (cross-checked against this
 // stage's own ray march below).
 std::unique_ptr<VisibilityCounter> raycast(const testing::WindowScene& scene,

@@ -9,8 +9,6 @@
 namespace hnbv {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-
 // An empty 1 m cube of free space with one occupied voxel, far from the test poses unless said.
 struct Fixture {
   GridSnapshot snapshot = GridSnapshot::filled({0, 0, 0}, 0.5, {4, 4, 4}, VoxelState::Free);
