@@ -124,8 +124,13 @@ class CarvedScene:
     carve_stats: dict
 
     def object_centre(self) -> np.ndarray:
-        lo, hi = (np.asarray(b, float) for b in self.scene.object_bounds())
-        return 0.5 * (lo + hi)
+        return _object_centre(self.scene)
+
+
+def _object_centre(scene: Any) -> np.ndarray:
+    """Centre (3,) m of a scene's object bounding box."""
+    lo, hi = (np.asarray(b, float) for b in scene.object_bounds())
+    return 0.5 * (lo + hi)
 
 
 def _camera_pose(vector: Any):
@@ -228,8 +233,7 @@ def compute_landscape(
     if look_at is None:
         from .scene import builtin_scene
 
-        lo, hi = (np.asarray(b, float) for b in builtin_scene(setup.scene).object_bounds())
-        look_at = 0.5 * (lo + hi)
+        look_at = _object_centre(builtin_scene(setup.scene))
     processes = (os.cpu_count() or 1) if processes is None else int(processes)
     options = LandscapeOptions([float(v) for v in look_at], int(yaw_starts))
     return compute_landscape_parallel(
