@@ -67,10 +67,19 @@ def _stages() -> list[str]:
     return [n for n in dir(_core) if type(getattr(_core, n)).__name__ == "module"]
 
 
+class _OneLineErrors(argparse.ArgumentParser):
+    """Usage errors as one line ("humanoid-nbv model: error: ...") and exit code 2, like every
+    other bad input of the command; --help still shows the usage. Subcommand parsers inherit
+    the class."""
+
+    def error(self, message: str):
+        self.exit(2, f"{self.prog}: error: {message}\n")
+
+
 def build_parser() -> argparse.ArgumentParser:
     render = getattr(_core, "render", None)  # a build without the render stage has none
     backends = render.visibility_backend_names() if render is not None else []
-    parser = argparse.ArgumentParser(
+    parser = _OneLineErrors(
         prog="humanoid-nbv",
         description="Autonomous visual modeling of an object by a humanoid robot "
         "(Foissotte et al., ICIA 2009).",

@@ -202,6 +202,7 @@ def test_obstacle_blocking_the_legs_exercises_forbidden_poses(reference, tmp_pat
         (["--robot", "missing_robot.urdf"], "robot URDF not found"),
         (["--params", "missing_params.toml"], "parameter file not found"),
         (["--max-views", "0"], "--max-views"),
+        (["--backend", "no_such_backend"], "--backend"),
     ],
 )
 def test_cli_bad_input_is_one_line_and_exit_code_2(tmp_path, args, message):
@@ -235,6 +236,25 @@ def test_cli_bad_files_and_parameters(tmp_path):
         assert r.returncode == 2, (args, r.stderr)
         assert len(r.stderr.strip().splitlines()) == 1, (args, r.stderr)
         assert "Traceback" not in r.stderr
+
+
+@pytest.mark.parametrize(
+    "params, message",
+    [
+        ({"modeling": {"backend": "nope"}}, "unknown backend 'nope' (choose one of auto, gl"),
+        # Heights the shipped robot cannot reach at all: the fit of z_max names the way out.
+        ({"nbv": {"z_min": 1.8, "z_max": 1.9}}, "fit_camera_height_to_robot"),
+    ],
+)
+def test_cli_parameters_beyond_the_backends_or_the_robot(tmp_path, params, message):
+    p = tmp_path / "params.json"
+    p.write_text(json.dumps(params))
+    r = _cli(
+        "model", "--scene", "small", "--params", str(p), "--out", str(tmp_path / "o"), "--quiet"
+    )
+    assert r.returncode == 2, r.stderr
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and message in lines[0], r.stderr
 
 
 def test_help_explains_the_command():
