@@ -131,34 +131,6 @@ def _render_intrinsics(sensor_intrinsics: Any, width: int, height: int):
     return RenderOptions(width, height).render_intrinsics(sensor_intrinsics)
 
 
-def _make_counter(
-    backend: str,
-    snapshot: Any,
-    landmarks: list,
-    intrinsics: Any,
-    w: int,
-    h: int,
-    far_plane: float = 0.0,
-    criterion: Any = None,
-):
-    """The counter of `backend`; for a gain-metric criterion (nbv.Criterion.OCCLUSION_AWARE, ...)
-    an InformationGainCounter of that metric's fast engine around it."""
-    try:
-        from .render import RenderOptions, make_gain_counter, make_visibility_counter
-    except ImportError as error:  # the render stage is not built into this extension
-        raise RuntimeError(
-            "humanoid_nbv was built without the render stage (no visibility counter)"
-        ) from error
-    # far_plane 0: no limit (None).
-    options = RenderOptions(width=w, height=h, far_plane=float(far_plane) or None)
-    # criterion: a name ("occlusion_aware", NbvParameters.criterion) or a bound nbv.Criterion.
-    name = getattr(criterion, "name", criterion) if criterion is not None else "unknown_voxels"
-    name = str(name).lower()
-    if name not in ("unknown_voxels", "unknown_pixels"):
-        return make_gain_counter(name, backend, snapshot, landmarks, intrinsics, options)
-    return make_visibility_counter(backend, snapshot, landmarks, intrinsics, options)
-
-
 def _far_plane(setup: CarvingSetup, camera: Any) -> float:
     """The render far plane of `setup` in m as RenderOptions takes it (0: no limit)."""
     far = setup.render_far_plane
@@ -173,26 +145,30 @@ def _far_plane(setup: CarvingSetup, camera: Any) -> float:
     return 0.0 if math.isinf(far) else far
 
 
-def make_evaluation_function(setup: CarvingSetup, carved: CarvedScene | None = None):
-    """f_e (humanoid_nbv.nbv.EvaluationFunction) on the carved scene of `setup`: the counter of
-    ``setup.backend`` from the render factory, the distance field of the snapshot (non-free
-    voxels and the ground), the carving view's landmarks and ``setup.forbidden``.
-    Module-level so that ``functools.partial(make_evaluation_function, setup)`` pickles."""
-    from .grid import DistanceField
-    from .nbv import EvaluationFunction
+def make_planner(setup: CarvingSetup, carved: CarvedScene | None = None):
+    """The NBV planner (humanoid_nbv.nbv.NbvPlanner) on the carved scene of `setup`: the counter
+    of ``setup.backend`` (for a gain criterion wrapped with its metric), the carving view's
+    landmarks, ``setup.forbidden``, the parameters of `setup`. Picklable (worker processes
+    rebuild the counter)."""
+    from .nbv import NbvPlanner
+    from .render import RenderOptions
 
     carved = carved if carved is not None else carve_once(setup)
-    parameters = setup.nbv_parameters()
-    counter = _make_counter(
-        setup.backend,
+    far = _far_plane(setup, carved.camera)
+    return NbvPlanner(
         carved.snapshot,
-        carved.landmarks,
-        carved.camera.intrinsics,
-        setup.render_width,
-        setup.render_height,
-        far_plane=_far_plane(setup, carved.camera),
-        criterion=parameters.criterion,
+        intrinsics=carved.camera.intrinsics,
+        landmarks=carved.landmarks,
+        parameters=setup.nbv_parameters(),
+        backend=setup.backend,
+        render=RenderOptions(
+            width=setup.render_width, height=setup.render_height, far_plane=float(far) or None
+        ),
+        forbidden=[np.asarray(p, dtype=float) for p in setup.forbidden],
     )
-    field = DistanceField(carved.snapshot)
-    forbidden = [np.asarray(p, dtype=float) for p in setup.forbidden]
-    return EvaluationFunction(counter, field, carved.landmarks, forbidden, parameters)
+
+
+def make_evaluation_function(setup: CarvingSetup, carved: CarvedScene | None = None):
+    """f_e (humanoid_nbv.nbv.EvaluationFunction) of :func:`make_planner` (kept alive by it).
+    Module-level so that ``functools.partial(make_evaluation_function, setup)`` pickles."""
+    return make_planner(setup, carved).evaluation_function

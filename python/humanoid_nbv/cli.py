@@ -40,6 +40,7 @@ def _cmd_model(args: argparse.Namespace) -> int:
         params,
         scene=args.scene,
         robot_urdf=args.robot,
+        robot_source=str(Path(args.params)) if args.params and params.get("robot") else None,
         camera_frame=args.camera_frame,
         left_sole=args.left_sole,
         right_sole=args.right_sole,
@@ -202,12 +203,15 @@ range and default: docs/configuration.md), e.g. params.toml:
     model.add_argument(
         "--scene",
         default="house",
-        help="built-in scene (house, house_obstacle, sculpture, small) or a mesh file "
-        "(.obj/.ply/.stl, metres, placed on the ground); default house",
+        help="built-in scene (bust, figure, house, house_obstacle, sculpture, small) or a mesh "
+        "file (.obj/.ply/.stl, metres, placed on the ground); default house",
     )
     model.add_argument("--out", default=None, help="output folder (default runs/<scene>)")
     model.add_argument(
-        "--robot", default=None, help="robot URDF file (default: the shipped HRP-2-like robot)"
+        "--robot",
+        default=None,
+        help="robot file (.toml: URDF + SRDF + frames, docs/robot_and_posture.md) or a bare "
+        "URDF (default: the shipped HRP-2-like robot)",
     )
     model.add_argument("--camera-frame", default=None, help="URDF frame of the head camera")
     model.add_argument("--left-sole", default=None, help="URDF frame of the left sole")

@@ -32,7 +32,8 @@ SECTIONS: dict[str, type] = {
     "observable": ObservableOptions,
     "camera": StereoCamera,
 }
-FILE_SECTIONS = (*SECTIONS, "scene")
+#: "robot" is a robot file's [robot] table (humanoid_nbv.robot.load_robot).
+FILE_SECTIONS = (*SECTIONS, "scene", "robot")
 
 PRESETS = Path(__file__).resolve().parent / "data" / "presets"
 
@@ -46,7 +47,10 @@ class RunConfig:
     """
 
     scene: str = "house"
-    robot_urdf: str | None = None  # None: the shipped HRP-2-like URDF
+    robot_urdf: str | None = None  # a robot file (.toml) or URDF; None: the shipped HRP-2-like
+    #: A [robot] table (robot.load_robot) from the file robot_source (paths relative to it).
+    robot: dict[str, Any] = field(default_factory=dict)
+    robot_source: str | None = None
     camera_frame: str | None = None
     left_sole: str | None = None
     right_sole: str | None = None
@@ -71,6 +75,8 @@ class RunConfig:
         out: dict[str, Any] = {
             "scene": self.scene,
             "robot_urdf": self.robot_urdf,
+            "robot": dict(self.robot),
+            "robot_source": self.robot_source,
             "camera_frame": self.camera_frame,
             "left_sole": self.left_sole,
             "right_sole": self.right_sole,
@@ -93,8 +99,9 @@ def load_parameter_file(path: str | os.PathLike[str]) -> dict[str, dict[str, Any
     (the fields of ModelingOptions, NbvParameters, PostureOptions, ObservableOptions and
     StereoCamera: docs/configuration.md), ``scene`` (``obstacles``: a list of tables with
     ``min``, ``max`` (m), ``occludes_view`` (default false) and ``name``: known obstacles added
-    to the scene). Unknown sections raise ValueError naming them; unknown keys do when the
-    configuration is built.
+    to the scene), ``robot`` (a robot file's [robot] table, humanoid_nbv.robot.load_robot; its
+    paths are relative to the parameter file). Unknown sections raise ValueError naming them;
+    unknown keys do when the configuration is built.
     """
     p = Path(path)
     if not p.is_file():
@@ -158,6 +165,7 @@ def config_from_parameters(parameters: Mapping[str, Mapping[str, Any]], **fields
     if unknown:
         raise ValueError(f"unknown key(s) in section 'scene': {', '.join(sorted(unknown))}")
     sections = {s: dict(parameters.get(s, {})) for s in SECTIONS}
+    fields.setdefault("robot", dict(parameters.get("robot", {})))
     return RunConfig(**sections, obstacles=list(scene.get("obstacles", [])), **fields)
 
 
@@ -201,15 +209,31 @@ def make_scene(spec: str, obstacles=()):
 
 
 def make_robot(config: RunConfig):
-    from .robot import RobotFrames, RobotModel
+    """The robot of a configuration: a [robot] table, a robot file (.toml) or a URDF given as
+    robot_urdf (with optional frame names), or the shipped HRP-2-like robot."""
+    from .robot import RobotFrames, RobotModel, load_robot
 
+    frame_flags = config.camera_frame or config.left_sole or config.right_sole
+    if config.robot:
+        if config.robot_urdf is not None:
+            raise ValueError("give the robot either as --robot or as a [robot] section, not both")
+        if frame_flags:
+            raise ValueError("--camera-frame/--left-sole/--right-sole go with a URDF, not [robot]")
+        return load_robot(config.robot_source or ".", config.robot)
     if config.robot_urdf is None:
-        if config.camera_frame or config.left_sole or config.right_sole:
+        if frame_flags:
             raise ValueError("--camera-frame/--left-sole/--right-sole need --robot URDF")
         return RobotModel.hrp2_default()
     path = Path(config.robot_urdf)
     if not path.is_file():
-        raise FileNotFoundError(f"robot URDF not found: {path}")
+        raise FileNotFoundError(f"robot file not found: {path}")
+    if path.suffix.lower() == ".toml":
+        if frame_flags:
+            raise ValueError(
+                "--camera-frame/--left-sole/--right-sole go with a URDF; a robot file names "
+                "its frames itself"
+            )
+        return load_robot(path)
     frames = RobotFrames()
     if config.camera_frame:
         frames.camera = config.camera_frame

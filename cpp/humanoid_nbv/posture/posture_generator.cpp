@@ -474,17 +474,8 @@ Eigen::VectorXd PostureGenerator::presolve(const CameraPose& target, const Eigen
     if (jac) jac->setZero(r.size(), nq);
     const Eigen::Isometry3d& cam = s.linkPoses[m.cameraFrame()];
     r.segment<3>(0) = cam.translation() - target.position();
-    Eigen::Vector3d e = Eigen::Vector3d::Zero();
-    Eigen::Matrix3d de = Eigen::Matrix3d::Zero();
-    for (int i = 0; i < 3; ++i) {
-      const Eigen::Vector3d a = cam.linear().col(i), b = rt.col(i);
-      e += 0.5 * a.cross(b);
-      Eigen::Matrix3d sa, sb;
-      sa << 0, -a.z(), a.y(), a.z(), 0, -a.x(), -a.y(), a.x(), 0;
-      sb << 0, -b.z(), b.y(), b.z(), 0, -b.x(), -b.y(), b.x(), 0;
-      de += 0.5 * sb * sa;
-    }
-    r.segment<3>(3) = e;
+    Eigen::Matrix3d de;
+    r.segment<3>(3) = orientationError(cam.linear(), rt, jac ? &de : nullptr);
     if (jac) {
       const auto jc = m.pointJacobian(s, m.cameraFrame(), cam.translation());
       jac->block(0, 0, 3, nq) = jc.topRows<3>();
@@ -663,6 +654,99 @@ double PostureGenerator::reachableCameraHeight(const std::vector<double>& pitche
     (std::isnan(failingPitch(mid)) ? lo : hi) = mid;
   }
   return lo;
+}
+
+std::pair<double, double> PostureGenerator::reachableCameraRange(const std::vector<double>& pitches,
+                                                                 double zLow, double zHigh,
+                                                                 double tolerance) const {
+  requireArg(!pitches.empty(), "reachableCameraRange: no pitch given");
+  requireArg(std::isfinite(zLow) && std::isfinite(zHigh) && zLow <= zHigh,
+             "reachableCameraRange: need finite z_low <= z_high, got [", zLow, ", ", zHigh, "]");
+  requireArg(std::isfinite(tolerance) && tolerance > 0,
+             "reachableCameraRange: tolerance must be > 0 m, got ", tolerance);
+  for (double pitch : pitches)
+    requireArg(std::isfinite(pitch), "reachableCameraRange: pitch must be finite");
+  PostureGenerator free(model_, options_);  // no obstacles, no distance field
+  std::size_t lastFailed = 0;               // the pitch that failed last is tried first (see above)
+  auto failingPitch = [&](double z) {
+    for (std::size_t n = 0; n < pitches.size(); ++n) {
+      const std::size_t i = (lastFailed + n) % pitches.size();
+      if (!free.solve(CameraPose({0.0, 0.0, z}, {0.0, pitches[i], 0.0})).success) {
+        lastFailed = i;
+        return pitches[i];
+      }
+    }
+    return std::numeric_limits<double>::quiet_NaN();
+  };
+  // Same first two probes and bisection as reachableCameraHeight when zLow solves.
+  const double atLow = failingPitch(zLow);
+  double anchor = zLow;
+  if (!std::isnan(atLow)) {
+    std::vector<double> candidates{model_.cameraPose(model_.halfSitting()).position().z()};
+    for (int k = 1; k <= 9; ++k) candidates.push_back(zLow + 0.1 * k * (zHigh - zLow));
+    bool found = false;
+    for (double z : candidates) {
+      if (z < zLow || z > zHigh || !std::isnan(failingPitch(z))) continue;
+      anchor = z;
+      found = true;
+      break;
+    }
+    if (!found) {
+      // Where does the robot reach every pitch? Scan its own kinematic range.
+      const double top = std::min(maxCameraHeight_, 10.0);
+      double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+      for (int k = 1; k <= 24; ++k) {
+        const double z = top * k / 25.0;
+        if (std::isnan(failingPitch(z))) lo = std::min(lo, z), hi = std::max(hi, z);
+      }
+      if (!std::isfinite(lo)) {
+        // Say why when even the reference posture's own camera pose fails (typically capsules
+        // that overlap in every standing posture).
+        const PostureResult ref = free.solve(model_.cameraPose(model_.halfSitting()));
+        std::string worst;
+        double w = 0.0;
+        for (const auto& [name, v] : ref.residuals)
+          if (v > w) w = v, worst = name;
+        const std::string why =
+            ref.success ? std::string(": narrow nbv.pitch_min/pitch_max")
+                        : concat("; even the reference posture's own camera pose fails (",
+                                 ref.reason, ", worst residual ", worst, " ", w,
+                                 "): the collision capsules may be too coarse for this robot");
+        throw std::invalid_argument(concat("the robot reaches no camera pose with pitch ", atLow,
+                                           " rad at any height up to ", top,
+                                           " m (posture generator, free space)", why));
+      }
+      const std::string where =
+          concat("the robot's camera reaches every pitch between about ", lo, " and ", hi, " m");
+      if (hi < zLow)
+        throw std::invalid_argument(concat("the camera height range [", zLow, ", ", zHigh,
+                                           "] m lies above the robot's reach (", where,
+                                           "): lower nbv.z_min and nbv.z_max into that range"));
+      if (lo > zHigh)
+        throw std::invalid_argument(concat("the camera height range [", zLow, ", ", zHigh,
+                                           "] m lies below the robot's reach (", where,
+                                           "): raise nbv.z_min and nbv.z_max into that range"));
+      throw std::invalid_argument(concat("no height of [", zLow, ", ", zHigh,
+                                         "] m reaches every pitch (", where,
+                                         "): move nbv.z_min/z_max there"));
+    }
+  }
+  double zFit = zLow;
+  if (anchor > zLow) {  // bisect the bottom: zLow fails, anchor solves
+    double lo = zLow, hi = anchor;
+    while (hi - lo > tolerance) {
+      const double mid = 0.5 * (lo + hi);
+      (std::isnan(failingPitch(mid)) ? hi : lo) = mid;
+    }
+    zFit = hi;
+  }
+  if (std::isnan(failingPitch(zHigh))) return {zFit, zHigh};
+  double lo = anchor, hi = zHigh;  // lo reachable at every pitch, hi not
+  while (hi - lo > tolerance) {
+    const double mid = 0.5 * (lo + hi);
+    (std::isnan(failingPitch(mid)) ? lo : hi) = mid;
+  }
+  return {zFit, lo};
 }
 
 }  // namespace hnbv
