@@ -8,16 +8,24 @@ The C++ :class:`ModelingSession` does the work (sense → carve → landmarks �
     views/view_NN.png       picture of view NN (known voxels blue, unknown green, robot, frustum)
     coverage.png            coverage against views
     montage.png             every view's picture side by side, and the final grid
-    checkpoint/state.json   the state after the last completed view (atomic: tmp + rename)
+    checkpoint/state.json   the state after the last completed view, the log header, a manifest
     checkpoint/grid_NN.ot   its exact grid (OctoMap full log-odds)
+    checkpoint/log/view_NN.json   each completed view's log entry (humanoid_nbv.checkpoint)
 
-``resume=True`` continues from ``checkpoint/state.json`` and ends with the same final grid
-and the same log (timings aside) as an uninterrupted run with the same configuration.
+Every file is written durably (humanoid_nbv._durable: temporary name, fsync, rename, fsync of
+the folder): a failed write is an OSError naming the file that stops the run, and the previous
+checkpoint stays intact.
+
+``resume=True`` continues from ``checkpoint/state.json`` (its manifest checked first: sizes and
+SHA-256 of the grid and of the log's view files, the configuration's and the scene's hash) and
+ends with the same final grid and the same log (timings aside) as an uninterrupted run with the
+same configuration; pictures missing from the interrupted run are drawn again.
 """
 
 from __future__ import annotations
 
 import hashlib
+import io
 import json
 import logging
 import os
@@ -36,6 +44,8 @@ from ._core.modeling import (
     SessionState,
     compute_observable_surface,
 )
+from ._durable import write_bytes_durably, write_text_durably
+from .checkpoint import CheckpointError, CheckpointWriter, read_checkpoint, scene_digest
 from .config import RunConfig, build_session
 from .records import (
     OBSERVABLE_DEFINITION,
@@ -72,19 +82,16 @@ def observable_mask(session: ModelingSession, values: Mapping[str, Any]) -> tupl
         session.nbv_parameters,
     )
     h = hashlib.sha256()
-    h.update(np.ascontiguousarray(scene.object.vertices, dtype=np.float64).tobytes())
-    h.update(np.ascontiguousarray(scene.object.faces, dtype=np.int64).tobytes())
-    for o in scene.obstacles:
-        h.update(
-            repr(([float(x) for x in o.min], [float(x) for x in o.max], o.occludes_view)).encode()
-        )
+    # The scene (mesh, obstacles) and the lattice: the checkpoints' scene key.
+    h.update(
+        scene_digest(
+            scene, session.grid_origin, session.grid_resolution, session.grid_dims
+        ).encode()
+    )
     k = camera.intrinsics
     h.update(
         repr(
             (
-                [float(x) for x in session.grid_origin],
-                float(session.grid_resolution),
-                [int(x) for x in session.grid_dims],
                 (k.width, k.height, k.fx, k.fy, k.cx, k.cy),
                 camera.min_range,
                 camera.max_range,
@@ -101,30 +108,97 @@ def observable_mask(session: ModelingSession, values: Mapping[str, Any]) -> tupl
     path = _cache_dir() / f"{h.hexdigest()[:24]}.npy"
     if path.is_file():
         try:
-            mask = np.load(path)
-            if mask.shape == tuple(int(x) for x in session.grid_dims):
+            mask = np.load(path, allow_pickle=False)
+            if (
+                mask.shape == tuple(int(x) for x in session.grid_dims)
+                and np.isin(mask, (0, 1)).all()
+            ):
                 return mask.astype(np.uint8), True
         except (OSError, ValueError):
-            pass
+            pass  # unreadable or damaged: computed again and rewritten
     mask = compute_observable_surface(scene, truth, camera, nbv, _observable_options(values))
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
-        tmp = path.with_suffix(f".{os.getpid()}.tmp.npy")
-        np.save(tmp, mask)
-        os.replace(tmp, path)
+        buffer = io.BytesIO()
+        np.save(buffer, mask)
+        write_bytes_durably(path, buffer.getvalue())
     except OSError:
-        pass  # a read-only cache only costs the recomputation
+        pass  # a read-only or full cache only costs the recomputation next time
     return mask, False
 
 
-def _write_json_atomic(path: Path, data: Any) -> None:
-    tmp = path.with_name(path.name + ".tmp")
-    with open(tmp, "w", encoding="utf-8") as f:
-        json.dump(data, f, indent=1)
-        f.write("\n")
-        f.flush()
-        os.fsync(f.fileno())
-    os.replace(tmp, path)
+def config_digest(full: Mapping[str, Any]) -> str:
+    """SHA-256 of a run's whole configuration (RunConfig.to_dict()): the checkpoints' key."""
+    return hashlib.sha256(json.dumps(full, sort_keys=True).encode()).hexdigest()
+
+
+def _write_json(path: Path, data: Any) -> None:
+    """JSON written durably (humanoid_nbv._durable, core/durable_file): OSError naming the
+    file on failure, the previous file intact."""
+    write_text_durably(path, json.dumps(data, indent=1) + "\n")
+
+
+def _picture_pool():
+    """The picture worker: one process on the other core, which dies with this one (W2)."""
+    import concurrent.futures
+    import multiprocessing
+
+    from ._process import die_with_parent
+
+    return concurrent.futures.ProcessPoolExecutor(
+        max_workers=1,
+        mp_context=multiprocessing.get_context("spawn"),
+        initializer=die_with_parent,
+        initargs=(os.getpid(),),
+    )
+
+
+def _picture_worker_died(error: BaseException) -> RuntimeError:
+    return RuntimeError(
+        f"the picture worker died ({type(error).__name__}: {error}); the views so far are "
+        "checkpointed: humanoid-nbv model --resume continues and redraws the missing pictures"
+    )
+
+
+def _missing_pictures(session: ModelingSession, log: Mapping[str, Any], out: Path) -> list:
+    """(picture data, path) of every logged view whose picture is missing (a run killed, or
+    whose picture worker died, before drawing it: W3), rebuilt from the view's grid file and
+    its log entry."""
+    from types import SimpleNamespace
+
+    from .core import CameraPose
+    from .grid import OccupancyGrid
+    from .viz.run_plots import view_picture_data
+
+    lo = np.asarray(session.grid_origin, dtype=float)
+    hi = lo + np.asarray(session.grid_dims, dtype=float) * float(session.grid_resolution)
+    todo = []
+    for v in log["views"]:
+        path = out / v["files"]["picture"]
+        if path.is_file():
+            continue
+        g = OccupancyGrid.load(str(out / v["files"]["grid"]), lo, hi)
+        attempts = [
+            SimpleNamespace(
+                desired=CameraPose(a["desired"]["position"], a["desired"]["angles"]),
+                success=a["posture_success"],
+                reason=a["posture_reason"],
+            )
+            for a in v["posture_attempts"]
+        ]
+        record = SimpleNamespace(
+            index=v["index"],
+            q=np.asarray(v["q"], dtype=float),
+            attempts=attempts,
+            revealed=v["revealed"],
+            coverage_observable=v["coverage_observable"],
+            coverage_all=v["coverage_all"],
+        )
+        view_session = SimpleNamespace(
+            snapshot=g.snapshot, robot=session.robot, camera=session.camera
+        )
+        todo.append((view_picture_data(view_session, record), str(path)))
+    return todo
 
 
 @dataclass
@@ -192,7 +266,7 @@ def run_modeling(
     session = build_session(config)
     full = config.to_dict()
     _isolate_gl(str(full["modeling"]["backend"]))
-    config_key = hashlib.sha256(json.dumps(full, sort_keys=True).encode()).hexdigest()
+    config_key = config_digest(full)
 
     t0 = time.perf_counter()
     mask, cached = observable_mask(session, full["observable"])
@@ -237,28 +311,34 @@ def run_modeling(
         },
     }
 
+    max_views = int(full["modeling"]["max_views"])
+    scene_key = scene_digest(
+        session.scene, session.grid_origin, session.grid_resolution, session.grid_dims
+    )
     if resume and state_path.is_file():
-        saved = json.loads(state_path.read_text(encoding="utf-8"))
-        if saved.get("config_key") != config_key:
-            raise ValueError(
-                f"{out} holds a run with another configuration: resume it with the same "
-                "options, or choose another --out"
-            )
-        grid_file = ckpt_dir / saved["grid_file"]
-        session.restore_from_file(str(grid_file), state_from_dict(saved["state"]))
-        previous = saved["log"]
-        previous["timings"]["runs"].append({"resumed_at_view": int(saved["state"]["next_view"])})
+        # Manifest, configuration, scene, indices and the log's view files checked before the
+        # session is touched.
+        grid_file, saved_state, previous, checkpoints = read_checkpoint(
+            ckpt_dir, config_key, scene_key, max_views, int(session.robot.nq)
+        )
+        try:
+            restored = state_from_dict(saved_state)
+        except (KeyError, TypeError, ValueError) as e:
+            raise CheckpointError(f"{state_path}: its state cannot be restored ({e})") from None
+        session.restore_from_file(str(grid_file), restored)
+        next_view = int(saved_state["next_view"])
+        previous["timings"]["runs"].append({"resumed_at_view": next_view})
         previous["timings"]["observable_seconds"] += observable_seconds
         log = previous
-        _log.info("resuming %s at view %d", out, int(saved["state"]["next_view"]))
-    elif resume:
-        pass  # nothing to resume: start afresh
+        _log.info("resuming %s at view %d", out, next_view)
+    else:
+        # Nothing to resume (or resume not asked for): start afresh.
+        checkpoints = CheckpointWriter(ckpt_dir, config_key, scene_key)
     base_seconds = float(log["timings"].get("total_seconds", 0.0))
     for sub in ("grids", "views", "checkpoint"):
         (out / sub).mkdir(parents=True, exist_ok=True)
     log_path = out / "run_log.json"
 
-    max_views = int(full["modeling"]["max_views"])
     bar = tqdm(
         total=max_views,
         initial=len(log["views"]),
@@ -290,13 +370,19 @@ def run_modeling(
     pictures = None
     pending = []
     if config.pictures:
-        import concurrent.futures
-        import multiprocessing
+        from concurrent.futures.process import BrokenProcessPool
 
-        # Pictures are drawn in one worker process, on the other core, while the loop goes on.
-        pictures = concurrent.futures.ProcessPoolExecutor(
-            max_workers=1, mp_context=multiprocessing.get_context("spawn")
-        )
+        from .viz.run_plots import render_view_picture
+
+        # Pictures are drawn in one worker process, on the other core, while the loop goes on;
+        # those missing from an interrupted run are drawn again first.
+        pictures = _picture_pool()
+        try:
+            for data, path in _missing_pictures(session, log, out):
+                pending.append(pictures.submit(render_view_picture, data, path))
+        except BrokenProcessPool as e:
+            pictures.shutdown(cancel_futures=True)
+            raise _picture_worker_died(e) from None
     try:
         while not session.finished:
             record = session.step(callback)
@@ -312,7 +398,10 @@ def run_modeling(
 
                 data = view_picture_data(session, record)
                 path = str(out / view["files"]["picture"])
-                pending.append(pictures.submit(render_view_picture, data, path))
+                try:
+                    pending.append(pictures.submit(render_view_picture, data, path))
+                except BrokenProcessPool as e:
+                    raise _picture_worker_died(e) from None
             timing["pictures"] = time.perf_counter() - t_pic
             log["views"].append(view)
             log["timings"]["views"].append(timing)
@@ -323,22 +412,12 @@ def run_modeling(
             state = session.state
             log["result"] = _summary(log, state, session)
             log["timings"]["total_seconds"] = base_seconds + time.perf_counter() - t_start
-            # Checkpoint: grid first (new name), then the state naming it, atomically.
+            # Checkpoint: the view's log file and the grid first (new names), then the state
+            # naming them, each durably (humanoid_nbv.checkpoint).
             grid_name = f"grid_{record.index:02d}.ot"
             session.save_grid(str(ckpt_dir / grid_name))
-            _write_json_atomic(
-                state_path,
-                {
-                    "config_key": config_key,
-                    "grid_file": grid_name,
-                    "state": state_dict(state),
-                    "log": log,
-                },
-            )
-            for old in ckpt_dir.glob("grid_*.ot"):
-                if old.name != grid_name:
-                    old.unlink(missing_ok=True)
-            _write_json_atomic(log_path, log)
+            checkpoints.write(grid_name, state_dict(state), log)
+            _write_json(log_path, log)
             _log.debug(
                 "view %d: revealed %d, coverage_observable %.3f",
                 view["index"],
@@ -354,9 +433,13 @@ def run_modeling(
             nbv_bar.close()
         bar.close()
         if pictures is not None:
-            for f in pending:
-                f.result()
-            pictures.shutdown()
+            try:
+                for f in pending:
+                    f.result()
+            except BrokenProcessPool as e:
+                raise _picture_worker_died(e) from None
+            finally:
+                pictures.shutdown(cancel_futures=True)
 
     state = session.state
     log["result"] = _summary(log, state, session)
@@ -368,5 +451,5 @@ def run_modeling(
         plot_montage(session, log, out / "montage.png")
     log["timings"]["pictures_seconds"] = time.perf_counter() - t_pic
     log["timings"]["total_seconds"] = base_seconds + time.perf_counter() - t_start
-    _write_json_atomic(log_path, log)
+    _write_json(log_path, log)
     return RunResult(out, log)

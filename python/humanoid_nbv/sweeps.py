@@ -19,6 +19,7 @@ from typing import Any
 
 import numpy as np
 
+from ._durable import write_text_durably
 from ._progress import tqdm_class
 
 # --- Sweeps --------------------------------------------------------------------------------
@@ -241,9 +242,8 @@ def default_executor(max_workers: int | None = None) -> _cf.ProcessPoolExecutor:
 
 
 def _write_json(path: Path, record: dict[str, Any]) -> None:
-    temporary = path.with_suffix(f".tmp{os.getpid()}")
-    temporary.write_text(json.dumps(record, sort_keys=True, allow_nan=True))
-    os.replace(temporary, path)  # atomic: an interrupted write never leaves a half file
+    # Durably (core/durable_file): an interrupted write never leaves a half file.
+    write_text_durably(path, json.dumps(record, sort_keys=True, allow_nan=True))
 
 
 def _read_json(path: Path) -> dict[str, Any] | None:
