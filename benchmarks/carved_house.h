@@ -8,6 +8,7 @@
 #include <random>
 #include <vector>
 
+#include "humanoid_nbv/grid/landmark_picking.h"
 #include "humanoid_nbv/grid/occupancy_grid.h"
 #include "humanoid_nbv/nbv/parameters.h"
 #include "humanoid_nbv/render/visibility_counter.h"
@@ -54,8 +55,8 @@ struct CarvedHouse {
         grid(OccupancyGrid::regionAround(scene), resolution) {
     cloud = StereoSensor(scene, camera).capture(view, 1);
     grid.carve(cloud);
-    landmarks =
-        grid.pickLandmarks(cloud, view, render.renderIntrinsics(camera.intrinsics), 10, 1, 0, 0);
+    landmarks = pickLandmarks(grid, cloud, view, render.renderIntrinsics(camera.intrinsics),
+                              {/*count=*/10, /*seed=*/1});
     snapshot = grid.snapshot();
   }
 

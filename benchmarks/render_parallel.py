@@ -25,7 +25,7 @@ def main() -> None:
     view = core.CameraPose([0, -9, 1.3], [0, -0.05, math.pi / 2])
     cloud = stereo.capture(view, 1)
     occupancy.carve(cloud)
-    landmarks = occupancy.pick_landmarks(cloud, view, camera.intrinsics, 10, 1, 0, 0)
+    landmarks = grid.pick_landmarks(occupancy, cloud, view, camera.intrinsics, count=10, seed=1)
     snapshot = occupancy.snapshot()
     rng = np.random.default_rng(0)
     k = 4000

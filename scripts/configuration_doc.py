@@ -20,14 +20,14 @@ PAGE = REPO / "docs" / "configuration.md"
 
 def option_types() -> list[tuple[type, bool]]:
     """(class, is a parameter-file section), in the order of the page."""
-    from humanoid_nbv import modeling, nbv, posture, render, sensor
+    from humanoid_nbv import grid, modeling, nbv, posture, render, sensor
 
     return [
         (modeling.ModelingOptions, True),
         (nbv.NbvParameters, True),
         (posture.PostureOptions, True),
         (sensor.StereoCamera, True),
-        (modeling.ObservableOptions, True),
+        (grid.ObservableOptions, True),
         (render.RenderOptions, False),
         (nbv.LandscapeOptions, False),
     ]

@@ -7,9 +7,12 @@
 
 #include "humanoid_nbv/grid/distance_field.h"
 #include "humanoid_nbv/grid/ground_truth.h"
+#include "humanoid_nbv/grid/landmark_picking.h"
+#include "humanoid_nbv/grid/observable_surface.h"
 #include "humanoid_nbv/grid/occupancy_grid.h"
 #include "humanoid_nbv/grid/snapshot.h"
 #include "numpy_convert.h"
+#include "options_binding.h"
 
 namespace hnbv::python {
 
@@ -380,22 +383,8 @@ an octomap::OcTree on save().
       .def(
           "counts", [](const OccupancyGrid& g) { return countsDict(g.counts()); },
           "{'free': n, 'unknown': n, 'occupied': n} inside the ROI.")
-      .def(
-          "pick_landmarks",
-          [](OccupancyGrid& g, const PointCloud& pc, const CameraPose& pose,
-             const CameraIntrinsics& k, int count, std::uint64_t seed, int viewIndex, int firstId,
-             double fraction) {
-            return g.pickLandmarks(pc, pose, k, count, seed, viewIndex, firstId, fraction);
-          },
-          py::arg("last_view"), py::arg("view_pose"), py::arg("intrinsics"), py::arg("count"),
-          py::arg("seed"), py::arg("view_index"), py::arg("first_id"),
-          py::arg("pmin_fraction") = 0.5, R"doc(
-`count` random OCCUPIED voxels (seeded) hit by the object points of last_view (call after carve),
-excluding this grid's earlier landmarks; normal = mean source-triangle normal facing the camera;
-pmin = max(1, pmin_fraction·(fx·r/Z)·(fy·r/Z)) with Z the voxel centre's depth in view_pose.
-Also appended to `landmarks`.)doc")
       .def_property_readonly("landmarks", &OccupancyGrid::landmarks,
-                             "Every landmark picked by this grid (copies).")
+                             "Every landmark picked on this grid (pick_landmarks), copies.")
       .def("save", &OccupancyGrid::save, py::arg("path"),
            "Write a .bt (binary, max-likelihood) or .ot (full log-odds) OctoMap file.")
       .def_static(
@@ -491,6 +480,58 @@ surface). coverage = the fraction of them OCCUPIED.
       },
       py::arg("object"), py::arg("grid"),
       "Surface coverage of `object` in `grid` (builds a SurfaceGroundTruth each call).");
+
+  m.def(
+      "pick_landmarks",
+      [](OccupancyGrid& g, const PointCloud& view, const CameraPose& pose,
+         const CameraIntrinsics& k, int count, std::uint64_t seed, int viewIndex,
+         std::optional<int> firstId, double fraction) {
+        LandmarkRequest request;
+        request.count = count;
+        request.seed = seed;
+        request.viewIndex = viewIndex;
+        request.firstId = firstId;
+        request.pminFraction = fraction;
+        py::gil_scoped_release release;
+        return pickLandmarks(g, view, pose, k, request);
+      },
+      py::arg("grid"), py::arg("view"), py::arg("view_pose"), py::arg("intrinsics"), py::kw_only(),
+      py::arg("count"), py::arg("seed"), py::arg("view_index") = 0,
+      py::arg("first_id") = py::none(), py::arg("pmin_fraction") = 0.5, R"doc(
+Landmarks (paper §II-C-1) of one carved view (grid/landmark_picking.h): `count` random OCCUPIED
+voxels (seeded) hit by the object points of `view` (call after grid.carve(view)), excluding the
+grid's earlier landmarks; normal = mean source-triangle normal facing the camera;
+pmin = max(1, pmin_fraction·(fx·r/Z)·(fy·r/Z)·max(0.1, |N·u|)) with Z the voxel centre's depth in
+view_pose. `intrinsics`: those of the visibility render (NbvPlanner.render_intrinsics), so that
+pmin and the counted pixels share a unit. Ids from first_id (None: the grid's landmark count).
+Appended to grid.landmarks and returned.)doc");
+
+  bindOptions<ObservableOptions>(m, "ObservableOptions");
+
+  m.def(
+      "compute_observable_surface",
+      [](const Scene& scene, const SurfaceGroundTruth& truth, const StereoCamera& camera,
+         std::pair<double, double> zRange, std::pair<double, double> pitchRange, double dMin,
+         const ObservableOptions& options) {
+        const CameraConstraints limits{zRange.first, zRange.second, pitchRange.first,
+                                       pitchRange.second, dMin};
+        std::vector<std::uint8_t> mask;
+        {
+          py::gil_scoped_release release;
+          mask = computeObservableSurface(scene, truth, camera, limits, options);
+        }
+        const Eigen::Vector3i n = truth.dims();
+        py::array_t<std::uint8_t> out({n.x(), n.y(), n.z()});
+        std::copy(mask.begin(), mask.end(), out.mutable_data());
+        return out;
+      },
+      py::arg("scene"), py::arg("truth"), py::arg("camera"), py::kw_only(), py::arg("z_range"),
+      py::arg("pitch_range"), py::arg("d_min"), py::arg("options") = ObservableOptions(),
+      "Observable surface voxels (nx, ny, nz) uint8 mask over the truth's lattice "
+      "(grid/observable_surface.h: first ray hit from a lattice of free camera positions at "
+      "heights in z_range (m), within the stereo range and the elevations that a pitch in "
+      "pitch_range (rad, positive down) puts in the image, at least d_min (m) from the object "
+      "and obstacles): the NBV's constraints, e.g. z_range=(nbv.z_min, nbv.z_max).");
 }
 
 }  // namespace hnbv::python

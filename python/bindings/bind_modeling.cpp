@@ -1,6 +1,6 @@
 // humanoid_nbv._core.modeling: the modeling loop of §III-B (sense → carve → landmarks → NBV →
-// posture, forbidden poses on failure), its per-view records, checkpoint state and the
-// observable-surface ground truth.
+// posture, forbidden poses on failure), its per-view records and checkpoint state (the
+// observable-surface ground truth is in bind_grid).
 #include <pybind11/eigen.h>
 #include <pybind11/functional.h>
 #include <pybind11/numpy.h>
@@ -134,25 +134,6 @@ void bind_modeling(py::module_ m) {
             return e.search ? py::cast(*e.search) : py::none();
           },
           "SearchProgress during the NBV search, else None");
-
-  bindOptions<ObservableOptions>(m, "ObservableOptions");
-
-  m.def(
-      "compute_observable_surface",
-      [](const Scene& scene, const SurfaceGroundTruth& truth, const StereoCamera& camera,
-         const NbvParameters& nbv, const ObservableOptions& options) {
-        std::vector<std::uint8_t> mask;
-        {
-          py::gil_scoped_release release;
-          mask = computeObservableSurface(scene, truth, camera, nbv, options);
-        }
-        return maskArray(mask, truth.dims());
-      },
-      py::arg("scene"), py::arg("truth"), py::arg("camera"), py::arg("nbv"),
-      py::arg("options") = ObservableOptions(),
-      "Observable surface voxels (nx, ny, nz) uint8 mask over the truth's lattice; see "
-      "session.h for the exact definition (first ray hit from a lattice of camera positions "
-      "satisfying the NBV's height, distance and pitch constraints).");
 
   auto wrapCallback = [](const py::object& cb) -> ModelingCallback {
     if (cb.is_none()) return {};

@@ -8,6 +8,7 @@
 
 #include <memory>
 
+#include "humanoid_nbv/grid/landmark_picking.h"
 #include "humanoid_nbv/grid/occupancy_grid.h"
 #include "humanoid_nbv/nbv/evaluation.h"
 #include "humanoid_nbv/nbv/landscape.h"
@@ -497,8 +498,11 @@ thread (per process for GL backends).
             auto st = worldStartsFrom(starts);
             py::gil_scoped_release release;
             const CameraIntrinsics k = NbvPlanner::renderIntrinsics(intrinsics, render);
-            grid.pickLandmarks(cloud, pose, k, landmarks, seed, 0,
-                               static_cast<int>(grid.landmarks().size()), minPixelsFraction);
+            LandmarkRequest request;
+            request.count = landmarks;
+            request.seed = seed;
+            request.pminFraction = minPixelsFraction;
+            pickLandmarks(grid, cloud, pose, k, request);
             return std::make_unique<NbvPlanner>(grid.snapshot(), grid.landmarks(), parameters,
                                                 backend, intrinsics, render, std::move(fb),
                                                 std::move(st));

@@ -106,7 +106,7 @@ def carve_once(setup: CarvingSetup | None = None) -> CarvedScene:
     """Builds the scene of `setup`, its occupancy grid, carves it with one view of the HRP-2
     stereo camera (StereoCamera.hrp2_default()) from ``setup.carving_pose`` and picks the
     landmarks of that view."""
-    from .grid import OccupancyGrid
+    from .grid import OccupancyGrid, pick_landmarks
     from .scene import builtin_scene
     from .sensor import StereoCamera, StereoSensor
 
@@ -120,7 +120,7 @@ def carve_once(setup: CarvingSetup | None = None) -> CarvedScene:
     stats = grid.carve(cloud)
     # pmin_i (eq. 7) in pixels of the visibility renders, not of the sensor's images.
     render_k = _render_intrinsics(camera.intrinsics, setup.render_width, setup.render_height)
-    landmarks = grid.pick_landmarks(cloud, pose, render_k, setup.landmarks, setup.seed, 0, 0)
+    landmarks = pick_landmarks(grid, cloud, pose, render_k, count=setup.landmarks, seed=setup.seed)
     return CarvedScene(setup, scene, grid, grid.snapshot(), list(landmarks), pose, camera, stats)
 
 

@@ -18,7 +18,8 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from ._core.modeling import ModelingOptions, ModelingSession, ObservableOptions
+from ._core.grid import ObservableOptions
+from ._core.modeling import ModelingOptions, ModelingSession
 from ._core.nbv import NbvParameters
 from ._core.posture import PostureOptions
 from ._core.sensor import StereoCamera

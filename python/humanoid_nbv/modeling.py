@@ -16,12 +16,10 @@ from ._core.modeling import (  # noqa: F401
     ModelingEvent,
     ModelingOptions,
     ModelingSession,
-    ObservableOptions,
     PostureAttempt,
     SessionState,
     StageTimes,
     ViewRecord,
-    compute_observable_surface,
     view_seed,
 )
 from .config import (  # noqa: F401
@@ -36,6 +34,7 @@ from .config import (  # noqa: F401
     merge_parameters,
     preset_names,
 )
+from .grid import ObservableOptions, compute_observable_surface  # noqa: F401  (ground truth)
 from .records import (  # noqa: F401
     OBSERVABLE_DEFINITION,
     SCHEMA,

@@ -30,12 +30,8 @@ from typing import Any
 
 import numpy as np
 
-from ._core.modeling import (
-    ModelingSession,
-    ObservableOptions,
-    SessionState,
-    compute_observable_surface,
-)
+from ._core.grid import ObservableOptions, compute_observable_surface
+from ._core.modeling import ModelingSession, SessionState
 from .config import RunConfig, build_session
 from .records import (
     OBSERVABLE_DEFINITION,
@@ -106,7 +102,15 @@ def observable_mask(session: ModelingSession, values: Mapping[str, Any]) -> tupl
                 return mask.astype(np.uint8), True
         except (OSError, ValueError):
             pass
-    mask = compute_observable_surface(scene, truth, camera, nbv, _observable_options(values))
+    mask = compute_observable_surface(
+        scene,
+        truth,
+        camera,
+        z_range=(nbv.z_min, nbv.z_max),
+        pitch_range=(nbv.pitch_min, nbv.pitch_max),
+        d_min=nbv.d_min,
+        options=_observable_options(values),
+    )
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
         tmp = path.with_suffix(f".{os.getpid()}.tmp.npy")

@@ -121,17 +121,24 @@ def test_landmarks(carved) -> None:
     g = g0.copy()
     pose = _axis_poses()[0]
     k = _sensor(s).camera.intrinsics
-    first = g.pick_landmarks(clouds[0], pose, k, 8, 3, 0, 0)
+    first = grid.pick_landmarks(g, clouds[0], pose, k, count=8, seed=3)
     assert [lm.id for lm in first] == list(range(8))
     for lm in first:
         assert g.state([lm.position])[0] == 2
         out = lm.position - CENTRE
         assert np.dot(lm.normal, out / np.linalg.norm(out)) > 0.8  # outward
         assert lm.min_pixels > 1
-    again = g0.copy().pick_landmarks(clouds[0], pose, k, 8, 3, 0, 0)
+    again = grid.pick_landmarks(g0.copy(), clouds[0], pose, k, count=8, seed=3)
     assert [tuple(lm.voxel) for lm in again] == [tuple(lm.voxel) for lm in first]
-    more = g.pick_landmarks(clouds[1], _axis_poses()[1], k, 5, 3, 1, 8)
+    more = grid.pick_landmarks(g, clouds[1], _axis_poses()[1], k, count=5, seed=3, view_index=1)
     assert [lm.view_index for lm in more] == [1] * 5
+    assert [lm.id for lm in more] == list(range(8, 13))  # first_id None: the grid's count
+    assert len(g.landmarks) == 13
+    # Keyword-only: the count and seed cannot be passed by position.
+    with pytest.raises(TypeError):
+        grid.pick_landmarks(g, clouds[1], _axis_poses()[1], k, 5, 3)  # type: ignore[misc]
+    with pytest.raises(ValueError, match="landmark count"):
+        grid.pick_landmarks(g, clouds[1], _axis_poses()[1], k, count=-1, seed=0)
     assert len(g.landmarks) == 13
 
 

@@ -14,7 +14,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from humanoid_nbv import config, modeling, nbv, posture, render, sensor
+from humanoid_nbv import config, grid, modeling, nbv, posture, render, sensor
 
 REPO = Path(__file__).resolve().parents[2]
 
@@ -44,7 +44,7 @@ CASES = [
             "initial_pose": [1.0, -2.0, 1.3, 0.0, 0.1, 1.5],
         },
     ),
-    (modeling.ObservableOptions, {"heights": 1, "points_per_voxel": 1, "reach": 3.0}),
+    (grid.ObservableOptions, {"heights": 1, "points_per_voxel": 1, "reach": 3.0}),
     (posture.PostureOptions, {"time_limit": 2.5, "hessian": "objective", "max_iterations": 50}),
     (sensor.StereoCamera, {"width": 160, "height": 120, "max_range": 8.0, "noise_sigma": 0.25}),
     (render.RenderOptions, {"width": 80, "height": 60, "far_plane": 9.0, "near_plane": 0.1}),

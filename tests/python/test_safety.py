@@ -305,7 +305,7 @@ def test_parent_frame_index_is_checked() -> None:
 def test_landmark_id_index_is_checked() -> None:
     _, g, k, clouds, poses = _box_world()
     g.carve(clouds[0])
-    landmarks = g.pick_landmarks(clouds[0], poses[0], k, 3, 0, 0, 0)
+    landmarks = grid.pick_landmarks(g, clouds[0], poses[0], k, count=3, seed=0)
     counter = render.make_visibility_counter("raycast", g.snapshot(), landmarks, k)
     ids = counter.voxel_ids
     assert ids.id_of_landmark(0) >= 1

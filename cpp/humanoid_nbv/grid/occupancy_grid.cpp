@@ -7,10 +7,8 @@
 #include <fstream>
 #include <iterator>
 #include <limits>
-#include <random>
 #include <sstream>
 #include <stdexcept>
-#include <unordered_map>
 
 #include "humanoid_nbv/core/check.h"
 #include "humanoid_nbv/core/durable_file.h"
@@ -443,83 +441,15 @@ std::array<std::int64_t, 3> OccupancyGrid::counts() const {
   return c;
 }
 
-std::vector<Landmark> OccupancyGrid::pickLandmarks(const PointCloud& view, const CameraPose& pose,
-                                                   const CameraIntrinsics& k, int count,
-                                                   std::uint64_t seed, int viewIndex, int firstId,
-                                                   double pminFraction) {
-  const UseGuard::Exclusive busy(use_);
-  k.validate();
-  requireArg(count >= 0, "landmark count must be ≥ 0, got ", count);
-  requireArg(std::isfinite(pminFraction) && pminFraction > 0.0,
-             "pmin fraction must be positive, got ", pminFraction);
-  requireArg(pose.position().allFinite() && pose.angles().allFinite(),
-             "view pose holds NaN or infinity");
-  requireArg(int(view.triangleIds.size()) == view.points.rows() &&
-                 view.normals.rows() == view.points.rows(),
-             "point cloud arrays disagree in length");
-  std::vector<std::uint8_t> taken(logOdds_.size(), 0);
-  for (const auto& l : landmarks_) {
-    const Eigen::Vector3i& v = l.voxel;
-    if (v.x() >= 0 && v.y() >= 0 && v.z() >= 0 && v.x() < dims_.x() && v.y() < dims_.y() &&
-        v.z() < dims_.z())
-      taken[index(v.x(), v.y(), v.z())] = 1;
-  }
-  // Candidate voxels in order of first appearance; normals summed per voxel.
-  std::vector<std::int64_t> candidates;
-  std::vector<Eigen::Vector3d> normalSum;
-  std::unordered_map<std::int64_t, int> where;
-  for (Eigen::Index n = 0; n < view.points.rows(); ++n) {
-    if (view.triangleIds[std::size_t(n)] < 0) continue;
-    const Eigen::Vector3d p = view.points.row(n).transpose();
-    Eigen::Vector3d d = p - view.origin;
-    if (d.norm() > 0) d.normalize();
-    const Eigen::Vector3d f = ((p + kNudge * d - origin_) / resolution_).array().floor();
-    if ((f.array() < 0.0).any() || f.x() >= dims_.x() || f.y() >= dims_.y() || f.z() >= dims_.z())
-      continue;
-    const std::int64_t idx = index(int(f.x()), int(f.y()), int(f.z()));
-    if (taken[idx] || stateOf(logOdds_[idx]) != VoxelState::Occupied) continue;
-    auto it = where.find(idx);
-    if (it == where.end()) {
-      where.emplace(idx, int(candidates.size()));
-      candidates.push_back(idx);
-      normalSum.push_back(view.normals.row(n).transpose());
-    } else {
-      normalSum[it->second] += view.normals.row(n).transpose();
-    }
-  }
-  std::vector<int> order(candidates.size());
-  for (std::size_t i = 0; i < order.size(); ++i) order[i] = int(i);
-  std::mt19937_64 rng(seed);
-  const int take = std::min<int>(count, int(order.size()));
-  for (int i = 0; i < take; ++i) {  // partial Fisher–Yates
-    std::uniform_int_distribution<int> pick(i, int(order.size()) - 1);
-    std::swap(order[i], order[pick(rng)]);
-  }
-  const Eigen::Matrix3d Rt = pose.rotation().transpose();
-  std::vector<Landmark> out;
-  for (int i = 0; i < take; ++i) {
-    const int c = order[i];
-    const std::int64_t idx = candidates[c];
-    Landmark l;
-    l.id = firstId + i;
-    const int vi = int(idx / (std::int64_t(dims_.y()) * dims_.z()));
-    const int vj = int((idx / dims_.z()) % dims_.y());
-    const int vk = int(idx % dims_.z());
-    l.voxel = Eigen::Vector3i(vi, vj, vk);
-    l.position = origin_ + resolution_ * (Eigen::Vector3d(vi, vj, vk).array() + 0.5).matrix();
-    Eigen::Vector3d nrm = normalSum[c];
-    l.normal = nrm.norm() > 0 ? nrm.normalized()
-                              : Eigen::Vector3d(-(l.position - view.origin).normalized());
-    const Eigen::Vector3d ray = l.position - pose.position();
-    const double z = (Rt * ray).x();
-    const double side = z > 1e-9 ? resolution_ / z : 0.0;
-    const double foreshortening = std::max(0.1, std::abs(l.normal.dot(ray.normalized())));
-    l.minPixels = std::max(1.0, pminFraction * (k.fx * side) * (k.fy * side) * foreshortening);
-    l.viewIndex = viewIndex;
-    out.push_back(l);
-    landmarks_.push_back(l);
-  }
-  return out;
+std::optional<Eigen::Vector3i> OccupancyGrid::hitVoxel(const Eigen::Vector3d& p,
+                                                       const Eigen::Vector3d& rayOrigin) const {
+  Eigen::Vector3d d = p - rayOrigin;
+  if (d.norm() > 0) d.normalize();
+  const Eigen::Vector3d f = ((p + kNudge * d - origin_) / resolution_).array().floor();
+  if (!f.allFinite() || (f.array() < 0.0).any() || f.x() >= dims_.x() || f.y() >= dims_.y() ||
+      f.z() >= dims_.z())
+    return std::nullopt;
+  return f.cast<int>();
 }
 
 void OccupancyGrid::syncOctree() const {

@@ -47,6 +47,7 @@
 #include <Eigen/Geometry>
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -164,28 +165,25 @@ class OccupancyGrid {
   /// Voxel counts (free, unknown, occupied) inside the ROI.
   std::array<std::int64_t, 3> counts() const;
 
-  /// Landmarks (paper §II-C-1) picked among the ROI voxels that the object points of `lastView`
-  /// (triangle id ≥ 0) fall in and that are OCCUPIED now (call after carve()), excluding voxels
-  /// that already hold a landmark of this grid: `count` of them at random (std::mt19937_64
-  /// seeded with `seed`; fewer if fewer candidates). Each gets id firstId, firstId + 1, …, the
-  /// mean of its points' normals (outward: the source triangle's normal turned to the camera),
-  /// and pmin = max(1, pminFraction · (fx·r/Z)·(fy·r/Z) · max(0.1, |N·u|)): the fraction of the
-  /// pixels its face covered in this view — the face's area at depth Z (the centre's distance
-  /// along the optical axis of `viewPose`), foreshortened by the angle between the normal N and
-  /// the ray u from the camera (a face seen at a grazing angle covered few pixels; asking for
-  /// its frontal area would make it count as visible from head-on views only).
-  /// The landmarks are also appended to landmarks().
-  std::vector<Landmark> pickLandmarks(const PointCloud& lastView, const CameraPose& viewPose,
-                                      const CameraIntrinsics& intrinsics, int count,
-                                      std::uint64_t seed, int viewIndex, int firstId,
-                                      double pminFraction = 0.5);
-  /// Every landmark picked by this grid, in order (persists across views; not saved in files).
+  /// The ROI voxel (i, j, k) that a measured point marks when carved: the voxel holding `point`
+  /// nudged 1 µm further along its ray from `rayOrigin` (a surface on a voxel boundary marks the
+  /// voxel behind it); nullopt outside the ROI.
+  std::optional<Eigen::Vector3i> hitVoxel(const Eigen::Vector3d& point,
+                                          const Eigen::Vector3d& rayOrigin) const;
+
+  /// Every landmark picked on this grid (pickLandmarks, grid/landmark_picking.h), in order
+  /// (persists across views; not saved in files).
   const std::vector<Landmark>& landmarks() const { return landmarks_; }
   /// Replaces the landmark list (a resumed session restores the landmarks of its checkpoint so
   /// that pickLandmarks() excludes the same voxels as in an uninterrupted run).
   void setLandmarks(std::vector<Landmark> landmarks) {
     const UseGuard::Exclusive busy(use_);
     landmarks_ = std::move(landmarks);
+  }
+  /// Appends to the landmark list (pickLandmarks does).
+  void appendLandmarks(const std::vector<Landmark>& landmarks) {
+    const UseGuard::Exclusive busy(use_);
+    landmarks_.insert(landmarks_.end(), landmarks.begin(), landmarks.end());
   }
 
   /// Writes the octree: ".bt" OctoMap binary (max-likelihood free/occupied, viewable in
@@ -205,10 +203,10 @@ class OccupancyGrid {
 
   /// Thread model (docs/thread_model.md): readers (snapshot, counts, copies, and the Python
   /// bindings of state / log_odds) may run on several threads at once; a writer (carve,
-  /// carveWithOctomap, pickLandmarks, setLandmarks, and octree() and save(), which sync the
-  /// octree mirror although const) overlapping any other call from another thread throws
-  /// std::logic_error (UseGuard) instead of corrupting the grid. The per-voxel getters
-  /// (voxelState, state, logOdds) are not checked, for speed: hold useGuard() shared around
+  /// carveWithOctomap, setLandmarks, appendLandmarks (and so pickLandmarks), and octree() and
+  /// save(), which sync the octree mirror although const) overlapping any other call from another
+  /// thread throws std::logic_error (UseGuard) instead of corrupting the grid. The per-voxel
+  /// getters (voxelState, state, logOdds) are not checked, for speed: hold useGuard() shared around
   /// loops of them when another thread may carve.
   const UseGuard& useGuard() const { return use_; }
 

@@ -5,18 +5,16 @@
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
-#include <thread>
 #include <tuple>
-#include <unordered_set>
 
 #include "humanoid_nbv/core/check.h"
 #include "humanoid_nbv/core/timing.h"
 #include "humanoid_nbv/grid/distance_field.h"
+#include "humanoid_nbv/grid/landmark_picking.h"
 #include "humanoid_nbv/modeling/view_planner.h"
 #include "humanoid_nbv/nbv/evaluation.h"
 #include "humanoid_nbv/nbv/planner.h"
 #include "humanoid_nbv/render/visibility_counter.h"
-#include "humanoid_nbv/sensor/ray_caster.h"
 
 namespace hnbv {
 
@@ -123,128 +121,6 @@ const OptionTable<ModelingOptions>& ModelingOptions::table() {
 }
 
 void ModelingOptions::validate() const { table().validate(*this); }
-
-const OptionTable<ObservableOptions>& ObservableOptions::table() {
-  using O = ObservableOptions;
-  using R = OptionRange;
-  static const OptionTable<O> t = [] {
-    OptionTable<O> t("ObservableOptions", "observable",
-                     "Sampling of the camera space that defines the observable surface voxels "
-                     "(computeObservableSurface): the denominator of coverage_observable.");
-    t.real("position_spacing", &O::positionSpacing, "m", R::above(0),
-           "xy lattice spacing of the camera positions.")
-        .integer("heights", &O::heights, "", R::atLeast(1),
-                 "Camera heights, evenly over the NBV's [z_min, z_max].")
-        .real("reach", &O::reach, "m", R::atLeast(0),
-              "Camera positions within the ROI grown by this in x and y.")
-        .integer("points_per_voxel", &O::pointsPerVoxel, "", R::closed(1, 9),
-                 "Target points per voxel: 1 (its centre) or 9 (and its 8 octant centres).")
-        .check([](const O& o) {
-          requireArg(o.pointsPerVoxel == 1 || o.pointsPerVoxel == 9,
-                     "observable.points_per_voxel must be 1 or 9, got ", o.pointsPerVoxel);
-        });
-    return t;
-  }();
-  return t;
-}
-
-void ObservableOptions::validate() const { table().validate(*this); }
-
-std::vector<std::uint8_t> computeObservableSurface(const Scene& scene,
-                                                   const SurfaceGroundTruth& truth,
-                                                   const StereoCamera& camera,
-                                                   const NbvParameters& nbv,
-                                                   const ObservableOptions& options) {
-  options.validate();
-  camera.validate();
-  nbv.validate();
-  const RayCaster caster(scene, true);
-  const Eigen::Vector3i dims = truth.dims();
-  const double r = truth.resolution();
-  const Eigen::Vector3d origin = truth.origin();
-  const Eigen::Vector3d upper = origin + r * dims.cast<double>();
-
-  // Free-space test of camera positions: distance to the object's intersected voxels.
-  std::vector<VoxelState> states(truth.intersectedMask().size(), VoxelState::Free);
-  for (std::size_t i = 0; i < states.size(); ++i)
-    if (truth.intersectedMask()[i]) states[i] = VoxelState::Occupied;
-  const GridSnapshot solid(origin, r, dims, std::move(states));
-  const DistanceField field(solid, DistanceField::Obstacles::Occupied, false);
-
-  std::vector<Eigen::Vector3d> positions;
-  const Eigen::Vector2d centre = 0.5 * (origin.head<2>() + upper.head<2>());
-  const int hx = static_cast<int>(
-      std::ceil((0.5 * (upper.x() - origin.x()) + options.reach) / options.positionSpacing));
-  const int hy = static_cast<int>(
-      std::ceil((0.5 * (upper.y() - origin.y()) + options.reach) / options.positionSpacing));
-  for (int h = 0; h < options.heights; ++h) {
-    const double z = options.heights == 1
-                         ? 0.5 * (nbv.zMin + nbv.zMax)
-                         : nbv.zMin + (nbv.zMax - nbv.zMin) * h / (options.heights - 1);
-    for (int ix = -hx; ix <= hx; ++ix)
-      for (int iy = -hy; iy <= hy; ++iy) {
-        const Eigen::Vector3d c(centre.x() + ix * options.positionSpacing,
-                                centre.y() + iy * options.positionSpacing, z);
-        if (field.distance(c) < nbv.dMin) continue;
-        bool nearObstacle = false;
-        for (const ObstacleBox& o : scene.obstacles)
-          if (o.box.exteriorDistance(c) < nbv.dMin) nearObstacle = true;
-        if (nearObstacle) continue;
-        const Eigen::Vector3i v = solid.voxelOf(c);
-        if (solid.contains(v.x(), v.y(), v.z()) &&
-            !truth.exteriorMask()[solid.index(v.x(), v.y(), v.z())])
-          continue;  // enclosed by the object
-        positions.push_back(c);
-      }
-  }
-
-  const double vfov = camera.intrinsics.verticalFovDeg() * kPi / 180.0;
-  const double elevMin = nbv.pitchMin - 0.5 * vfov, elevMax = nbv.pitchMax + 0.5 * vfov;
-  const auto& surface = truth.voxels();
-  std::vector<std::uint8_t> resolved(surface.size(), 0);
-  std::vector<Eigen::Vector3d> offsets = {Eigen::Vector3d::Zero()};
-  if (options.pointsPerVoxel == 9)
-    for (int a : {-1, 1})
-      for (int b : {-1, 1})
-        for (int c : {-1, 1}) offsets.push_back(0.25 * r * Eigen::Vector3d(a, b, c));
-
-  auto work = [&](std::size_t begin, std::size_t end) {
-    for (const Eigen::Vector3d& c : positions) {
-      for (std::size_t s = begin; s < end; ++s) {
-        if (resolved[s]) continue;
-        const Eigen::Vector3i& v = surface[s];
-        const Eigen::Vector3d centreS = solid.center(v.x(), v.y(), v.z());
-        const double dist0 = (centreS - c).norm();
-        if (dist0 > camera.maxRange + r || dist0 < camera.minRange - r) continue;
-        for (const Eigen::Vector3d& off : offsets) {
-          const Eigen::Vector3d t = centreS + off;
-          Eigen::Vector3d d = t - c;
-          const double dist = d.norm();
-          if (dist < camera.minRange || dist > camera.maxRange) continue;
-          d /= dist;
-          const double elevation = std::atan2(-d.z(), d.head<2>().norm());
-          if (elevation < elevMin || elevation > elevMax) continue;
-          const RayHit hit = caster.cast(c, d, 0.0, dist + r);
-          if (hit.triangleId < 0) continue;
-          const Eigen::Vector3d p = c + (hit.distance + 1e-6) * d;
-          if (solid.voxelOf(p) == v) {
-            resolved[s] = 1;
-            break;
-          }
-        }
-      }
-    }
-  };
-  const std::size_t n = surface.size();
-  std::thread other(work, n / 2, n);
-  work(0, n / 2);
-  other.join();
-
-  std::vector<std::uint8_t> mask(truth.surfaceMask().size(), 0);
-  for (std::size_t s = 0; s < n; ++s)
-    if (resolved[s]) mask[solid.index(surface[s].x(), surface[s].y(), surface[s].z())] = 1;
-  return mask;
-}
 
 ModelingSession::ModelingSession(const Scene& scene, const RobotModel& robot,
                                  const StereoCamera& camera, const NbvParameters& nbv,
@@ -399,22 +275,7 @@ ViewRecord ModelingSession::step(const ModelingCallback& callback) {
   rec.seconds.sense = secondsSince(t0);
 
   // Landmarks seen again: earlier landmarks whose voxel holds an object point of this view.
-  {
-    std::unordered_set<std::int64_t> hitVoxels;
-    for (int i = 0; i < cloud.size(); ++i) {
-      if (cloud.triangleIds[i] < 0) continue;
-      const Eigen::Vector3d p = cloud.points.row(i).transpose();
-      const Eigen::Vector3d d = (p - cloud.origin).normalized();
-      const Eigen::Vector3d q = p + 1e-6 * d;
-      const Eigen::Vector3i vox =
-          ((q - grid_.origin()) / grid_.resolution()).array().floor().cast<int>();
-      if ((vox.array() >= 0).all() && (vox.array() < grid_.dims().array()).all())
-        hitVoxels.insert(grid_.index(vox.x(), vox.y(), vox.z()));
-    }
-    for (const Landmark& l : state_.landmarks)
-      if (hitVoxels.count(grid_.index(l.voxel.x(), l.voxel.y(), l.voxel.z())))
-        ++rec.landmarksVisible;
-  }
+  rec.landmarksVisible = landmarksHit(grid_, cloud, state_.landmarks);
 
   // Carve.
   report("carve");
@@ -429,10 +290,14 @@ ViewRecord ModelingSession::step(const ModelingCallback& callback) {
   t0 = Clock::now();
   // pmin_i (eq. 7) in the pixels that the visibility counter counts pv_i in: its render
   // intrinsics, not the sensor's (a 160×120 render of a 320×240 sensor has 1/4 the pixels).
-  const std::vector<Landmark> picked = grid_.pickLandmarks(
-      cloud, rec.achieved, renderOptions().renderIntrinsics(camera_.intrinsics),
-      options_.landmarksPerView, viewSeed(options_.seed, v, 1), v,
-      static_cast<int>(state_.landmarks.size()), options_.landmarkMinPixelsFraction);
+  LandmarkRequest request;
+  request.count = options_.landmarksPerView;
+  request.seed = viewSeed(options_.seed, v, 1);
+  request.viewIndex = v;
+  request.firstId = static_cast<int>(state_.landmarks.size());
+  request.pminFraction = options_.landmarkMinPixelsFraction;
+  const std::vector<Landmark> picked = pickLandmarks(
+      grid_, cloud, rec.achieved, renderOptions().renderIntrinsics(camera_.intrinsics), request);
   state_.landmarks.insert(state_.landmarks.end(), picked.begin(), picked.end());
   rec.landmarksPicked = static_cast<int>(picked.size());
   rec.landmarksTotal = static_cast<int>(state_.landmarks.size());
@@ -449,9 +314,7 @@ ViewRecord ModelingSession::step(const ModelingCallback& callback) {
   rec.surfaceCovered = truth_->coveredCount(snapshot);
   rec.coverageAll = truth_->size() > 0 ? double(rec.surfaceCovered) / double(truth_->size()) : 0;
   if (!observable_.empty()) {
-    const auto& st = snapshot.states();
-    for (std::size_t i = 0; i < observable_.size(); ++i)
-      if (observable_[i] && st[i] == VoxelState::Occupied) ++rec.observableCovered;
+    rec.observableCovered = coveredCount(observable_, snapshot);
     rec.coverageObservable =
         observableCount_ > 0 ? double(rec.observableCovered) / double(observableCount_) : 0;
   } else {

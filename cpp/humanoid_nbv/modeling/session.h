@@ -37,6 +37,7 @@
 #include "humanoid_nbv/core/use_guard.h"
 #include "humanoid_nbv/grid/ground_truth.h"
 #include "humanoid_nbv/grid/landmark.h"
+#include "humanoid_nbv/grid/observable_surface.h"
 #include "humanoid_nbv/grid/occupancy_grid.h"
 #include "humanoid_nbv/nbv/parameters.h"
 #include "humanoid_nbv/nbv/search.h"
@@ -57,7 +58,7 @@ struct ModelingOptions {
   double resolution = 0.1;  ///< grid voxel size, m
   double roiMargin = 0.5;   ///< ROI = object bounds grown by this on every side (z from 0), m
   int landmarksPerView = 10;
-  double landmarkMinPixelsFraction = 0.5;  ///< pmin fraction (OccupancyGrid::pickLandmarks)
+  double landmarkMinPixelsFraction = 0.5;  ///< pmin fraction (LandmarkRequest)
   /// View budget (views sensed), ≥ 1: keeps the house run under 3 minutes on 2 cores.
   int maxViews = 120;
   /// Stop once this fraction of the OBSERVABLE surface voxels is occupied (in (0, 1]); when no
@@ -204,40 +205,6 @@ struct ModelingEvent {
   const SearchProgress* search = nullptr;
 };
 using ModelingCallback = std::function<void(const ModelingEvent&)>;
-
-/// Observable surface voxels (see computeObservableSurface).
-struct ObservableOptions {
-  double positionSpacing = 1.0;  ///< m, xy lattice of camera positions
-  int heights = 3;               ///< camera heights, evenly over [zMin, zMax] of the NBV
-  double reach = 10.0;  ///< m, positions within the ROI grown by this in x, y (≤ maxRange)
-  /// Target points per voxel: its centre, then the centres of its 8 octants (9 in all).
-  int pointsPerVoxel = 9;
-  static const OptionTable<ObservableOptions>& table();
-  void validate() const;
-};
-
-/// Definition (exact): a surface voxel of `truth` is OBSERVABLE when, for at least one camera
-/// position c of the lattice below, the sensor ray from c to one of the voxel's target points
-/// (its centre or the centre of one of its octants) has its first hit in the scene (object,
-/// occluding obstacles, ground; RayCaster) inside that voxel, with
-///   - c on the xy lattice of spacing `positionSpacing` (aligned on the ROI's centre) over the
-///     ROI grown by `reach`, at `heights` heights spread evenly over [zMin, zMax];
-///   - c in free space: its distance to the nearest voxel intersected by the object (the
-///     truth's intersected mask; outside the ROI an upper bound) and to every occluding or
-///     non-occluding obstacle box at least d_min, and not inside the object's closed surface
-///     (ground truth exterior, or outside the ROI);
-///   - the hit's depth along the ray within [minRange, maxRange] of the stereo camera;
-///   - the ray's elevation (positive down) within [pitchMin − vfov/2, pitchMax + vfov/2]: some
-///     camera pitch in the NBV range puts it inside the image (the yaw is free, the roll 0).
-/// It is the set of voxels that a camera satisfying the NBV's constraints (eq. 1-4) could mark
-/// occupied; the robot's reachability is not checked. Returns a C-order mask over the truth's
-/// lattice (nx·ny·nz, 0/1). Cost: one ray per (position, unresolved voxel, target point);
-/// voxels resolved by an earlier position are not cast again.
-std::vector<std::uint8_t> computeObservableSurface(const Scene& scene,
-                                                   const SurfaceGroundTruth& truth,
-                                                   const StereoCamera& camera,
-                                                   const NbvParameters& nbv,
-                                                   const ObservableOptions& options = {});
 
 /// Thread model: one thread at a time. step(), run(), restore(), restoreFromFile() and
 /// setObservableMask() hold its UseGuard exclusively (a second thread calling any of them, or

@@ -12,6 +12,7 @@
 
 #include "humanoid_nbv/core/options.h"
 #include "humanoid_nbv/core/pose.h"
+#include "humanoid_nbv/grid/observable_surface.h"
 
 namespace hnbv {
 
@@ -143,6 +144,9 @@ struct NbvParameters {
   bool operator==(const NbvParameters& other) const;
   bool operator!=(const NbvParameters& other) const { return !(*this == other); }
   std::string toString() const;
+  /// Where a camera may stand under eq. 1-4 and d_min: [zMin, zMax], [pitchMin, pitchMax], dMin
+  /// (the camera space of the observable surface, grid/observable_surface.h).
+  CameraConstraints cameraConstraints() const { return {zMin, zMax, pitchMin, pitchMax, dMin}; }
 };
 
 }  // namespace hnbv

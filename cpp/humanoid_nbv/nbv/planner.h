@@ -8,7 +8,7 @@
 //   NbvSearchResult r = planner.plan(currentPose);
 //   // posture failed: planner.addForbidden(r.best); r = planner.plan(currentPose);
 // Landmarks' pmin_i (eq. 7) must be in the pixels the counter renders: pick them with
-// renderIntrinsics(sensor, render) (OccupancyGrid::pickLandmarks).
+// renderIntrinsics(sensor, render) (pickLandmarks, grid/landmark_picking.h).
 //
 // Thread model: not thread-safe (the counter may hold a GL context bound to the constructing
 // thread's use); use one planner per thread, or per process for GL backends.

@@ -8,7 +8,7 @@ import humanoid_nbv._core.sensor
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['DistanceField', 'GridSnapshot', 'Landmark', 'OccupancyGrid', 'SurfaceGroundTruth', 'VoxelState', 'coverage']
+__all__: list[str] = ['DistanceField', 'GridSnapshot', 'Landmark', 'ObservableOptions', 'OccupancyGrid', 'SurfaceGroundTruth', 'VoxelState', 'compute_observable_surface', 'coverage', 'pick_landmarks']
 class VoxelState:
     """
     Voxel state (uint8 values in snapshot arrays).
@@ -285,13 +285,6 @@ class OccupancyGrid:
         """
         Leaves of the synced OctoMap octree.
         """
-    def pick_landmarks(self, last_view: humanoid_nbv._core.sensor.PointCloud, view_pose: humanoid_nbv._core.core.CameraPose, intrinsics: humanoid_nbv._core.core.CameraIntrinsics, count: int, seed: int, view_index: int, first_id: int, pmin_fraction: float = 0.5) -> list[Landmark]:
-        """
-        `count` random OCCUPIED voxels (seeded) hit by the object points of last_view (call after carve),
-        excluding this grid's earlier landmarks; normal = mean source-triangle normal facing the camera;
-        pmin = max(1, pmin_fraction·(fx·r/Z)·(fy·r/Z)) with Z the voxel centre's depth in view_pose.
-        Also appended to `landmarks`.
-        """
     def require_contains(self, min: numpy.typing.ArrayLike, max: numpy.typing.ArrayLike) -> None:
         """
         Raises ValueError unless the box [min, max] (m) lies inside the ROI (below z = 0 ignored).
@@ -324,7 +317,7 @@ class OccupancyGrid:
     @property
     def landmarks(self) -> list[Landmark]:
         """
-        Every landmark picked by this grid (copies).
+        Every landmark picked on this grid (pick_landmarks), copies.
         """
     @property
     def num_voxels(self) -> int:
@@ -400,7 +393,112 @@ class SurfaceGroundTruth:
         """
         (N, 3) int surface voxel coordinates.
         """
+class ObservableOptions:
+    """
+    Sampling of the camera space that defines the observable surface voxels (computeObservableSurface): the denominator of coverage_observable.
+    
+    ObservableOptions(**fields): every field by keyword (validated); fields: position_spacing, heights, reach, points_per_voxel. to_dict()/from_dict(), to_toml()/from_toml() and pickling round-trip every field; see docs/configuration.md (section [observable]).
+    """
+    __hash__: typing.ClassVar[None] = None
+    section: typing.ClassVar[str] = 'observable'
+    @staticmethod
+    def fields() -> list:
+        """
+        The field table: name, kind, unit, range, choices, default, doc (table order).
+        """
+    @staticmethod
+    def from_dict(values: dict) -> ObservableOptions:
+        """
+        From a dict of fields (missing keys: defaults), validated.
+        """
+    @staticmethod
+    def from_toml(text: str) -> ObservableOptions:
+        """
+        From TOML text (its [section] table, or top-level keys).
+        """
+    def __copy__(self) -> ObservableOptions:
+        ...
+    def __deepcopy__(self, memo: typing.Any) -> ObservableOptions:
+        ...
+    def __eq__(self, arg0: ObservableOptions) -> bool:
+        ...
+    def __getstate__(self) -> dict:
+        ...
+    def __init__(self, **kwargs) -> None:
+        """
+        Defaults, with any field given by keyword (validated).
+        """
+    def __ne__(self, arg0: ObservableOptions) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: dict) -> None:
+        ...
+    def copy(self) -> ObservableOptions:
+        ...
+    def to_dict(self) -> dict:
+        """
+        Every field as a plain Python value (None for automatic choices).
+        """
+    def to_toml(self) -> str:
+        """
+        The [section] table of a parameter file (None fields as comments).
+        """
+    def update(self, values: dict) -> None:
+        """
+        Sets the given fields (validated; unchanged on error).
+        """
+    def validate(self) -> None:
+        """
+        Raises ValueError naming the first bad field.
+        """
+    @property
+    def heights(self) -> int:
+        """
+        Camera heights, evenly over the NBV's [z_min, z_max]. Range: ≥ 1. Default: 3.
+        """
+    @heights.setter
+    def heights(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def points_per_voxel(self) -> int:
+        """
+        Target points per voxel: 1 (its centre) or 9 (and its 8 octant centres). Range: in [1, 9]. Default: 9.
+        """
+    @points_per_voxel.setter
+    def points_per_voxel(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def position_spacing(self) -> float:
+        """
+        xy lattice spacing of the camera positions. Unit: m. Range: > 0. Default: 1.0.
+        """
+    @position_spacing.setter
+    def position_spacing(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def reach(self) -> float:
+        """
+        Camera positions within the ROI grown by this in x and y. Unit: m. Range: ≥ 0. Default: 1e+01.
+        """
+    @reach.setter
+    def reach(self, arg1: typing.Any) -> None:
+        ...
+def compute_observable_surface(scene: humanoid_nbv._core.scene.Scene, truth: SurfaceGroundTruth, camera: humanoid_nbv._core.sensor.StereoCamera, *, z_range: tuple[float, float], pitch_range: tuple[float, float], d_min: float, options: ObservableOptions = ...) -> numpy.typing.NDArray[numpy.uint8]:
+    """
+    Observable surface voxels (nx, ny, nz) uint8 mask over the truth's lattice (grid/observable_surface.h: first ray hit from a lattice of free camera positions at heights in z_range (m), within the stereo range and the elevations that a pitch in pitch_range (rad, positive down) puts in the image, at least d_min (m) from the object and obstacles): the NBV's constraints, e.g. z_range=(nbv.z_min, nbv.z_max).
+    """
 def coverage(object: humanoid_nbv._core.scene.TriangleMesh, grid: OccupancyGrid) -> float:
     """
     Surface coverage of `object` in `grid` (builds a SurfaceGroundTruth each call).
+    """
+def pick_landmarks(grid: OccupancyGrid, view: humanoid_nbv._core.sensor.PointCloud, view_pose: humanoid_nbv._core.core.CameraPose, intrinsics: humanoid_nbv._core.core.CameraIntrinsics, *, count: int, seed: int, view_index: int = 0, first_id: int | None = None, pmin_fraction: float = 0.5) -> list[Landmark]:
+    """
+    Landmarks (paper §II-C-1) of one carved view (grid/landmark_picking.h): `count` random OCCUPIED
+    voxels (seeded) hit by the object points of `view` (call after grid.carve(view)), excluding the
+    grid's earlier landmarks; normal = mean source-triangle normal facing the camera;
+    pmin = max(1, pmin_fraction·(fx·r/Z)·(fy·r/Z)·max(0.1, |N·u|)) with Z the voxel centre's depth in
+    view_pose. `intrinsics`: those of the visibility render (NbvPlanner.render_intrinsics), so that
+    pmin and the counted pixels share a unit. Ids from first_id (None: the grid's landmark count).
+    Appended to grid.landmarks and returned.
     """

@@ -12,7 +12,7 @@ import humanoid_nbv._core.sensor
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ModelingEvent', 'ModelingOptions', 'ModelingSession', 'ObservableOptions', 'PostureAttempt', 'SessionState', 'StageTimes', 'ViewRecord', 'compute_observable_surface', 'ring_poses', 'view_planner_names', 'view_seed']
+__all__: list[str] = ['ModelingEvent', 'ModelingOptions', 'ModelingSession', 'PostureAttempt', 'SessionState', 'StageTimes', 'ViewRecord', 'ring_poses', 'view_planner_names', 'view_seed']
 class ModelingOptions:
     """
     Settings of the modeling loop (paper §III-B): grid, landmarks, stop rules, visibility render and the extra NBV starts around and inside the object.
@@ -483,97 +483,6 @@ class ModelingEvent:
     @property
     def view(self) -> int:
         ...
-class ObservableOptions:
-    """
-    Sampling of the camera space that defines the observable surface voxels (computeObservableSurface): the denominator of coverage_observable.
-    
-    ObservableOptions(**fields): every field by keyword (validated); fields: position_spacing, heights, reach, points_per_voxel. to_dict()/from_dict(), to_toml()/from_toml() and pickling round-trip every field; see docs/configuration.md (section [observable]).
-    """
-    __hash__: typing.ClassVar[None] = None
-    section: typing.ClassVar[str] = 'observable'
-    @staticmethod
-    def fields() -> list:
-        """
-        The field table: name, kind, unit, range, choices, default, doc (table order).
-        """
-    @staticmethod
-    def from_dict(values: dict) -> ObservableOptions:
-        """
-        From a dict of fields (missing keys: defaults), validated.
-        """
-    @staticmethod
-    def from_toml(text: str) -> ObservableOptions:
-        """
-        From TOML text (its [section] table, or top-level keys).
-        """
-    def __copy__(self) -> ObservableOptions:
-        ...
-    def __deepcopy__(self, memo: typing.Any) -> ObservableOptions:
-        ...
-    def __eq__(self, arg0: ObservableOptions) -> bool:
-        ...
-    def __getstate__(self) -> dict:
-        ...
-    def __init__(self, **kwargs) -> None:
-        """
-        Defaults, with any field given by keyword (validated).
-        """
-    def __ne__(self, arg0: ObservableOptions) -> bool:
-        ...
-    def __repr__(self) -> str:
-        ...
-    def __setstate__(self, arg0: dict) -> None:
-        ...
-    def copy(self) -> ObservableOptions:
-        ...
-    def to_dict(self) -> dict:
-        """
-        Every field as a plain Python value (None for automatic choices).
-        """
-    def to_toml(self) -> str:
-        """
-        The [section] table of a parameter file (None fields as comments).
-        """
-    def update(self, values: dict) -> None:
-        """
-        Sets the given fields (validated; unchanged on error).
-        """
-    def validate(self) -> None:
-        """
-        Raises ValueError naming the first bad field.
-        """
-    @property
-    def heights(self) -> int:
-        """
-        Camera heights, evenly over the NBV's [z_min, z_max]. Range: ≥ 1. Default: 3.
-        """
-    @heights.setter
-    def heights(self, arg1: typing.Any) -> None:
-        ...
-    @property
-    def points_per_voxel(self) -> int:
-        """
-        Target points per voxel: 1 (its centre) or 9 (and its 8 octant centres). Range: in [1, 9]. Default: 9.
-        """
-    @points_per_voxel.setter
-    def points_per_voxel(self, arg1: typing.Any) -> None:
-        ...
-    @property
-    def position_spacing(self) -> float:
-        """
-        xy lattice spacing of the camera positions. Unit: m. Range: > 0. Default: 1.0.
-        """
-    @position_spacing.setter
-    def position_spacing(self, arg1: typing.Any) -> None:
-        ...
-    @property
-    def reach(self) -> float:
-        """
-        Camera positions within the ROI grown by this in x and y. Unit: m. Range: ≥ 0. Default: 1e+01.
-        """
-    @reach.setter
-    def reach(self, arg1: typing.Any) -> None:
-        ...
 class ModelingSession:
     """
     The modeling loop of §III-B. step() senses the next view from the achieved camera pose, carves,
@@ -676,10 +585,6 @@ class ModelingSession:
     @property
     def stop_reason(self) -> str:
         ...
-def compute_observable_surface(scene: humanoid_nbv._core.scene.Scene, truth: humanoid_nbv._core.grid.SurfaceGroundTruth, camera: humanoid_nbv._core.sensor.StereoCamera, nbv: humanoid_nbv._core.nbv.NbvParameters, options: ObservableOptions = ...) -> numpy.typing.NDArray[numpy.uint8]:
-    """
-    Observable surface voxels (nx, ny, nz) uint8 mask over the truth's lattice; see session.h for the exact definition (first ray hit from a lattice of camera positions satisfying the NBV's height, distance and pitch constraints).
-    """
 def ring_poses(scene: humanoid_nbv._core.scene.Scene, camera: humanoid_nbv._core.sensor.StereoCamera, nbv: humanoid_nbv._core.nbv.NbvParameters, count: int, azimuth0: float, camera_z: float, aim_z: float) -> list[humanoid_nbv._core.core.CameraPose]:
     """
     The baselines' ring: count poses from azimuth0 (rad) at camera_z (m, clamped to the height range) aimed at aim_z (m) on the object's axis (modeling/view_planner.h).

@@ -6,6 +6,8 @@
 #include <fstream>
 
 #include "humanoid_nbv/grid/ground_truth.h"
+#include "humanoid_nbv/grid/landmark_picking.h"
+#include "humanoid_nbv/grid/observable_surface.h"
 #include "humanoid_nbv/grid/occupancy_grid.h"
 #include "humanoid_nbv/sensor/stereo.h"
 
@@ -219,7 +221,10 @@ TEST(OccupancyGrid, LandmarksAreSeenOccupiedVoxelsWithOutwardNormals) {
   const PointCloud pc = f.sensor.capture(pose);
   f.grid.carve(pc);
   const auto k = f.sensor.camera().intrinsics;
-  const auto a = f.grid.pickLandmarks(pc, pose, k, 10, 42, 0, 0);
+  LandmarkRequest request;
+  request.count = 10;
+  request.seed = 42;
+  const auto a = pickLandmarks(f.grid, pc, pose, k, request);
   ASSERT_EQ(a.size(), 10u);
   for (std::size_t n = 0; n < a.size(); ++n) {
     EXPECT_EQ(a[n].id, int(n));
@@ -237,12 +242,69 @@ TEST(OccupancyGrid, LandmarksAreSeenOccupiedVoxelsWithOutwardNormals) {
   // Seeded; excludes voxels already taken.
   Fixture g;
   g.grid.carve(pc);
-  const auto same = g.grid.pickLandmarks(pc, pose, k, 10, 42, 0, 0);
+  const auto same = pickLandmarks(g.grid, pc, pose, k, request);
   for (std::size_t n = 0; n < a.size(); ++n) EXPECT_EQ(same[n].voxel, a[n].voxel);
-  const auto more = f.grid.pickLandmarks(pc, pose, k, 1000, 1, 1, 10);
+  LandmarkRequest rest;
+  rest.count = 1000;
+  rest.seed = 1;
+  rest.viewIndex = 1;
+  const auto more = pickLandmarks(f.grid, pc, pose, k, rest);
+  ASSERT_FALSE(more.empty());
+  EXPECT_EQ(more.front().id, 10);  // firstId unset: continues the grid's ids
+  EXPECT_EQ(more.front().viewIndex, 1);
   EXPECT_EQ(f.grid.landmarks().size(), 10u + more.size());
   for (const auto& m : more)
     for (const auto& l : a) EXPECT_NE(m.voxel, l.voxel);
+  // The same view sees every landmark it gave again; the opposite view none of them.
+  EXPECT_EQ(landmarksHit(f.grid, pc, f.grid.landmarks()), int(f.grid.landmarks().size()));
+  EXPECT_EQ(landmarksHit(f.grid, f.sensor.capture(axisView(0, -1)), f.grid.landmarks()), 0);
+  LandmarkRequest bad;
+  bad.count = -1;
+  EXPECT_THROW(pickLandmarks(f.grid, pc, pose, k, bad), std::invalid_argument);
+  bad.count = 1;
+  bad.pminFraction = 0.0;
+  EXPECT_THROW(pickLandmarks(f.grid, pc, pose, k, bad), std::invalid_argument);
+}
+
+TEST(ObservableSurface, CameraSpaceBoundsTheObservableVoxelsAndCoverageCountsThem) {
+  Fixture f;
+  const SurfaceGroundTruth truth(f.scene.object, f.grid);
+  const StereoCamera camera = smallCamera();
+  ObservableOptions options;
+  options.positionSpacing = 0.5;
+  options.heights = 2;
+  options.reach = 3.0;
+  CameraConstraints around{0.5, 1.5, -0.4, 0.8, 0.5};
+  const auto mask = computeObservableSurface(f.scene, truth, camera, around, options);
+  ASSERT_EQ(mask.size(), truth.surfaceMask().size());
+  std::int64_t observable = 0;
+  for (std::size_t i = 0; i < mask.size(); ++i) {
+    if (mask[i]) EXPECT_TRUE(truth.surfaceMask()[i]);
+    observable += mask[i];
+  }
+  // Cameras at 0.5-1.5 m around a box standing 0.53-1.33 m see all four sides; its top needs a
+  // pitch of about 0.2 rad down from 1.5 m: seen too. Its bottom face (0.53 m above the ground)
+  // is seen from 0.5 m looking up (pitch -0.4 with half the 25° fov).
+  EXPECT_GT(observable, truth.size() / 2);
+  // Cameras only far above the box looking level (pitch 0 ± half the fov) see no top face and
+  // none of the sides' lower voxels: fewer.
+  CameraConstraints high{3.5, 3.5, 0.0, 0.0, 0.5};
+  const auto highMask = computeObservableSurface(f.scene, truth, camera, high, options);
+  std::int64_t highCount = 0;
+  for (auto m : highMask) highCount += m;
+  EXPECT_LT(highCount, observable);
+  // Coverage: the observable voxels occupied after a view are at most those the view hit.
+  EXPECT_EQ(coveredCount(mask, f.grid.snapshot()), 0);
+  f.grid.carve(f.sensor.capture(axisView(0, +1)));
+  const GridSnapshot snap = f.grid.snapshot();
+  const std::int64_t covered = coveredCount(mask, snap);
+  EXPECT_GT(covered, 0);
+  EXPECT_LE(covered, truth.coveredCount(snap));
+  EXPECT_THROW(coveredCount(std::vector<std::uint8_t>(3, 1), snap), std::invalid_argument);
+  EXPECT_THROW(computeObservableSurface(f.scene, truth, camera, {1.5, 0.5, 0, 0, 0}, options),
+               std::invalid_argument);
+  EXPECT_THROW(computeObservableSurface(f.scene, truth, camera, {0.5, 1.5, 0, 0, -1}, options),
+               std::invalid_argument);
 }
 
 TEST(SurfaceGroundTruth, BoxSurfaceCountAndErrors) {

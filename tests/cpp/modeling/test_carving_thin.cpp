@@ -28,7 +28,7 @@ RingRun carveRing(double shadowDepth, bool frustumCheck) {
   ObservableOptions obs;
   obs.reach = 4.0;
   const std::vector<std::uint8_t> observable =
-      computeObservableSurface(scene, truth, camera, NbvParameters(), obs);
+      computeObservableSurface(scene, truth, camera, NbvParameters().cameraConstraints(), obs);
   const StereoSensor sensor(scene, camera);
   RingRun out;
   for (std::uint8_t m : observable) out.observable += m;

@@ -7,6 +7,7 @@
 #include "humanoid_nbv/core/camera_intrinsics.h"
 #include "humanoid_nbv/core/pose.h"
 #include "humanoid_nbv/grid/landmark.h"
+#include "humanoid_nbv/grid/landmark_picking.h"
 #include "humanoid_nbv/grid/occupancy_grid.h"
 #include "humanoid_nbv/grid/snapshot.h"
 #include "humanoid_nbv/scene/scene.h"
@@ -105,7 +106,7 @@ inline CarvedHouse carvedHouse(double r = 0.1) {
   const PointCloud cloud = sensor.capture(view, 1);
   grid.carve(cloud);
   CarvedHouse h;
-  h.landmarks = grid.pickLandmarks(cloud, view, camera.intrinsics, 10, 1, 0, 0);
+  h.landmarks = pickLandmarks(grid, cloud, view, camera.intrinsics, {/*count=*/10, /*seed=*/1});
   h.snapshot = grid.snapshot();
   h.intrinsics = camera.intrinsics;
   return h;
