@@ -60,6 +60,7 @@ def test_intrinsics_project_inverts_ray_direction_or_refuse(w, h, fx, fy, cx, cy
     except ValueError:
         return
     assert k.width > 0 and k.height > 0 and k.fx > 0 and k.fy > 0
+    assert 0 < k.horizontal_fov_deg < 180 and 0 < k.vertical_fov_deg < 180
     try:
         uv = k.project(point)
     except ValueError:

@@ -50,6 +50,12 @@ void CameraIntrinsics::validate() const {
   requireArg(std::isfinite(fx) && fx > 0.0, "fx must be positive, got ", fx);
   requireArg(std::isfinite(fy) && fy > 0.0, "fy must be positive, got ", fy);
   requireArg(std::isfinite(cx) && std::isfinite(cy), "principal point must be finite");
+  // A focal length so small that the field of view rounds to 180° (fx = 2.2e-308 px: width/fx
+  // overflows to inf) makes every ray direction and frustum bound infinite downstream.
+  requireArg(horizontalFovDeg() < 180.0, "fx = ", fx, " px is too small for a ", width,
+             " px wide image: its horizontal field of view must be below 180 degrees");
+  requireArg(verticalFovDeg() < 180.0, "fy = ", fy, " px is too small for a ", height,
+             " px high image: its vertical field of view must be below 180 degrees");
 }
 
 std::string CameraIntrinsics::toString() const {

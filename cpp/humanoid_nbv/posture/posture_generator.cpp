@@ -331,8 +331,7 @@ PostureResult PostureGenerator::solve(const CameraPose& target,
   return run(target, &start);
 }
 
-void PostureGenerator::configure(Ipopt::IpoptApplication& app, PostureTnlp& tnlp,
-                                 double timeLimit) const {
+void PostureGenerator::configure(Ipopt::IpoptApplication& app, PostureTnlp& tnlp) const {
   auto opts = app.Options();
   opts->SetIntegerValue("print_level", 0);
   opts->SetStringValue("sb", "yes");
@@ -349,7 +348,10 @@ void PostureGenerator::configure(Ipopt::IpoptApplication& app, PostureTnlp& tnlp
   opts->SetStringValue("mu_strategy", "monotone");
   opts->SetNumericValue("mu_init", 1e-4);
   opts->SetIntegerValue("max_iter", options_.maxIterations);
-  opts->SetNumericValue("max_cpu_time", timeLimit);
+  // No max_cpu_time: Ipopt 3.11 measures it as the CPU time of the whole process, so other
+  // threads' work (a search, another solve's presolve) ends a solve early and makes its answer
+  // depend on what else runs. The time limit is the TNLP's wall clock (intermediate_callback),
+  // counted from when the solve holds the Ipopt lock.
   opts->SetNumericValue("tol", options_.solverTolerance);
   opts->SetNumericValue("compl_inf_tol", 1e-3);
   opts->SetNumericValue("constr_viol_tol", options_.constraintTolerance);
@@ -368,8 +370,8 @@ PostureResult PostureGenerator::run(const CameraPose& target, const Eigen::Vecto
   const UseGuard::Shared reading(use_);  // no setter meanwhile
   // The whole solve is serialised, and its time budget starts once it holds the lock: a solve
   // that waited for another thread's would otherwise spend its 0.4 s waiting and fail on the
-  // time limit, and Ipopt 3.11's max_cpu_time is the process's CPU time, which other threads'
-  // presolves would consume (4 threads: 16 of 144 answers differed from the sequential ones).
+  // time limit (4 threads: 16 of 144 answers differed from the sequential ones). Ipopt's
+  // max_cpu_time, the process's CPU time, is not used at all (configure()).
   std::lock_guard<std::mutex> lock(ipoptSolveMutex());
   const auto t0 = Clock::now();
   requireArg(target.vector().allFinite(), "target camera pose must be finite");
@@ -424,7 +426,7 @@ PostureResult PostureGenerator::run(const CameraPose& target, const Eigen::Vecto
       // (Under ipoptSolveMutex, taken by run().) No console journal: nothing reaches stdout (not
       // even the banner).
       Ipopt::SmartPtr<Ipopt::IpoptApplication> app = new Ipopt::IpoptApplication(false);
-      configure(*app, *tnlp, left);
+      configure(*app, *tnlp);
       status = app->Initialize();
       if (status == Ipopt::Solve_Succeeded)
         status = app->OptimizeTNLP(Ipopt::SmartPtr<Ipopt::TNLP>(Ipopt::GetRawPtr(tnlp)));

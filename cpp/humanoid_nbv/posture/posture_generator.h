@@ -117,7 +117,7 @@ class PostureGenerator {
 
  private:
   PostureResult run(const CameraPose& target, const Eigen::VectorXd* start) const;
-  void configure(Ipopt::IpoptApplication& app, PostureTnlp& tnlp, double timeLimit) const;
+  void configure(Ipopt::IpoptApplication& app, PostureTnlp& tnlp) const;
 
   RobotModel model_;
   PostureOptions options_;

@@ -69,8 +69,10 @@ const OptionTable<PostureOptions>& PostureOptions::table() {
               "Objective weight of the base roll and pitch.")
         .integer("max_iterations", &O::maxIterations, "", R::atLeast(1), "Ipopt max_iter.")
         .real("time_limit", &O::timeLimit, "s", R::above(0),
-              "Ipopt max_cpu_time and a wall clock; keep it well above a typical solve so that "
-              "a run does not depend on the machine's speed (max_iterations bounds the solve).")
+              "Wall clock of one solve, from when it holds the process-wide Ipopt lock (not "
+              "Ipopt's max_cpu_time, which counts every thread of the process); keep it well "
+              "above a typical solve so that a run does not depend on the machine's speed "
+              "(max_iterations bounds the solve).")
         .real("solver_tolerance", &O::solverTolerance, "", R::above(0),
               "Ipopt tol (optimality, scaled).")
         .choice(

@@ -66,8 +66,9 @@ struct PostureOptions {
   double maxBaseTilt = 1.0;                        ///< rad, bound on base roll and pitch
   double tiltWeight = 1.0;                         ///< objective weight of base roll/pitch
   int maxIterations = 300;                         ///< Ipopt max_iter
-  /// s, Ipopt max_cpu_time and a wall clock: well above a typical solve (a few tenths of a
-  /// second), so that a modeling run does not depend on the machine's speed.
+  /// s, wall clock of one solve from when it holds the Ipopt lock (not Ipopt's max_cpu_time,
+  /// which counts the CPU time of every thread of the process): well above a typical solve (a
+  /// few tenths of a second), so that a modeling run does not depend on the machine's speed.
   double timeLimit = 10.0;
   double solverTolerance = 1e-2;  ///< Ipopt tol (optimality, scaled)
   /// Ipopt's Hessian of the Lagrangian: limited-memory BFGS (default), or the objective's own

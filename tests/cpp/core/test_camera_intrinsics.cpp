@@ -60,4 +60,15 @@ TEST(CameraIntrinsics, RejectsBadInput) {
   EXPECT_THROW(CameraIntrinsics::fromHorizontalFov(25.0, 0, 240), std::invalid_argument);
   CameraIntrinsics k;
   EXPECT_THROW(k.validate(), std::invalid_argument);  // fx = 0
+  // Focal lengths so small that the field of view is 180° (issue 18: 2.2e-308 was accepted).
+  CameraIntrinsics tiny = CameraIntrinsics::fromHorizontalFov(25.0, 320, 240);
+  tiny.validate();
+  tiny.fx = 2.2e-308;
+  EXPECT_THROW(tiny.validate(), std::invalid_argument);
+  tiny.fx = 1e-300;  // 160 / fx is finite, its arctangent rounds to 90°
+  EXPECT_THROW(tiny.validate(), std::invalid_argument);
+  tiny.fx = 1e-3;  // 179.9986°: wide, but finite rays
+  tiny.validate();
+  tiny.fy = 1e-310;
+  EXPECT_THROW(tiny.validate(), std::invalid_argument);
 }
