@@ -184,6 +184,15 @@ makes the desired pose forbidden and the search runs again). Deterministic for a
           },
           py::arg("callback") = py::none(),
           "Senses one view and plans the next; callback(ModelingEvent) reports progress.")
+      .def(
+          "set_start_executor",
+          [](ModelingSession& s, std::shared_ptr<StartExecutor> executor) {
+            s.setStartExecutor(std::move(executor));
+          },
+          py::arg("executor"), py::keep_alive<1, 2>(),
+          "Where each NBV search's starts run (nbv.StartExecutor, e.g. "
+          "humanoid_nbv.pool.PlanningPool; None: this process). Same results either way.")
+      .def_property_readonly("start_executor", &ModelingSession::startExecutor)
       .def_property_readonly("finished", &ModelingSession::finished)
       .def_property_readonly("stop_reason", &ModelingSession::stopReason)
       .def_property_readonly("state", &ModelingSession::state, "a copy of the SessionState")

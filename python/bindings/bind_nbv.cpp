@@ -11,6 +11,7 @@
 #include "humanoid_nbv/grid/occupancy_grid.h"
 #include "humanoid_nbv/nbv/evaluation.h"
 #include "humanoid_nbv/nbv/landscape.h"
+#include "humanoid_nbv/nbv/parallel_starts.h"
 #include "humanoid_nbv/nbv/parameters.h"
 #include "humanoid_nbv/nbv/planner.h"
 #include "humanoid_nbv/nbv/search.h"
@@ -177,6 +178,40 @@ Landmark landmarkFromTuple(const py::handle& h) {
   return l;
 }
 
+/// StartExecutor implemented in Python (humanoid_nbv.pool.PlanningPool): run_starts(planner,
+/// parameters, starts, done) -> list of StartOutcome. The planner is passed by reference (it is
+/// the caller's; do not keep it beyond the call).
+class PyStartExecutor : public StartExecutor {
+ public:
+  std::vector<StartOutcome> runStarts(const NbvPlanner& planner, const NbvParameters& parameters,
+                                      const std::vector<CameraPose>& starts,
+                                      const StartDone& done) override {
+    const NbvPlanner* p = &planner;  // a pointer: passed to Python by reference, not copied
+    PYBIND11_OVERRIDE_PURE_NAME(std::vector<StartOutcome>, StartExecutor, "run_starts", runStarts,
+                                p, parameters, starts, done);
+  }
+};
+
+py::tuple startResultState(const StartResult& s) {
+  return py::make_tuple(s.start.vector(), s.best.vector(), s.bestWrapped.vector(), s.value, s.runs,
+                        s.evaluations, s.converged, s.stopReason, s.seconds);
+}
+
+StartResult startResultFromState(const py::tuple& t) {
+  requireArg(t.size() == 9, "StartResult state must have 9 entries, got ", t.size());
+  StartResult s;
+  s.start = CameraPose::fromVector(t[0].cast<Vector6d>());
+  s.best = CameraPose::fromVector(t[1].cast<Vector6d>());
+  s.bestWrapped = CameraPose::fromVector(t[2].cast<Vector6d>());
+  s.value = t[3].cast<double>();
+  s.runs = t[4].cast<int>();
+  s.evaluations = t[5].cast<std::int64_t>();
+  s.converged = t[6].cast<bool>();
+  s.stopReason = t[7].cast<std::string>();
+  s.seconds = t[8].cast<double>();
+  return s;
+}
+
 }  // namespace
 
 void bind_nbv(py::module_ m) {
@@ -340,12 +375,15 @@ The counter and the distance field are kept alive by this object. The value give
       .def_readonly("converged", &StartResult::converged, "Two successive runs agreed.")
       .def_readonly("stop_reason", &StartResult::stopReason, "NLopt result of the last run.")
       .def_readonly("seconds", &StartResult::seconds)
-      .def("__repr__", [](const StartResult& s) {
-        return concat("StartResult(value=", s.value, ", runs=", s.runs,
-                      ", evaluations=", s.evaluations,
-                      ", converged=", s.converged ? "True" : "False", ", stop_reason='",
-                      s.stopReason, "', best=", s.bestWrapped.toString(), ")");
-      });
+      .def("__repr__",
+           [](const StartResult& s) {
+             return concat("StartResult(value=", s.value, ", runs=", s.runs,
+                           ", evaluations=", s.evaluations,
+                           ", converged=", s.converged ? "True" : "False", ", stop_reason='",
+                           s.stopReason, "', best=", s.bestWrapped.toString(), ")");
+           })
+      .def(py::pickle([](const StartResult& s) { return startResultState(s); },
+                      [](const py::tuple& t) { return startResultFromState(t); }));
 
   py::class_<SearchProgress>(m, "SearchProgress", "Given to the progress callback.")
       .def_readonly("start", &SearchProgress::start)
@@ -632,6 +670,82 @@ thread (per process for GL backends).
       "function `landscape` was computed with. Returns the refined range as a Landscape part "
       "(merge it). Fig. 3's pair refined both ways is monotone: before <= after everywhere. "
       "Releases the GIL.");
+
+  // --- Starts run elsewhere (nbv/parallel_starts.h; issue 20) -----------------------------------
+  py::class_<StartOutcome>(m, "StartOutcome",
+                           "What one start contributes to a search (nbv/parallel_starts.h): its "
+                           "StartResult, its best-so-far f_e after each evaluation (from +inf) and "
+                           "its non-finite evaluations. Picklable (worker processes send it).")
+      .def_readonly("result", &StartOutcome::result)
+      .def_property_readonly(
+          "history",
+          [](const StartOutcome& o) {
+            return py::array_t<double>(static_cast<py::ssize_t>(o.history.size()),
+                                       o.history.data());
+          },
+          "(E,) best guarded f_e after each of the start's evaluations.")
+      .def_readonly("non_finite_evaluations", &StartOutcome::nonFiniteEvaluations)
+      .def(py::pickle(
+          [](const StartOutcome& o) {
+            return py::make_tuple(startResultState(o.result), o.history, o.nonFiniteEvaluations);
+          },
+          [](const py::tuple& t) {
+            requireArg(t.size() == 3, "StartOutcome state must have 3 entries, got ", t.size());
+            StartOutcome o;
+            o.result = startResultFromState(t[0].cast<py::tuple>());
+            o.history = t[1].cast<std::vector<double>>();
+            o.nonFiniteEvaluations = t[2].cast<std::int64_t>();
+            return o;
+          }));
+
+  py::class_<StartExecutor, PyStartExecutor, std::shared_ptr<StartExecutor>>(m, "StartExecutor",
+                                                                             R"doc(
+Runs the starts of one NBV search (nbv/parallel_starts.h). Subclass it in Python and override
+run_starts(planner, parameters, starts, done) -> list of StartOutcome (one per start, in start
+order: run_start(planner', parameters, start) on a planner' equal to `planner`); call
+done(index, outcome) as each start finishes (done may be None). Raise on any error: the
+search raises it. humanoid_nbv.pool.PlanningPool is the worker-process implementation.
+)doc")
+      .def(py::init<>())
+      .def("run_starts", &StartExecutor::runStarts, py::arg("planner"), py::arg("parameters"),
+           py::arg("starts"), py::arg("done"));
+
+  py::class_<SerialStartExecutor, StartExecutor, std::shared_ptr<SerialStartExecutor>>(
+      m, "SerialStartExecutor", "Every start in this process, in order (the reference executor).")
+      .def(py::init<>());
+
+  m.def(
+      "run_start",
+      [](NbvPlanner& planner, const NbvParameters& parameters, const CameraPose& start) {
+        py::gil_scoped_release release;
+        return runStart(planner, parameters, start);
+      },
+      py::arg("planner"), py::arg("parameters"), py::arg("start"),
+      "One start of a search: the restart loop from `start` on the planner's evaluation "
+      "function, with `parameters` (planner.parameters_at(current)) installed for the call; "
+      "depends on nothing else. Releases the GIL.");
+  m.def(
+      "combine_starts",
+      [](EvaluationFunction& f, const NbvParameters& parameters, std::vector<StartOutcome> outcomes,
+         double seconds) {
+        py::gil_scoped_release release;
+        return combineStarts(f, parameters, std::move(outcomes), seconds);
+      },
+      py::arg("f"), py::arg("parameters"), py::arg("outcomes"), py::arg("seconds") = 0.0,
+      "The search's NbvSearchResult from its starts' outcomes in start order (first start of "
+      "the lowest value wins; its breakdown is one evaluation of f).");
+  m.def(
+      "plan_with_executor",
+      [](NbvPlanner& planner, StartExecutor& executor, const CameraPose& current,
+         const py::object& progress) {
+        SearchProgressCallback cb = wrapProgress(progress);
+        py::gil_scoped_release release;
+        return planWithExecutor(planner, executor, current, cb);
+      },
+      py::arg("planner"), py::arg("executor"), py::arg("current"), py::kw_only(),
+      py::arg("progress") = py::none(),
+      "planner.plan(current) with the starts run by `executor`: the same result for every "
+      "executor; progress(SearchProgress) after each finished start. Releases the GIL.");
 }
 
 }  // namespace hnbv::python

@@ -51,6 +51,10 @@ def _cmd_model(args: argparse.Namespace) -> int:
         config.modeling["max_views"] = args.max_views
     if args.backend is not None:
         config.modeling["backend"] = args.backend
+    if args.workers is not None:
+        if args.workers < 0:
+            raise CliError(f"--workers must be >= 0 (0: one per core), got {args.workers}")
+        config.modeling["workers"] = args.workers
     out = args.out or f"runs/{Path(args.scene).stem}"
     # Build once up front so that bad input fails before any file is written.
     modeling.build_session(config)
@@ -238,6 +242,13 @@ range and default: docs/configuration.md), e.g. params.toml:
         default=None,
         choices=["auto", *backends],
         help="visibility counter for N_uv (default auto: GL, else the exact CPU ray cast)",
+    )
+    model.add_argument(
+        "--workers",
+        type=int,
+        default=None,
+        help="worker processes of each NBV search, one GL context each (default 0: one per "
+        "core; 1: none); the views are the same for any count",
     )
     model.add_argument(
         "--resume", action="store_true", help="continue the run in --out from its last view"

@@ -171,6 +171,19 @@ def _isolate_gl(backend: str) -> None:
             print(f"humanoid-nbv: warning: {warning}", file=sys.stderr)
 
 
+def _planning_pool(session: ModelingSession, modeling: Mapping[str, Any]) -> Any:
+    """The worker pool of modeling.workers (issue 20: the starts of each NBV search on that many
+    processes, same result), attached to the session; None for 1 worker or a baseline planner."""
+    from .pool import PlanningPool, resolve_workers
+
+    workers = resolve_workers(int(modeling["workers"]))
+    if workers <= 1 or str(modeling["planner"]) != "nbv":
+        return None
+    pool = PlanningPool(workers)
+    session.set_start_executor(pool)
+    return pool
+
+
 def run_modeling(
     config: RunConfig,
     out: str | os.PathLike[str],
@@ -192,7 +205,13 @@ def run_modeling(
     session = build_session(config)
     full = config.to_dict()
     _isolate_gl(str(full["modeling"]["backend"]))
-    config_key = hashlib.sha256(json.dumps(full, sort_keys=True).encode()).hexdigest()
+    # modeling.workers changes where the NBV starts run, not the result: not in the key, so a
+    # run resumes with any worker count.
+    keyed = {**full, "modeling": {k: v for k, v in full["modeling"].items() if k != "workers"}}
+    config_key = hashlib.sha256(json.dumps(keyed, sort_keys=True).encode()).hexdigest()
+    # Started now (after the GL probe, whose HNBV_GL_DISABLE they inherit), so that their
+    # start-up overlaps the observable surface.
+    planning_pool = _planning_pool(session, full["modeling"])
 
     t0 = time.perf_counter()
     mask, cached = observable_mask(session, full["observable"])
@@ -350,6 +369,9 @@ def run_modeling(
             if after_view is not None:
                 after_view(view)
     finally:
+        if planning_pool is not None:
+            session.set_start_executor(None)
+            planning_pool.close()
         if nbv_bar is not None:
             nbv_bar.close()
         bar.close()

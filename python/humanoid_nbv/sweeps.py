@@ -215,6 +215,7 @@ def task_key(
     from . import __version__
 
     name = task if isinstance(task, str) else _task_name(task)
+    options = _without_workers(options)
     blob = json.dumps(
         {
             "task": name,
@@ -228,6 +229,34 @@ def task_key(
         allow_nan=True,
     )
     return hashlib.sha256(blob.encode()).hexdigest()[:24]
+
+
+def _without_workers(options: Mapping[str, Any] | None) -> dict[str, Any]:
+    """`options` without modeling.workers: the worker count changes where a run's NBV starts
+    run, never its outcome (issue 20), so it is no part of a task's identity."""
+    out = dict(options or {})
+    if isinstance(out.get("modeling"), Mapping) and "workers" in out["modeling"]:
+        out["modeling"] = {k: v for k, v in out["modeling"].items() if k != "workers"}
+    return out
+
+
+def sweep_schedule(
+    options: Mapping[str, Any] | None, runs: int, cores: int | None = None
+) -> tuple[int, int]:
+    """(processes, workers per run) of a sweep of `runs` runs on `cores` cores (default: this
+    process's): each run uses modeling.workers processes for its NBV searches, so the sweep runs
+    cores // workers runs at once. Without modeling.workers in `options`, whole runs fill the
+    cores first (1 worker each, no pool) and the cores left over when fewer runs than cores
+    remain go to the runs' pools: 1 run on 2 cores → 1 process with 2 workers."""
+    from .pool import available_cores, resolve_workers
+
+    cores = available_cores() if cores is None else max(1, int(cores))
+    modeling = dict((options or {}).get("modeling") or {})
+    if "workers" in modeling:
+        workers = resolve_workers(int(modeling["workers"]))
+    else:
+        workers = max(1, cores // max(1, min(runs, cores)))
+    return max(1, min(max(runs, 1), cores // workers)), workers
 
 
 def default_executor(max_workers: int | None = None) -> _cf.ProcessPoolExecutor:
@@ -324,8 +353,16 @@ def sweep(
             pending[key] = (p, s, seed)
 
     own_executor = executor is None and bool(pending)
+    # Each run_task run holds modeling.workers processes (issue 20): size the pool to the cores.
+    processes, workers = sweep_schedule(options, len(pending))
+    run_options = options
+    if task is run_task:
+        run_options = {
+            **options,
+            "modeling": {**dict(options.get("modeling", {})), "workers": workers},
+        }
     if own_executor:
-        executor = default_executor(min(len(pending), os.cpu_count() or 1))
+        executor = default_executor(processes)
     bar = None
     if progress:
         bar = tqdm_class()(
@@ -333,7 +370,7 @@ def sweep(
         )
     try:
         futures = {
-            executor.submit(task, p, s, seed, options): key  # type: ignore[union-attr]
+            executor.submit(task, p, s, seed, run_options): key  # type: ignore[union-attr]
             for key, (p, s, seed) in pending.items()
         }
         for future in _cf.as_completed(futures):

@@ -100,6 +100,9 @@ const OptionTable<ModelingOptions>& ModelingOptions::table() {
                  "Views per ring of the ring/ring2 baselines (and the oracle's ring2 poses).")
         .integer("oracle_candidates", &O::oracleCandidates, "", R::closed(1, 1024),
                  "Candidate views the oracle scores per view.")
+        .integer("workers", &O::workers, "", R::closed(0, 64),
+                 "Worker processes of each NBV search, one GL context each (0: one per core; "
+                 "1: none, the search runs in the run's process); same result for any count.")
         .seed("seed", &O::seed, "Session seed: every random draw derives from it (viewSeed).")
         .optionalPose("initial_pose", &O::initialPose,
                       "First camera pose; None: the half-sitting robot on the object's -y side.")
@@ -546,8 +549,12 @@ ViewRecord ModelingSession::step(const ModelingCallback& callback) {
   for (int attempt = 0; attempt < options_.maxPostureAttempts; ++attempt) {
     report("nbv", attempt);
     t0 = Clock::now();
+    const SearchProgressCallback progress = [&](const SearchProgress& p) {
+      report("nbv", attempt, &p);
+    };
     const NbvSearchResult nbvResult =
-        planner.plan(rec.achieved, [&](const SearchProgress& p) { report("nbv", attempt, &p); });
+        executor_ ? planWithExecutor(planner, *executor_, rec.achieved, progress)
+                  : planner.plan(rec.achieved, progress);
     const double nbvSeconds = secondsSince(t0);
     rec.seconds.nbv += nbvSeconds;
 
@@ -578,6 +585,11 @@ ViewRecord ModelingSession::step(const ModelingCallback& callback) {
   }
   finish("posture_failed");
   return rec;
+}
+
+void ModelingSession::setStartExecutor(std::shared_ptr<StartExecutor> executor) {
+  const UseGuard::Exclusive busy(use_);
+  executor_ = std::move(executor);
 }
 
 RenderOptions ModelingSession::renderOptions() const {

@@ -38,6 +38,7 @@
 #include "humanoid_nbv/grid/ground_truth.h"
 #include "humanoid_nbv/grid/landmark.h"
 #include "humanoid_nbv/grid/occupancy_grid.h"
+#include "humanoid_nbv/nbv/parallel_starts.h"
 #include "humanoid_nbv/nbv/parameters.h"
 #include "humanoid_nbv/nbv/search.h"
 #include "humanoid_nbv/nbv/start_patterns.h"
@@ -114,6 +115,12 @@ struct ModelingOptions {
   std::string planner = "nbv";
   int ringViews = 8;          ///< views per ring of "ring"/"ring2" (and the oracle's ring2 poses)
   int oracleCandidates = 32;  ///< candidate views the oracle scores per view (ring2 + random)
+  /// Worker processes of each NBV search (issue 20): its starts are spread over them, each with
+  /// its own GL context, and the result is the same for every count. 0 = one per core (the
+  /// default); 1 = no pool, the search runs in this process. The pool is the Python package's
+  /// (humanoid_nbv.pool.PlanningPool, attached by run_modeling through setStartExecutor): a
+  /// session used from C++ alone runs its searches in its own process whatever this says.
+  int workers = 0;
   std::uint64_t seed = 1;
   /// First camera pose. Empty: the default of defaultInitialPose().
   std::optional<CameraPose> initialPose;
@@ -307,6 +314,11 @@ class ModelingSession {
   /// Why backend "auto" did not use GL, and what it used instead ("" when it did, or for any
   /// other backend): the GL→ray-cast fallback is explicit, never silent.
   const std::string& backendFallback() const { return backendFallback_; }
+  /// Where the starts of each NBV search run (nbv/parallel_starts.h; e.g. the Python worker
+  /// pool of ModelingOptions.workers): null (the default) runs them in this process. The
+  /// result is the same either way.
+  void setStartExecutor(std::shared_ptr<StartExecutor> executor);
+  const std::shared_ptr<StartExecutor>& startExecutor() const { return executor_; }
 
  private:
   Scene scene_;
@@ -324,7 +336,8 @@ class ModelingSession {
   std::string backendUsed_;
   std::vector<WorldStart> starts_;  ///< the object-centred start pattern (nbv/start_patterns.h)
   std::string backendFallback_;
-  UseGuard use_{"ModelingSession"};  // step / restore exclusive; saveGrid / gridCopy shared
+  std::shared_ptr<StartExecutor> executor_;  ///< null: the NBV starts run in this process
+  UseGuard use_{"ModelingSession"};          // step / restore exclusive; saveGrid / gridCopy shared
 };
 
 }  // namespace hnbv

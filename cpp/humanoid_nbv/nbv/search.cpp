@@ -259,6 +259,55 @@ NbvSearchResult searchNextBestView(EvaluationFunction& f, const CameraPose& curr
   return searchNextBestView(f, current, p, progress);
 }
 
+StartResult searchFromStart(EvaluationFunction& f, const CameraPose& start, const NbvParameters& p,
+                            std::vector<double>* history, const StartRunCallback& afterRun) {
+  const auto ts = Clock::now();
+  StartResult sr;
+  sr.start = start;
+  sr.value = std::numeric_limits<double>::infinity();
+  CameraPose from = start;
+  for (int run = 0; run <= p.maxRestarts; ++run) {
+    const LocalRunResult lr =
+        runLocalSearch(f, from, p, {true, true, true, true, true, true}, history);
+    sr.runs = run + 1;
+    sr.evaluations += lr.evaluations;
+    sr.stopReason = lr.stopReason;
+    const bool agree = run > 0 && posesAgree(lr.best, from, p);
+    if (lr.value <= sr.value) {
+      sr.value = lr.value;
+      sr.best = lr.best;
+    }
+    if (afterRun) afterRun(run, sr);
+    if (agree) {
+      sr.converged = true;
+      break;
+    }
+    from = lr.best;  // restart from the optimum just found (§II-E)
+  }
+  sr.bestWrapped = sr.best.wrapped();  // sr.best stays the pose the loop restarted from
+  sr.seconds = secondsSince(ts);
+  return sr;
+}
+
+void finishSearch(EvaluationFunction& f, const NbvParameters& p, NbvSearchResult& result) {
+  // The winner: the first start of the lowest value (start order decides ties), so the result
+  // depends only on the starts' own results, however they were computed (nbv/parallel_starts.h).
+  std::size_t winner = 0;
+  for (std::size_t s = 1; s < result.starts.size(); ++s)
+    if (result.starts[s].value < result.starts[winner].value) winner = s;
+  if (p.method != NbvMethod::RandomSampling) {
+    const StartResult& w = result.starts[winner];
+    result.stopReason =
+        concat(toString(p.method), ": best of ", result.starts.size(), " starts is start ", winner,
+               w.converged ? concat(", two successive runs agreed after ", w.runs, " runs")
+                           : concat(", max_restarts reached (", w.runs, " runs)"),
+               "; its last run stopped on ", w.stopReason);
+  }
+  // The winner's breakdown (one more evaluation, so that every term is reported exactly).
+  result.best = result.starts[winner].bestWrapped;
+  result.breakdown = f.evaluate(result.best);
+}
+
 NbvSearchResult searchNextBestView(EvaluationFunction& f, const CameraPose& current,
                                    const NbvParameters& p, const SearchProgressCallback& progress) {
   p.validate();
@@ -273,55 +322,21 @@ NbvSearchResult searchNextBestView(EvaluationFunction& f, const CameraPose& curr
     const std::vector<CameraPose> starts = startingPoses(current, p);
     double bestValue = std::numeric_limits<double>::infinity();
     CameraPose best = current;
-    int bestStart = -1;
     for (std::size_t s = 0; s < starts.size(); ++s) {
-      const auto ts = Clock::now();
-      StartResult sr;
-      sr.start = starts[s];
-      sr.value = std::numeric_limits<double>::infinity();
-      CameraPose from = starts[s];
-      for (int run = 0; run <= p.maxRestarts; ++run) {
-        const LocalRunResult lr =
-            runLocalSearch(f, from, p, {true, true, true, true, true, true}, &result.history);
-        sr.runs = run + 1;
-        sr.evaluations += lr.evaluations;
-        sr.stopReason = lr.stopReason;
-        const bool agree = run > 0 && posesAgree(lr.best, from, p);
-        if (lr.value <= sr.value) {
-          sr.value = lr.value;
-          sr.best = lr.best;
-        }
-        if (sr.value < bestValue) {
-          bestValue = sr.value;
-          best = sr.best;
-          bestStart = static_cast<int>(s);
-        }
-        if (progress)
-          progress({static_cast<int>(s), static_cast<int>(starts.size()), run,
-                    f.evaluations() - evaluations0, bestValue, best.wrapped(), secondsSince(t0)});
-        if (agree) {
-          sr.converged = true;
-          break;
-        }
-        from = lr.best;  // restart from the optimum just found (§II-E)
-      }
-      sr.bestWrapped = sr.best.wrapped();  // sr.best stays the pose the loop restarted from
-      sr.seconds = secondsSince(ts);
-      result.starts.push_back(sr);
+      result.starts.push_back(
+          searchFromStart(f, starts[s], p, &result.history, [&](int run, const StartResult& sr) {
+            if (sr.value < bestValue) {
+              bestValue = sr.value;
+              best = sr.best;
+            }
+            if (progress)
+              progress({static_cast<int>(s), static_cast<int>(starts.size()), run,
+                        f.evaluations() - evaluations0, bestValue, best.wrapped(),
+                        secondsSince(t0)});
+          }));
     }
-    const StartResult& w = result.starts[static_cast<std::size_t>(bestStart)];
-    result.stopReason =
-        concat(toString(p.method), ": best of ", starts.size(), " starts is start ", bestStart,
-               w.converged ? concat(", two successive runs agreed after ", w.runs, " runs")
-                           : concat(", max_restarts reached (", w.runs, " runs)"),
-               "; its last run stopped on ", w.stopReason);
   }
-  // The winner's breakdown (one more evaluation, so that every term is reported exactly).
-  std::size_t winner = 0;
-  for (std::size_t s = 1; s < result.starts.size(); ++s)
-    if (result.starts[s].value < result.starts[winner].value) winner = s;
-  result.best = result.starts[winner].bestWrapped;
-  result.breakdown = f.evaluate(result.best);
+  finishSearch(f, p, result);
   result.evaluations = f.evaluations() - evaluations0;
   result.nonFiniteEvaluations = f.nonFiniteEvaluations() - nonFinite0;
   result.seconds = secondsSince(t0);

@@ -77,6 +77,27 @@ NbvSearchResult searchNextBestView(EvaluationFunction& f, const CameraPose& curr
 NbvSearchResult searchNextBestView(EvaluationFunction& f, const CameraPose& current,
                                    const SearchProgressCallback& progress = {});
 
+/// Called after each local run of one start's restart loop: the run index (0 = first) and the
+/// start's result so far (value and best over its runs).
+using StartRunCallback = std::function<void(int run, const StartResult& soFar)>;
+
+/// One start of the multi-start search: local runs from `start`, each restarted from the
+/// previous optimum until two successive runs agree or `max_restarts` (a NLopt method, not
+/// RandomSampling). f is evaluated with its own parameters: install the search's first
+/// (ScopedParameters; searchNextBestView does). Each evaluation's best-so-far is appended to
+/// `history` (when given), continuing from its last value. The result depends only on f, `start`
+/// and `parameters` — not on other starts — which is what lets the starts of one search run in
+/// any order or in other processes (nbv/parallel_starts.h).
+StartResult searchFromStart(EvaluationFunction& f, const CameraPose& start,
+                            const NbvParameters& parameters, std::vector<double>* history = nullptr,
+                            const StartRunCallback& afterRun = {});
+
+/// The end of a search whose `result.starts` are complete, in start order: the winner is the
+/// first start of the lowest value; sets result.best (its bestWrapped), result.breakdown (one
+/// evaluation of f, with the parameters installed in f) and, for the NLopt methods,
+/// result.stopReason. Evaluations, seconds and history are the caller's.
+void finishSearch(EvaluationFunction& f, const NbvParameters& parameters, NbvSearchResult& result);
+
 /// One local run of a NLopt method (not RandomSampling) from `start`, over the variables
 /// whose `freeVariables` flag is set (at least 2), scaled as in the search, with the search
 /// settings of `parameters` and f's own term parameters (a building block: the search and the

@@ -17,7 +17,7 @@ class ModelingOptions:
     """
     Settings of the modeling loop (paper §III-B): grid, landmarks, stop rules, visibility render and the extra NBV starts around and inside the object.
     
-    ModelingOptions(**fields): every field by keyword (validated); fields: resolution, roi_margin, landmarks_per_view, landmark_min_pixels_fraction, max_views, coverage_target, min_expected_gain, max_posture_attempts, backend, render_width, render_height, render_far_plane, ring_starts, ring_radius, centre_starts, inner_ring_starts, inner_ring_scale, fit_camera_height_to_robot, shadow_depth, frustum_check, planner, ring_views, oracle_candidates, seed, initial_pose. to_dict()/from_dict(), to_toml()/from_toml() and pickling round-trip every field; see docs/configuration.md (section [modeling]).
+    ModelingOptions(**fields): every field by keyword (validated); fields: resolution, roi_margin, landmarks_per_view, landmark_min_pixels_fraction, max_views, coverage_target, min_expected_gain, max_posture_attempts, backend, render_width, render_height, render_far_plane, ring_starts, ring_radius, centre_starts, inner_ring_starts, inner_ring_scale, fit_camera_height_to_robot, shadow_depth, frustum_check, planner, ring_views, oracle_candidates, workers, seed, initial_pose. to_dict()/from_dict(), to_toml()/from_toml() and pickling round-trip every field; see docs/configuration.md (section [modeling]).
     """
     __hash__: typing.ClassVar[None] = None
     section: typing.ClassVar[str] = 'modeling'
@@ -271,6 +271,14 @@ class ModelingOptions:
         """
     @shadow_depth.setter
     def shadow_depth(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def workers(self) -> int:
+        """
+        Worker processes of each NBV search, one GL context each (0: one per core; 1: none, the search runs in the run's process); same result for any count. Range: in [0, 64]. Default: 0.
+        """
+    @workers.setter
+    def workers(self, arg1: typing.Any) -> None:
         ...
 class PostureAttempt:
     """
@@ -603,6 +611,10 @@ class ModelingSession:
         """
         (nx, ny, nz) 0/1 mask, or None for all surface voxels.
         """
+    def set_start_executor(self, executor: humanoid_nbv._core.nbv.StartExecutor) -> None:
+        """
+        Where each NBV search's starts run (nbv.StartExecutor, e.g. humanoid_nbv.pool.PlanningPool; None: this process). Same results either way.
+        """
     def snapshot(self) -> humanoid_nbv._core.grid.GridSnapshot:
         ...
     def step(self, callback: typing.Any = None) -> ViewRecord:
@@ -667,6 +679,9 @@ class ModelingSession:
         ...
     @property
     def scene(self) -> humanoid_nbv._core.scene.Scene:
+        ...
+    @property
+    def start_executor(self) -> humanoid_nbv._core.nbv.StartExecutor:
         ...
     @property
     def state(self) -> SessionState:

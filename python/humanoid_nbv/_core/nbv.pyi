@@ -9,7 +9,7 @@ import humanoid_nbv._core.sensor
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['CallbackCounter', 'Criterion', 'EvaluationFunction', 'Landscape', 'LandscapeOptions', 'Method', 'NbvParameters', 'NbvPlanner', 'NbvSearchResult', 'SearchProgress', 'StartResult', 'TermBreakdown', 'compute_landscape', 'poses_agree', 'refine_landscape', 'search_next_best_view', 'starting_poses']
+__all__: list[str] = ['CallbackCounter', 'Criterion', 'EvaluationFunction', 'Landscape', 'LandscapeOptions', 'Method', 'NbvParameters', 'NbvPlanner', 'NbvSearchResult', 'SearchProgress', 'SerialStartExecutor', 'StartExecutor', 'StartOutcome', 'StartResult', 'TermBreakdown', 'combine_starts', 'compute_landscape', 'plan_with_executor', 'poses_agree', 'refine_landscape', 'run_start', 'search_next_best_view', 'starting_poses']
 class CallbackCounter(humanoid_nbv._core.render.VisibilityCounter):
     """
     Visibility counter implemented in Python: `fn(pose: CameraPose)` returns
@@ -681,7 +681,11 @@ class StartResult:
     """
     One start of the multi-start search.
     """
+    def __getstate__(self) -> tuple:
+        ...
     def __repr__(self) -> str:
+        ...
+    def __setstate__(self, arg0: tuple) -> None:
         ...
     @property
     def best(self) -> humanoid_nbv._core.core.CameraPose:
@@ -1023,9 +1027,54 @@ class NbvPlanner:
     @property
     def starts(self) -> list[tuple]:
         ...
+class StartOutcome:
+    """
+    What one start contributes to a search (nbv/parallel_starts.h): its StartResult, its best-so-far f_e after each evaluation (from +inf) and its non-finite evaluations. Picklable (worker processes send it).
+    """
+    def __getstate__(self) -> tuple:
+        ...
+    def __setstate__(self, arg0: tuple) -> None:
+        ...
+    @property
+    def history(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (E,) best guarded f_e after each of the start's evaluations.
+        """
+    @property
+    def non_finite_evaluations(self) -> int:
+        ...
+    @property
+    def result(self) -> StartResult:
+        ...
+class StartExecutor:
+    """
+    Runs the starts of one NBV search (nbv/parallel_starts.h). Subclass it in Python and override
+    run_starts(planner, parameters, starts, done) -> list of StartOutcome (one per start, in start
+    order: run_start(planner', parameters, start) on a planner' equal to `planner`); call
+    done(index, outcome) as each start finishes (done may be None). Raise on any error: the
+    search raises it. humanoid_nbv.pool.PlanningPool is the worker-process implementation.
+    """
+    def __init__(self) -> None:
+        ...
+    def run_starts(self, planner: NbvPlanner, parameters: NbvParameters, starts: list[humanoid_nbv._core.core.CameraPose], done: typing.Callable[[int, StartOutcome], None]) -> list[StartOutcome]:
+        ...
+class SerialStartExecutor(StartExecutor):
+    """
+    Every start in this process, in order (the reference executor).
+    """
+    def __init__(self) -> None:
+        ...
+def combine_starts(f: EvaluationFunction, parameters: NbvParameters, outcomes: list[StartOutcome], seconds: float = 0.0) -> NbvSearchResult:
+    """
+    The search's NbvSearchResult from its starts' outcomes in start order (first start of the lowest value wins; its breakdown is one evaluation of f).
+    """
 def compute_landscape(f: EvaluationFunction, xs: list[float], ys: list[float], height: float, parameters: typing.Any = None, options: LandscapeOptions = ..., begin: int = 0, end: int = -1) -> Landscape:
     """
     Landscape over xs (nx,) × ys (ny,) at `height` (m), for flattened positions [begin, end) (iy·nx + ix; end = -1: all): best orientation by NEWUOA over (θx, θy, θz) at each; f is evaluated with `parameters` (default f.parameters) during the call. Split a landscape across processes with begin/end and Landscape.merge (compute_landscape_parallel does it). Releases the GIL.
+    """
+def plan_with_executor(planner: NbvPlanner, executor: StartExecutor, current: humanoid_nbv._core.core.CameraPose, *, progress: typing.Any = None) -> NbvSearchResult:
+    """
+    planner.plan(current) with the starts run by `executor`: the same result for every executor; progress(SearchProgress) after each finished start. Releases the GIL.
     """
 def poses_agree(a: humanoid_nbv._core.core.CameraPose, b: humanoid_nbv._core.core.CameraPose, parameters: NbvParameters) -> bool:
     """
@@ -1034,6 +1083,10 @@ def poses_agree(a: humanoid_nbv._core.core.CameraPose, b: humanoid_nbv._core.cor
 def refine_landscape(f: EvaluationFunction, landscape: Landscape, seeds: Landscape, parameters: typing.Any = None, begin: int = 0, end: int = -1) -> Landscape:
     """
     One more start per position [begin, end) of `landscape`: the orientation `seeds` (same axes) holds there, with the same restart loop; a position keeps the lower f_e, so afterwards f_e <= f(seed pose) exactly at every refined position. `f` must be the function `landscape` was computed with. Returns the refined range as a Landscape part (merge it). Fig. 3's pair refined both ways is monotone: before <= after everywhere. Releases the GIL.
+    """
+def run_start(planner: NbvPlanner, parameters: NbvParameters, start: humanoid_nbv._core.core.CameraPose) -> StartOutcome:
+    """
+    One start of a search: the restart loop from `start` on the planner's evaluation function, with `parameters` (planner.parameters_at(current)) installed for the call; depends on nothing else. Releases the GIL.
     """
 def search_next_best_view(f: EvaluationFunction, current: humanoid_nbv._core.core.CameraPose, parameters: typing.Any = None, progress: typing.Any = None) -> NbvSearchResult:
     """

@@ -1,0 +1,112 @@
+"""The planning worker process of :class:`humanoid_nbv.pool.PlanningPool`:
+``python -m humanoid_nbv._pool_worker SOCKET_FD PARENT_PID``.
+
+Messages (pickled over the socket): ``("problem", generation, shm_name, shape, state)`` — the
+step's planner: the snapshot's states (uint8, `shape`) in the shared-memory block `shm_name`, the
+rest of NbvPlanner's pickled state in `state` (its snapshot entry without states);
+``("start", i, parameters, pose)`` → ``("start", i, StartOutcome)``;
+``("landscape", i, xs, ys, height, parameters, options, begin, end)`` → ``("landscape", i,
+Landscape)``; ``("close",)``. Any exception → ``("error", i, type, message, traceback)``.
+"""
+
+from __future__ import annotations
+
+import mmap
+import os
+import pickle
+import signal
+import sys
+from multiprocessing.connection import Connection
+
+
+def _die_with_parent(parent: int) -> None:
+    """SIGKILL when the parent (the thread that started us) exits: PR_SET_PDEATHSIG on Linux.
+    Elsewhere an idle worker still ends when its socket closes."""
+    if sys.platform.startswith("linux"):
+        import ctypes
+
+        libc = ctypes.CDLL(None, use_errno=True)
+        PR_SET_PDEATHSIG = 1
+        libc.prctl(PR_SET_PDEATHSIG, signal.SIGKILL, 0, 0, 0)
+    if os.getppid() != parent:  # the parent died before prctl took effect
+        os._exit(0)
+
+
+def _read_states(name: str, shape: tuple[int, ...]) -> bytes:
+    """The snapshot's states from the shared block (a copy: the planner keeps its own)."""
+    size = 1
+    for n in shape:
+        size *= int(n)
+    path = f"/dev/shm/{name.lstrip('/')}"
+    if os.path.exists(path):  # Linux: map it directly (no resource tracker in the worker)
+        with open(path, "rb") as f, mmap.mmap(f.fileno(), 0, access=mmap.ACCESS_READ) as m:
+            return bytes(m[:size])
+    from multiprocessing import resource_tracker, shared_memory
+
+    shm = shared_memory.SharedMemory(name=name)
+    try:
+        resource_tracker.unregister(shm._name, "shared_memory")  # the parent owns it
+        return bytes(shm.buf[:size])
+    finally:
+        shm.close()
+
+
+def main(argv: list[str]) -> int:
+    fd, parent = int(argv[1]), int(argv[2])
+    _die_with_parent(parent)
+    conn = Connection(fd)
+    import numpy as np
+
+    from humanoid_nbv.core import CameraPose
+    from humanoid_nbv.nbv import NbvPlanner, compute_landscape, run_start
+    from humanoid_nbv.pool import format_exception
+
+    conn.send(("ready",))
+    planner = None
+    generation = None
+    while True:
+        try:
+            message = conn.recv()
+        except (EOFError, OSError):
+            return 0  # the parent is gone
+        kind = message[0]
+        if kind == "close":
+            return 0
+        index = message[1]
+        try:
+            if kind == "problem":
+                _, gen, shm_name, shape, rest = message
+                state = list(pickle.loads(rest))
+                origin, resolution, dims, _ = state[0]
+                state[0] = (origin, resolution, dims, _read_states(shm_name, shape))
+                planner = None  # free the previous counter's GL context first
+                planner = NbvPlanner.__new__(NbvPlanner)
+                planner.__setstate__(tuple(state))
+                generation = gen
+                continue
+            if planner is None or generation is None:
+                raise RuntimeError("a task before any problem")
+            if kind == "start":
+                _, i, parameters, pose = message
+                outcome = run_start(planner, parameters, CameraPose.from_vector(np.asarray(pose)))
+                conn.send(("start", i, outcome))
+            elif kind == "landscape":
+                _, i, xs, ys, height, parameters, options, begin, end = message
+                part = compute_landscape(
+                    planner.evaluation_function, xs, ys, height, parameters, options, begin, end
+                )
+                conn.send(("landscape", i, part))
+            else:
+                raise RuntimeError(f"unknown message {kind!r}")
+        except Exception as error:  # sent to the parent, which raises it
+            try:
+                conn.send(("error", index, *format_exception(error)))
+            except OSError:
+                return 1
+            if kind == "problem":
+                planner = None
+                generation = None
+
+
+if __name__ == "__main__":
+    sys.exit(main(sys.argv))

@@ -1,0 +1,422 @@
+"""A pool of planning worker processes for the starts of one NBV search, and for landscapes
+(issue 20; docs/thread_model.md).
+
+llvmpipe renders on the calling thread and two GL contexts in one process do not scale, two
+processes do (BENCHMARKS.md "Visibility counter": ×2.0 on two). :class:`PlanningPool` keeps
+``workers`` processes for a whole run; each builds the step's :class:`~humanoid_nbv.nbv.NbvPlanner`
+(its own GL context, distance field and face mesh) from the planning snapshot, which the parent
+writes once per step into one shared-memory block (``multiprocessing.shared_memory``; the
+rest of the problem — landmarks, forbidden poses, parameters, a few kB — is pickled), and runs
+the starts it is handed (:func:`~humanoid_nbv.nbv.run_start`). The parent combines the outcomes in
+start order (:func:`~humanoid_nbv.nbv.combine_starts`, the one-process search's tie rule), so the
+best pose is the same, bit for bit, for every worker count (tests/python/test_pool.py).
+
+The pool is a :class:`~humanoid_nbv.nbv.StartExecutor`: ``session.set_start_executor(pool)`` makes a
+:class:`~humanoid_nbv.modeling.ModelingSession` use it (run_modeling does this for
+``modeling.workers`` > 1), and ``nbv.plan_with_executor(planner, pool, current)`` is
+``planner.plan(current)`` on the pool.
+
+Workers are fresh interpreters (``python -m humanoid_nbv._pool_worker``, like
+multiprocessing's 'spawn': a GL context must not be inherited through fork) talking over a
+socket pair. They die with their parent: PR_SET_PDEATHSIG (SIGKILL) on Linux, and a closed socket
+ends an idle worker anywhere. An exception in a worker is raised in the parent with the
+worker's traceback; a worker that dies (a crashing driver, a kill) is a RuntimeError naming it —
+never a hang — and the pool then restarts its workers on the next call.
+
+Thread model: one caller at a time (checked: a second concurrent call raises RuntimeError).
+PR_SET_PDEATHSIG fires when the *thread* that started a worker exits: create the pool on a
+thread that outlives it (the main thread, or the thread that runs the session).
+"""
+
+from __future__ import annotations
+
+import logging
+import os
+import pickle
+import socket
+import subprocess
+import sys
+import threading
+import time
+import traceback
+from collections.abc import Callable, Sequence
+from multiprocessing import shared_memory
+from multiprocessing.connection import Connection, wait
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from ._core.core import CameraPose
+from ._core.nbv import (
+    Landscape,
+    LandscapeOptions,
+    NbvParameters,
+    NbvPlanner,
+    StartExecutor,
+    StartOutcome,
+    plan_with_executor,
+    run_start,
+)
+
+_log = logging.getLogger(__name__)
+
+#: Exceptions a worker's error is raised as in the parent (others become RuntimeError).
+_REraisable = {e.__name__: e for e in (ValueError, TypeError, RuntimeError, OSError, MemoryError)}
+
+
+#: The criteria whose counters read only the snapshot's states (what the workers get).
+_STATE_CRITERIA = ("unknown_voxels", "unknown_pixels")
+
+
+def available_cores() -> int:
+    """The cores this process may run on (its CPU affinity; os.cpu_count() elsewhere)."""
+    try:
+        return max(1, len(os.sched_getaffinity(0)))
+    except (AttributeError, OSError):
+        return max(1, os.cpu_count() or 1)
+
+
+def resolve_workers(workers: int | None) -> int:
+    """``modeling.workers`` as a process count: 0 or None → :func:`available_cores`."""
+    if workers is None or int(workers) == 0:
+        return available_cores()
+    if int(workers) < 0:
+        raise ValueError(f"workers must be ≥ 0 (0: one per core), got {workers}")
+    return int(workers)
+
+
+class WorkerError(RuntimeError):
+    """A planning worker died, timed out or sent something unexpected."""
+
+
+class _Worker:
+    """One worker process and the parent's end of its socket."""
+
+    def __init__(self, index: int) -> None:
+        self.index = index
+        parent_sock, child_sock = socket.socketpair()
+        package_root = str(Path(__file__).resolve().parent.parent)
+        env = dict(os.environ)
+        env["PYTHONPATH"] = os.pathsep.join(
+            [package_root] + [p for p in env.get("PYTHONPATH", "").split(os.pathsep) if p]
+        )
+        try:
+            self.process = subprocess.Popen(
+                [
+                    sys.executable,
+                    "-m",
+                    "humanoid_nbv._pool_worker",
+                    str(child_sock.fileno()),
+                    str(os.getpid()),
+                ],
+                pass_fds=[child_sock.fileno()],
+                env=env,
+                stdin=subprocess.DEVNULL,
+            )
+        finally:
+            child_sock.close()
+        self.conn = Connection(parent_sock.detach())
+        self.problem: int | None = None  # the problem generation it holds
+        self.ready = False
+
+    @property
+    def name(self) -> str:
+        return f"planning worker {self.index} (pid {self.process.pid})"
+
+    def died(self) -> WorkerError:
+        try:
+            code = self.process.wait(timeout=2.0)
+        except subprocess.TimeoutExpired:
+            code = None
+        how = (
+            "is not answering"
+            if code is None
+            else f"was killed by signal {-code}"
+            if code < 0
+            else f"exited with code {code}"
+        )
+        return WorkerError(f"{self.name} {how} (its stderr is the run's)")
+
+    def kill(self) -> None:
+        try:
+            self.conn.close()
+        except OSError:
+            pass
+        if self.process.poll() is None:
+            self.process.kill()
+        try:
+            self.process.wait(timeout=5.0)
+        except subprocess.TimeoutExpired:  # pragma: no cover - a process SIGKILL does not stop
+            pass
+
+
+class PlanningPool(StartExecutor):
+    """``workers`` planning processes (0 or None: one per core) for NBV starts and landscapes.
+
+    ``timeout`` (s): the longest wait for any one reply of a worker (a start or a landscape
+    chunk) before the pool gives up on it (WorkerError); None waits as long as the worker
+    lives. Use as a context manager or call :meth:`close`."""
+
+    def __init__(self, workers: int | None = None, *, timeout: float | None = 600.0) -> None:
+        super().__init__()
+        self.workers = resolve_workers(workers)
+        self.timeout = timeout
+        self._procs: list[_Worker] = []
+        self._shm: shared_memory.SharedMemory | None = None
+        self._states: np.ndarray | None = None  # the shared block's view
+        self._problem_key: bytes | None = None
+        self._generation = 0
+        self._message: tuple | None = None  # the current problem's message to the workers
+        self._busy = threading.Lock()
+        self._closed = False
+        self._start_workers()
+
+    # --- lifetime -------------------------------------------------------------------------
+    def _start_workers(self) -> None:
+        self._procs = [_Worker(i) for i in range(self.workers)]
+
+    def _kill_workers(self) -> None:
+        for w in self._procs:
+            w.kill()
+        self._procs = []
+
+    def close(self) -> None:
+        """Stops the workers and frees the shared memory (idempotent)."""
+        if self._closed:
+            return
+        self._closed = True
+        for w in self._procs:
+            try:
+                w.conn.send(("close",))
+            except OSError:
+                pass
+        deadline = time.monotonic() + 5.0
+        for w in self._procs:
+            try:
+                w.process.wait(timeout=max(0.1, deadline - time.monotonic()))
+            except subprocess.TimeoutExpired:
+                pass
+        self._kill_workers()
+        if self._shm is not None:
+            self._states = None
+            self._shm.close()
+            self._shm.unlink()
+            self._shm = None
+
+    def __enter__(self) -> PlanningPool:
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.close()
+
+    def __del__(self) -> None:  # pragma: no cover - best effort at interpreter exit
+        try:
+            self.close()
+        except Exception:
+            pass
+
+    @property
+    def pids(self) -> list[int]:
+        """The workers' process ids (empty after close())."""
+        return [w.process.pid for w in self._procs]
+
+    # --- the problem: snapshot in shared memory, the rest pickled -------------------------
+    def _publish(self, planner: NbvPlanner) -> int:
+        """Makes `planner`'s problem the workers' current one; returns its generation."""
+        # The states only: the visibility counters of the voxel and pixel criteria do not read
+        # the snapshot's probabilities (the gain criteria do: run_starts keeps those here).
+        states = planner.snapshot.states  # (nx, ny, nz) uint8, read-only view
+        state = list(planner.__getstate__())
+        origin, resolution, dims, _ = state[0]
+        state[0] = (origin, resolution, dims, None)
+        # The backend that runs in the parent: workers count with the same one (auto could
+        # otherwise pick GL in a worker and the ray cast here).
+        if planner.backend == "auto" and planner.backend_used in ("osmesa", "egl", "raycast"):
+            state[3] = planner.backend_used
+        rest = pickle.dumps(tuple(state), protocol=pickle.HIGHEST_PROTOCOL)
+        if self._shm is None or self._shm.size < states.nbytes or self._states is None:
+            if self._shm is not None:
+                self._states = None
+                self._shm.close()
+                self._shm.unlink()
+            self._shm = shared_memory.SharedMemory(create=True, size=max(1, states.nbytes))
+            self._states = None
+            self._problem_key = None
+        view = np.ndarray(states.shape, dtype=np.uint8, buffer=self._shm.buf)
+        same_states = (
+            self._states is not None
+            and self._states.shape == states.shape
+            and np.array_equal(self._states, states)
+        )
+        if same_states and self._problem_key == rest:
+            return self._generation
+        # Workers are idle between calls (one caller at a time), so the block may be rewritten.
+        if not same_states:
+            view[...] = states
+        self._states = view
+        self._problem_key = rest
+        self._generation += 1
+        self._message = ("problem", self._generation, self._shm.name, tuple(states.shape), rest)
+        return self._generation
+
+    # --- dispatch -------------------------------------------------------------------------
+    def _run(
+        self,
+        planner: NbvPlanner,
+        tasks: Sequence[tuple],
+        on_result: Callable[[int, Any], None] | None = None,
+    ) -> list[Any]:
+        """Runs every task (a message without its index) on the workers, one in flight per
+        worker; the replies in task order."""
+        if self._closed:
+            raise RuntimeError("PlanningPool is closed")
+        if not self._busy.acquire(blocking=False):
+            raise RuntimeError(
+                "PlanningPool is in use by another thread: it takes one caller at a time "
+                "(docs/thread_model.md)"
+            )
+        try:
+            if not self._procs:
+                self._start_workers()
+            generation = self._publish(planner)
+            try:
+                return self._dispatch(generation, tasks, on_result)
+            except BaseException:
+                # Replies of tasks still in flight would confuse the next call: start afresh.
+                self._kill_workers()
+                self._problem_key = None
+                raise
+        finally:
+            self._busy.release()
+
+    def _dispatch(
+        self,
+        generation: int,
+        tasks: Sequence[tuple],
+        on_result: Callable[[int, Any], None] | None,
+    ) -> list[Any]:
+        results: list[Any] = [None] * len(tasks)
+        todo = list(range(len(tasks)))
+        todo.reverse()  # pop() hands out tasks in order
+        inflight: dict[int, int] = {}  # worker index → task index
+
+        def hand_out(w: _Worker) -> None:
+            i = todo.pop()
+            if w.problem != generation:
+                w.conn.send(self._message)
+                w.problem = generation
+            w.conn.send((tasks[i][0], i, *tasks[i][1:]))
+            inflight[w.index] = i
+
+        for w in self._procs:
+            if todo:
+                try:
+                    hand_out(w)
+                except OSError:
+                    raise w.died() from None
+        by_fd = {w.conn.fileno(): w for w in self._procs}
+        while inflight:
+            ready = wait([self._procs[k].conn for k in inflight], timeout=self.timeout)
+            if not ready:
+                w = self._procs[next(iter(inflight))]
+                raise WorkerError(
+                    f"{w.name}: no reply within {self.timeout} s (PlanningPool.timeout)"
+                )
+            for conn in ready:
+                w = by_fd[conn.fileno()]  # type: ignore[union-attr]
+                try:
+                    reply = w.conn.recv()
+                except (EOFError, OSError):
+                    raise w.died() from None
+                kind = reply[0]
+                if kind == "ready":
+                    w.ready = True
+                    continue
+                i = inflight.pop(w.index)
+                if kind == "error":
+                    _, index, type_name, message, trace = reply
+                    error = _REraisable.get(type_name, RuntimeError)
+                    raise error(
+                        f"{w.name} failed on task {index}: {type_name}: {message}\n"
+                        f"--- worker traceback ---\n{trace}"
+                    )
+                if reply[1] != i:
+                    raise WorkerError(f"{w.name} answered task {reply[1]}, expected {i}")
+                results[i] = reply[2]
+                if on_result is not None:
+                    on_result(i, reply[2])
+                if todo:
+                    try:
+                        hand_out(w)
+                    except OSError:
+                        raise w.died() from None
+        return results
+
+    # --- StartExecutor ----------------------------------------------------------------------
+    def run_starts(
+        self,
+        planner: NbvPlanner,
+        parameters: NbvParameters,
+        starts: Sequence[CameraPose],
+        done: Callable[[int, StartOutcome], None] | None,
+    ) -> list[StartOutcome]:
+        """Every start on the workers (see :class:`~humanoid_nbv.nbv.StartExecutor`)."""
+        if str(parameters.criterion) not in _STATE_CRITERIA:
+            # An information-gain criterion reads the snapshot's occupancy probabilities, which
+            # the workers do not get yet: its starts run here, in order (the same result).
+            out = []
+            for i, s in enumerate(starts):
+                out.append(run_start(planner, parameters, s))
+                if done is not None:
+                    done(i, out[-1])
+            return out
+        tasks = [("start", parameters, np.asarray(s.vector(), dtype=np.float64)) for s in starts]
+        return self._run(planner, tasks, done)
+
+    def plan(self, planner: NbvPlanner, current: CameraPose, **kwargs: Any) -> Any:
+        """``planner.plan(current)`` with the starts on the workers (same result)."""
+        return plan_with_executor(planner, self, current, **kwargs)
+
+    def compute_landscape(
+        self,
+        planner: NbvPlanner,
+        xs: Sequence[float],
+        ys: Sequence[float],
+        height: float,
+        parameters: NbvParameters | None = None,
+        options: LandscapeOptions | None = None,
+        chunks_per_worker: int = 4,
+    ) -> Landscape:
+        """:func:`~humanoid_nbv.nbv.compute_landscape` of the planner's evaluation function,
+        position ranges spread over the workers and merged (the same landscape as in one
+        process: each position's search depends only on the position)."""
+        xs, ys = [float(x) for x in xs], [float(y) for y in ys]
+        n = len(xs) * len(ys)
+        if n == 0:
+            raise ValueError("landscape axes must not be empty")
+        if chunks_per_worker < 1:
+            raise ValueError(f"chunks_per_worker must be ≥ 1, got {chunks_per_worker}")
+        options = options if options is not None else LandscapeOptions()
+        parameters = parameters if parameters is not None else planner.parameters
+        chunks = max(1, min(n, self.workers * chunks_per_worker))
+        bounds = [round(i * n / chunks) for i in range(chunks + 1)]
+        tasks = [
+            ("landscape", xs, ys, float(height), parameters, options, b, e)
+            for b, e in zip(bounds[:-1], bounds[1:])
+            if e > b
+        ]
+        parts = self._run(planner, tasks)
+        result = parts[0]
+        for part in parts[1:]:
+            result.merge(part)
+        return result
+
+
+def format_exception(error: BaseException) -> tuple[str, str, str]:
+    """(type name, message, traceback) of an exception, for a worker's error reply."""
+    return (
+        type(error).__name__,
+        str(error),
+        "".join(traceback.format_exception(type(error), error, error.__traceback__)),
+    )

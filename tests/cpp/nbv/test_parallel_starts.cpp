@@ -1,0 +1,111 @@
+// Starts run elsewhere and combined (nbv/parallel_starts.h; issue 20): the same search, bit for
+// bit, whatever executes the starts and in whatever order they finish.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <numeric>
+#include <random>
+
+#include "humanoid_nbv/nbv/parallel_starts.h"
+#include "humanoid_nbv/nbv/planner.h"
+#include "window_scene.h"
+
+namespace hnbv {
+namespace {
+
+NbvPlanner windowPlanner() {
+  testing::WindowScene scene;
+  NbvParameters p;
+  p.nlmMin = 1.0;
+  for (Vector6d& o : p.startOffsets) o.head<2>() *= 0.5;  // the 2.5× smaller scene (test_search)
+  RenderOptions render;
+  render.width = scene.intrinsics.width;
+  render.height = scene.intrinsics.height;
+  return NbvPlanner(scene.snapshot, scene.landmarks, p, "raycast", scene.intrinsics, render, {},
+                    {{Eigen::Vector2d(-2.0, -1.0), 0.3}});
+}
+
+// Each start on a planner of its own (as a worker process builds one), in a shuffled order.
+class ShuffledExecutor : public StartExecutor {
+ public:
+  std::vector<StartOutcome> runStarts(const NbvPlanner& planner, const NbvParameters& parameters,
+                                      const std::vector<CameraPose>& starts,
+                                      const StartDone& done) override {
+    std::vector<std::size_t> order(starts.size());
+    std::iota(order.begin(), order.end(), 0);
+    std::shuffle(order.begin(), order.end(), std::mt19937(7));
+    std::vector<StartOutcome> out(starts.size());
+    for (std::size_t i : order) {
+      NbvPlanner own(planner.snapshot(), planner.landmarks(), planner.parameters(), "raycast",
+                     planner.sensorIntrinsics(), planner.renderOptions(), planner.forbidden(),
+                     planner.worldStarts());
+      out[i] = runStart(own, parameters, starts[i]);
+      if (done) done(static_cast<int>(i), out[i]);
+      ++calls;
+    }
+    return out;
+  }
+  int calls = 0;
+};
+
+void expectSameSearch(const NbvSearchResult& a, const NbvSearchResult& b) {
+  EXPECT_EQ(a.best.vector(), b.best.vector());
+  EXPECT_EQ(a.breakdown.fE, b.breakdown.fE);
+  EXPECT_EQ(a.breakdown.unknownVoxels, b.breakdown.unknownVoxels);
+  EXPECT_EQ(a.evaluations, b.evaluations);
+  EXPECT_EQ(a.nonFiniteEvaluations, b.nonFiniteEvaluations);
+  EXPECT_EQ(a.history, b.history);
+  EXPECT_EQ(a.stopReason, b.stopReason);
+  ASSERT_EQ(a.starts.size(), b.starts.size());
+  for (std::size_t s = 0; s < a.starts.size(); ++s) {
+    EXPECT_EQ(a.starts[s].best.vector(), b.starts[s].best.vector()) << "start " << s;
+    EXPECT_EQ(a.starts[s].value, b.starts[s].value) << "start " << s;
+    EXPECT_EQ(a.starts[s].runs, b.starts[s].runs) << "start " << s;
+  }
+}
+
+TEST(ParallelStarts, AnyExecutorGivesTheOneProcessSearch) {
+  NbvPlanner planner = windowPlanner();
+  const CameraPose current({-3.0, 1.5, 1.3}, {0.0, 0.0, 0.0});
+  const NbvSearchResult reference = planner.plan(current);
+  ASSERT_GT(reference.breakdown.unknownVoxels, 0);
+  ASSERT_EQ(reference.starts.size(), planner.parameters().startOffsets.size() + 1);
+
+  SerialStartExecutor serial;
+  expectSameSearch(planWithExecutor(planner, serial, current), reference);
+
+  ShuffledExecutor shuffled;
+  int reported = 0;
+  const NbvSearchResult r =
+      planWithExecutor(planner, shuffled, current, [&](const SearchProgress& p) {
+        ++reported;
+        EXPECT_EQ(p.starts, static_cast<int>(reference.starts.size()));
+      });
+  expectSameSearch(r, reference);
+  EXPECT_EQ(shuffled.calls, static_cast<int>(reference.starts.size()));
+  EXPECT_EQ(reported, shuffled.calls);
+
+  // With a forbidden pose at the optimum, both change the same way.
+  planner.addForbidden(reference.best);
+  expectSameSearch(planWithExecutor(planner, shuffled, current), planner.plan(current));
+}
+
+class ShortExecutor : public StartExecutor {
+ public:
+  std::vector<StartOutcome> runStarts(const NbvPlanner&, const NbvParameters&,
+                                      const std::vector<CameraPose>&, const StartDone&) override {
+    return {StartOutcome{}};
+  }
+};
+
+TEST(ParallelStarts, AMissingOutcomeIsAnError) {
+  NbvPlanner planner = windowPlanner();
+  ShortExecutor shortExecutor;
+  EXPECT_THROW(planWithExecutor(planner, shortExecutor, CameraPose({-3.0, 1.5, 1.3}, {0, 0, 0})),
+               std::runtime_error);
+  EXPECT_THROW(combineStarts(planner.evaluationFunction(), planner.parameters(), {}),
+               std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace hnbv
