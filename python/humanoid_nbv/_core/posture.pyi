@@ -248,7 +248,7 @@ class PostureOptions:
     @property
     def time_limit(self) -> float:
         """
-        Ipopt max_cpu_time and a wall clock; keep it well above a typical solve so that a run does not depend on the machine's speed (max_iterations bounds the solve). Unit: s. Range: > 0. Default: 1e+01.
+        Wall clock of one solve, from when it holds the process-wide Ipopt lock (not Ipopt's max_cpu_time, which counts every thread of the process); keep it well above a typical solve so that a run does not depend on the machine's speed (max_iterations bounds the solve). Unit: s. Range: > 0. Default: 1e+01.
         """
     @time_limit.setter
     def time_limit(self, arg1: typing.Any) -> None:
