@@ -96,7 +96,8 @@ class _Worker:
     def __init__(self, index: int) -> None:
         self.index = index
         parent_sock, child_sock = socket.socketpair()
-        package_root = str(Path(__file__).resolve().parent.parent)
+        # Links not followed (a dev build's modules link into python/, which has no _core).
+        package_root = str(Path(os.path.abspath(__file__)).parent.parent)
         env = dict(os.environ)
         env["PYTHONPATH"] = os.pathsep.join(
             [package_root] + [p for p in env.get("PYTHONPATH", "").split(os.pathsep) if p]

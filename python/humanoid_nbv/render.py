@@ -22,12 +22,16 @@ import numpy as _np
 from ._core.render import *  # noqa: F403
 from ._core.render import (
     GLBackend,
+    InformationGainCounter,
     RenderOptions,
+    VisibilityCounter,
     _counter_from_packed,
     _pack_counter_inputs,
     gl_backend_compiled,
     gl_renderer,
 )
+from ._core.render import make_gain_counter as _make_gain_counter
+from ._core.render import make_visibility_counter as _make_visibility_counter
 
 
 def gl_available(backend: GLBackend | str | None = None) -> bool:
@@ -81,7 +85,9 @@ def probe_gl(backend: str, timeout: float = 60.0) -> str | None:
 def _probe_all(backends: Sequence[str], timeout: float = 60.0) -> dict[str, str | None]:
     """probe_gl of several backends, their child processes running at once."""
     env = tuple(_os.environ.get(v) for v in _GL_ENV)
-    package_root = str(_Path(__file__).resolve().parent.parent)
+    # The folder this package was imported from, links not followed: in a dev build
+    # (build/dev/python) the modules are links into python/, which has no compiled _core.
+    package_root = str(_Path(_os.path.abspath(__file__)).parent.parent)
     out: dict[str, str | None] = {}
     running: dict[str, _subprocess.Popen[str]] = {}
     for backend in backends:
@@ -155,6 +161,65 @@ def isolate_gl(backend: str) -> str | None:
     return f"GL backend unusable ({reasons}): using {working[0]}" if failed else None
 
 
+def _isolate_for_python(backend: str) -> None:
+    """isolate_gl for a counter made from Python: the failure as a RuntimeWarning (auto/gl
+    going on with another backend) or a RuntimeError (the named GL backend cannot start)."""
+    import warnings
+
+    warning = isolate_gl(str(backend))
+    if warning:
+        warnings.warn(warning, RuntimeWarning, stacklevel=3)
+
+
+def make_visibility_counter(
+    backend: str,
+    snapshot: Any,
+    landmarks: Any,
+    intrinsics: Any,
+    options: RenderOptions | None = None,
+) -> VisibilityCounter:
+    """A counter of the named backend: 'gl' (default GL, falling back to the other), 'osmesa',
+    'egl', 'raycast', 'octomap', 'octomap_camera' (``_core.render.make_visibility_counter``).
+    A GL backend is first started in a child process (:func:`isolate_gl`), so that a driver
+    that crashes (issue 18 C3) is a RuntimeWarning and the other GL backend for 'gl', or a
+    RuntimeError naming what failed, never a dead process. ValueError for another name."""
+    _isolate_for_python(backend)
+    return _make_visibility_counter(
+        backend,
+        snapshot,
+        landmarks,
+        intrinsics,
+        options if options is not None else RenderOptions(),
+    )
+
+
+def make_gain_counter(
+    metric: Any,
+    backend: str,
+    snapshot: Any,
+    landmarks: Any,
+    intrinsics: Any,
+    options: RenderOptions | None = None,
+    implementation: str = "fast",
+    gain_options: Any = None,
+) -> InformationGainCounter:
+    """``_core.render.make_gain_counter`` (an InformationGainCounter of `metric` on the counter
+    of `backend`), its GL backend first probed in a child process as for
+    :func:`make_visibility_counter`."""
+    _isolate_for_python(backend)
+    extra = {} if gain_options is None else {"gain_options": gain_options}
+    return _make_gain_counter(
+        metric,
+        backend,
+        snapshot,
+        landmarks,
+        intrinsics,
+        options if options is not None else RenderOptions(),
+        implementation,
+        **extra,
+    )
+
+
 # --- worker side --------------------------------------------------------------------------
 _worker_counter: Any = None
 
@@ -195,7 +260,9 @@ class ParallelCounter:
     ) -> None:
         options = options if options is not None else RenderOptions()
         packed = _pack_counter_inputs(snapshot, list(landmarks), intrinsics, options)
-        # Fail in the caller's process, with the real error, if the backend cannot start.
+        # Fail in the caller's process, with the real error, if the backend cannot start (a
+        # GL driver that would crash it is found in a child process first).
+        _isolate_for_python(backend)
         probe = _counter_from_packed(packed, backend)
         self.backend_name: str = probe.backend_name
         self.landmark_count = len(landmarks)

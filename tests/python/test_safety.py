@@ -416,3 +416,45 @@ def test_corrupt_grid_file_is_refused_before_any_large_allocation(tmp_path, ext)
     lines = done.stdout.strip().splitlines()
     assert len(lines) == 2 and all("corrupt or truncated" in ln for ln in lines), done.stdout
     assert grid.OccupancyGrid.load(str(good), *g.region).counts() == g.counts()
+
+
+_PYTHON_GL_CHILD = """
+import warnings
+import numpy as np
+from humanoid_nbv import core, grid, render
+snap = grid.GridSnapshot([0.0, 0.0, 0.0], 0.1, np.ones((4, 4, 4), np.uint8))
+k = core.CameraIntrinsics.from_horizontal_fov(60.0, 32, 24)
+with warnings.catch_warnings(record=True) as caught:
+    warnings.simplefilter("always")
+    try:
+        c = render.make_visibility_counter("gl", snap, [], k, render.RenderOptions(32, 24))
+        print("backend", c.backend_name)
+    except RuntimeError as e:
+        print("error", e)
+for w in caught:
+    print("warning", w.category.__name__, w.message)
+"""
+
+
+def test_make_visibility_counter_from_python_probes_gl_first() -> None:
+    # issue 18: the GL probe guarded only `humanoid-nbv model`; a counter made from Python
+    # loaded a crashing driver in-process (GALLIUM_DRIVER=bogus: SIGSEGV, nothing printed).
+    done = subprocess.run(
+        [sys.executable, "-c", _PYTHON_GL_CHILD],
+        capture_output=True,
+        text=True,
+        timeout=300,
+        env={**os.environ, "GALLIUM_DRIVER": "bogus"},
+    )
+    assert done.returncode == 0, done.stderr[-2000:]
+    out = done.stdout.splitlines()
+    assert out and out[0].split()[0] in ("backend", "error"), done.stdout
+    if out[0] == "backend osmesa":
+        return  # this Mesa survives the bogus driver: GL simply worked
+    if out[0].startswith("backend"):  # the other GL backend, with a warning saying why
+        assert out[0] == "backend egl"
+        assert any(ln.startswith("warning RuntimeWarning GL backend unusable") for ln in out)
+    else:  # neither starts: one clear error naming both
+        assert "'gl' cannot start" in out[0] and "osmesa" in out[0], out
+    # A CPU backend needs no probe and never warns.
+    assert render.isolate_gl("raycast") is None
