@@ -9,6 +9,7 @@ counts, postures: the run log without its timings) is identical to the first cou
 load average before and after each run.
 
     .venv/bin/python benchmarks/parallel_nbv.py --workers 1 2 [--repeat 2] [--extra ARG ...]
+    .venv/bin/python benchmarks/parallel_nbv.py --step --workers 1 2 3   # NBV step vs workers
 """
 
 from __future__ import annotations
@@ -75,13 +76,105 @@ def run_job(workers: int, out: Path, env: dict, extra: list[str]) -> dict:
     }
 
 
+def _cpu_of(pid: int) -> float:
+    """User + system CPU seconds of a process (Linux /proc)."""
+    fields = Path(f"/proc/{pid}/stat").read_text().rsplit(")", 1)[1].split()
+    return (int(fields[11]) + int(fields[12])) / os.sysconf("SC_CLK_TCK")
+
+
+def step_benchmark(workers: list[int], views: int, rounds: int, extra_modeling: dict) -> dict:
+    """NBV step time against workers: the house (house preset, seed 1) after `views` views
+    of the modeling loop, one NBV search (the loop's starts: local pattern + ring + inner ring)
+    planned `rounds` times per worker count, the counts interleaved round by round so that a
+    change of the machine's load hits them alike."""
+    from humanoid_nbv import config as run_config
+    from humanoid_nbv import nbv, render
+    from humanoid_nbv.pool import PlanningPool
+
+    params = run_config.load_preset("house")
+    params.setdefault("modeling", {}).update({"workers": 1, **extra_modeling})
+    cfg = run_config.config_from_parameters(params, scene="house", seed=1, pictures=False)
+    session = run_config.build_session(cfg)
+    record = None
+    for _ in range(views):
+        record = session.step()
+    state, camera, options = session.state, session.camera, session.options
+    current = record.achieved
+    planner = nbv.NbvPlanner(
+        session.snapshot(),
+        intrinsics=camera.intrinsics,
+        landmarks=state.landmarks,
+        parameters=session.view_parameters(current, record.index),
+        backend=options.backend,
+        render=render.RenderOptions(
+            width=options.render_width, height=options.render_height, far_plane=camera.max_range
+        ),
+        forbidden=state.forbidden,
+    )
+    pools = {w: PlanningPool(w) for w in workers if w > 1}
+    try:
+        reference = planner.plan(current)
+        for pool in pools.values():  # warm: worker start-up and the first problem build
+            pool.plan(planner, current)
+        times: dict[int, list[float]] = {w: [] for w in workers}
+        # CPU seconds of this process and of each worker process per search: on a quiet machine
+        # the wall time is about the largest of them (the critical path).
+        cpu: dict[int, list[list[float]]] = {w: [] for w in workers}
+        identical = {w: True for w in workers}
+        for _ in range(rounds):
+            for w in workers:
+                pids = pools[w].pids if w > 1 else []
+                c0 = [time.process_time()] + [_cpu_of(p) for p in pids]
+                t0 = time.perf_counter()
+                r = pools[w].plan(planner, current) if w > 1 else planner.plan(current)
+                times[w].append(time.perf_counter() - t0)
+                c1 = [time.process_time()] + [_cpu_of(p) for p in pids]
+                cpu[w].append([b - a for a, b in zip(c0, c1)])
+                identical[w] &= bool((r.best.vector() == reference.best.vector()).all())
+    finally:
+        for pool in pools.values():
+            pool.close()
+    base = statistics.median(times[workers[0]])
+    return {
+        "problem": f"house, house preset, seed 1, after {views} views; {len(reference.starts)} "
+        f"starts, {reference.evaluations} evaluations, best N_uv "
+        f"{reference.breakdown.unknown_voxels}, backend {planner.backend_used}",
+        "rounds": rounds,
+        "per_workers": {
+            str(w): {
+                "median_seconds": round(statistics.median(times[w]), 4),
+                "min_seconds": round(min(times[w]), 4),
+                "speedup_vs_first": round(base / statistics.median(times[w]), 3),
+                "cpu_seconds_median_this_process_then_workers": [
+                    round(statistics.median(c[k] for c in cpu[w]), 4) for k in range(len(cpu[w][0]))
+                ],
+                "same_best_pose_as_one_process": identical[w],
+            }
+            for w in workers
+        },
+    }
+
+
 def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("--workers", type=int, nargs="+", default=[1, 2])
     ap.add_argument("--repeat", type=int, default=1, help="rounds over the worker counts")
     ap.add_argument("--result", type=Path, default=ROOT / "benchmarks/results/parallel_nbv.json")
     ap.add_argument("--extra", nargs="*", default=[], help="more `model` arguments")
+    ap.add_argument("--step", action="store_true", help="only the NBV step benchmark")
+    ap.add_argument("--step-views", type=int, default=5, help="views before the timed step")
+    ap.add_argument("--step-rounds", type=int, default=5)
     args = ap.parse_args()
+
+    if args.step:
+        load0 = os.getloadavg()[0]
+        result = step_benchmark(args.workers, args.step_views, args.step_rounds, {})
+        result["load_average_1min_start_end"] = [round(load0, 2), round(os.getloadavg()[0], 2)]
+        result["date"] = datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="minutes")
+        print(json.dumps(result, indent=1))
+        path = args.result.with_name(args.result.stem + "_step.json")
+        path.write_text(json.dumps(result, indent=1) + "\n")
+        return 0
 
     work = Path(tempfile.mkdtemp(prefix="parallel_nbv_"))
     env = dict(os.environ)

@@ -2,14 +2,16 @@
 (issue 20; docs/thread_model.md).
 
 llvmpipe renders on the calling thread and two GL contexts in one process do not scale, two
-processes do (BENCHMARKS.md "Visibility counter": ×2.0 on two). :class:`PlanningPool` keeps
-``workers`` processes for a whole run; each builds the step's :class:`~humanoid_nbv.nbv.NbvPlanner`
-(its own GL context, distance field and face mesh) from the planning snapshot, which the parent
-writes once per step into one shared-memory block (``multiprocessing.shared_memory``; the
-rest of the problem — landmarks, forbidden poses, parameters, a few kB — is pickled), and runs
-the starts it is handed (:func:`~humanoid_nbv.nbv.run_start`). The parent combines the outcomes in
-start order (:func:`~humanoid_nbv.nbv.combine_starts`, the one-process search's tie rule), so the
-best pose is the same, bit for bit, for every worker count (tests/python/test_pool.py).
+processes do (BENCHMARKS.md "Visibility counter": ×2.0 on two). :class:`PlanningPool` with
+``workers`` = N computes on N processes: this one (a thread that runs tasks on the caller's
+own planner while the caller waits) and N − 1 worker processes kept for a whole run. Each
+worker builds the step's :class:`~humanoid_nbv.nbv.NbvPlanner` (its own GL context, distance
+field and face mesh) from the planning snapshot, which the parent writes once per step into one
+shared-memory block (``multiprocessing.shared_memory``; the rest of the problem — landmarks,
+forbidden poses, parameters, a few kB — is pickled), and runs the starts it is handed
+(:func:`~humanoid_nbv.nbv.run_start`). The parent combines the outcomes in start order
+(:func:`~humanoid_nbv.nbv.combine_starts`, the one-process search's tie rule), so the best
+pose is the same, bit for bit, for every worker count (tests/python/test_pool.py).
 
 The pool is a :class:`~humanoid_nbv.nbv.StartExecutor`: ``session.set_start_executor(pool)`` makes a
 :class:`~humanoid_nbv.modeling.ModelingSession` use it (run_modeling does this for
@@ -30,9 +32,11 @@ thread that outlives it (the main thread, or the thread that runs the session).
 
 from __future__ import annotations
 
+import collections
 import logging
 import os
 import pickle
+import queue
 import socket
 import subprocess
 import sys
@@ -55,6 +59,7 @@ from ._core.nbv import (
     NbvPlanner,
     StartExecutor,
     StartOutcome,
+    compute_landscape,
     plan_with_executor,
     run_start,
 )
@@ -152,15 +157,22 @@ class _Worker:
 
 
 class PlanningPool(StartExecutor):
-    """``workers`` planning processes (0 or None: one per core) for NBV starts and landscapes.
+    """NBV starts and landscapes on ``workers`` processes (0 or None: one per core): this one
+    and ``workers`` − 1 worker processes (PlanningPool(1) starts none).
 
+    ``local=False``: ``workers`` worker processes, this one only dispatches.
     ``timeout`` (s): the longest wait for any one reply of a worker (a start or a landscape
     chunk) before the pool gives up on it (WorkerError); None waits as long as the worker
     lives. Use as a context manager or call :meth:`close`."""
 
-    def __init__(self, workers: int | None = None, *, timeout: float | None = 600.0) -> None:
+    def __init__(
+        self, workers: int | None = None, *, timeout: float | None = 600.0, local: bool = True
+    ) -> None:
         super().__init__()
         self.workers = resolve_workers(workers)
+        #: Whether this process computes too (False: ``workers`` worker processes, this one
+        #: only dispatches).
+        self.local = bool(local)
         self.timeout = timeout
         self._procs: list[_Worker] = []
         self._shm: shared_memory.SharedMemory | None = None
@@ -174,7 +186,8 @@ class PlanningPool(StartExecutor):
 
     # --- lifetime -------------------------------------------------------------------------
     def _start_workers(self) -> None:
-        self._procs = [_Worker(i) for i in range(self.workers)]
+        # This process is one of the `workers`: it runs tasks on a thread while it waits.
+        self._procs = [_Worker(i) for i in range(self._processes)]
 
     def _kill_workers(self) -> None:
         for w in self._procs:
@@ -215,6 +228,10 @@ class PlanningPool(StartExecutor):
             self.close()
         except Exception:
             pass
+
+    @property
+    def _processes(self) -> int:
+        return self.workers - 1 if self.local else self.workers
 
     @property
     def pids(self) -> list[int]:
@@ -277,11 +294,12 @@ class PlanningPool(StartExecutor):
                 "(docs/thread_model.md)"
             )
         try:
-            if not self._procs:
+            if len(self._procs) != self._processes:
+                self._kill_workers()
                 self._start_workers()
             generation = self._publish(planner)
             try:
-                return self._dispatch(generation, tasks, on_result)
+                return self._dispatch(generation, planner, tasks, on_result)
             except BaseException:
                 # Replies of tasks still in flight would confuse the next call: start afresh.
                 self._kill_workers()
@@ -293,64 +311,109 @@ class PlanningPool(StartExecutor):
     def _dispatch(
         self,
         generation: int,
+        planner: NbvPlanner,
         tasks: Sequence[tuple],
         on_result: Callable[[int, Any], None] | None,
     ) -> list[Any]:
+        """Hands out the tasks one at a time to each worker process and to a thread of this
+        process (on `planner` itself, GIL released), as each becomes free."""
         results: list[Any] = [None] * len(tasks)
-        todo = list(range(len(tasks)))
-        todo.reverse()  # pop() hands out tasks in order
+        todo = collections.deque(range(len(tasks)))
+        lock = threading.Lock()  # todo is shared with the local thread
         inflight: dict[int, int] = {}  # worker index → task index
+        local_results: queue.SimpleQueue = queue.SimpleQueue()
+        wake_read, wake_write = socket.socketpair()
+        stop = threading.Event()
+
+        def next_task() -> int | None:
+            with lock:
+                return todo.popleft() if todo else None
+
+        def local() -> None:
+            while not stop.is_set():
+                i = next_task()
+                if i is None:
+                    break
+                try:
+                    local_results.put((i, _run_here(planner, tasks[i]), None))
+                except BaseException as error:  # re-raised by the dispatching thread
+                    local_results.put((i, None, error))
+                    stop.set()
+                wake_write.send(b"x")
 
         def hand_out(w: _Worker) -> None:
-            i = todo.pop()
-            if w.problem != generation:
-                w.conn.send(self._message)
-                w.problem = generation
-            w.conn.send((tasks[i][0], i, *tasks[i][1:]))
+            i = next_task()
+            if i is None:
+                return
+            try:
+                if w.problem != generation:
+                    w.conn.send(self._message)
+                    w.problem = generation
+                w.conn.send((tasks[i][0], i, *tasks[i][1:]))
+            except OSError:
+                raise w.died() from None
             inflight[w.index] = i
 
+        def finished(i: int, result: Any) -> None:
+            results[i] = result
+            if on_result is not None:
+                on_result(i, result)
+
         for w in self._procs:
-            if todo:
-                try:
-                    hand_out(w)
-                except OSError:
-                    raise w.died() from None
+            hand_out(w)
+        thread = threading.Thread(target=local, name="PlanningPool-local", daemon=True)
+        if self.local:
+            thread.start()
+        remaining = len(tasks)
         by_fd = {w.conn.fileno(): w for w in self._procs}
-        while inflight:
-            ready = wait([self._procs[k].conn for k in inflight], timeout=self.timeout)
-            if not ready:
-                w = self._procs[next(iter(inflight))]
-                raise WorkerError(
-                    f"{w.name}: no reply within {self.timeout} s (PlanningPool.timeout)"
-                )
-            for conn in ready:
-                w = by_fd[conn.fileno()]  # type: ignore[union-attr]
-                try:
-                    reply = w.conn.recv()
-                except (EOFError, OSError):
-                    raise w.died() from None
-                kind = reply[0]
-                if kind == "ready":
-                    w.ready = True
-                    continue
-                i = inflight.pop(w.index)
-                if kind == "error":
-                    _, index, type_name, message, trace = reply
-                    error = _REraisable.get(type_name, RuntimeError)
-                    raise error(
-                        f"{w.name} failed on task {index}: {type_name}: {message}\n"
-                        f"--- worker traceback ---\n{trace}"
+        try:
+            while remaining:
+                waiting = [self._procs[k].conn for k in inflight] + [wake_read]
+                ready = wait(waiting, timeout=self.timeout)
+                if not ready:
+                    w = self._procs[next(iter(inflight))] if inflight else None
+                    who = w.name if w is not None else "this process's planning thread"
+                    raise WorkerError(
+                        f"{who}: no reply within {self.timeout} s (PlanningPool.timeout)"
                     )
-                if reply[1] != i:
-                    raise WorkerError(f"{w.name} answered task {reply[1]}, expected {i}")
-                results[i] = reply[2]
-                if on_result is not None:
-                    on_result(i, reply[2])
-                if todo:
+                for conn in ready:
+                    if conn is wake_read:
+                        wake_read.recv(4096)
+                        while not local_results.empty():
+                            i, result, error = local_results.get()
+                            if error is not None:
+                                raise error
+                            remaining -= 1
+                            finished(i, result)
+                        continue
+                    w = by_fd[conn.fileno()]  # type: ignore[union-attr]
                     try:
-                        hand_out(w)
-                    except OSError:
+                        reply = w.conn.recv()
+                    except (EOFError, OSError):
                         raise w.died() from None
+                    kind = reply[0]
+                    if kind == "ready":
+                        w.ready = True
+                        continue
+                    i = inflight.pop(w.index)
+                    if kind == "error":
+                        _, index, type_name, message, trace = reply
+                        error = _REraisable.get(type_name, RuntimeError)
+                        raise error(
+                            f"{w.name} failed on task {index}: {type_name}: {message}\n"
+                            f"--- worker traceback ---\n{trace}"
+                        )
+                    if reply[1] != i:
+                        raise WorkerError(f"{w.name} answered task {reply[1]}, expected {i}")
+                    remaining -= 1
+                    finished(i, reply[2])
+                    hand_out(w)
+        finally:
+            stop.set()
+            if self.local:
+                thread.join()
+            wake_read.close()
+            wake_write.close()
         return results
 
     # --- StartExecutor ----------------------------------------------------------------------
@@ -411,6 +474,19 @@ class PlanningPool(StartExecutor):
         for part in parts[1:]:
             result.merge(part)
         return result
+
+
+def _run_here(planner: NbvPlanner, task: tuple) -> Any:
+    """One task (a worker message without its index) on `planner`, in this process."""
+    if task[0] == "start":
+        _, parameters, pose = task
+        return run_start(planner, parameters, CameraPose.from_vector(pose))
+    if task[0] == "landscape":
+        _, xs, ys, height, parameters, options, begin, end = task
+        return compute_landscape(
+            planner.evaluation_function, xs, ys, height, parameters, options, begin, end
+        )
+    raise RuntimeError(f"unknown task {task[0]!r}")
 
 
 def format_exception(error: BaseException) -> tuple[str, str, str]:

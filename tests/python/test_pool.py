@@ -58,8 +58,8 @@ def problem():
 
 
 @pytest.fixture(scope="module")
-def pool2():
-    with PlanningPool(2) as pool:
+def pool3():
+    with PlanningPool(3) as pool:  # this process and 2 worker processes
         yield pool
 
 
@@ -77,51 +77,54 @@ def _same_search(a, b) -> None:
         assert s.value == t.value and s.runs == t.runs and s.evaluations == t.evaluations
 
 
-def test_same_best_pose_for_1_and_2_workers(problem, pool2):
+def test_same_best_pose_for_1_and_2_workers(problem, pool3):
     planner, pose = problem
     reference = planner.plan(pose)
     assert len(reference.starts) == len(STARTS) + 1
     assert reference.breakdown.unknown_voxels > 0
     _same_search(nbv.plan_with_executor(planner, nbv.SerialStartExecutor(), pose), reference)
-    with PlanningPool(1) as pool1:
-        one = pool1.plan(planner, pose)
-    two = pool2.plan(planner, pose)
-    _same_search(one, reference)
-    _same_search(two, reference)
+    for workers in (1, 2):  # 1: this process only; 2: and one worker process
+        with PlanningPool(workers) as pool:
+            assert len(pool.pids) == workers - 1
+            _same_search(pool.plan(planner, pose), reference)
+    _same_search(pool3.plan(planner, pose), reference)
     # A forbidden pose changes the problem: the workers rebuild it, and still agree.
     planner.add_forbidden(reference.best)
     after = planner.plan(pose)
-    _same_search(pool2.plan(planner, pose), after)
+    _same_search(pool3.plan(planner, pose), after)
     assert not np.array_equal(after.best.vector(), reference.best.vector()) or (
         after.breakdown.f_e > reference.breakdown.f_e
     )
 
 
-def test_progress_once_per_start(problem, pool2):
+def test_progress_once_per_start(problem, pool3):
     planner, pose = problem
     seen = []
-    result = pool2.plan(planner, pose, progress=lambda p: seen.append((p.start, p.starts)))
+    result = pool3.plan(planner, pose, progress=lambda p: seen.append((p.start, p.starts)))
     assert sorted(s for s, _ in seen) == list(range(len(result.starts)))
     assert {n for _, n in seen} == {len(result.starts)}
 
 
-def test_landscape_on_the_pool_equals_one_process(problem, pool2):
+def test_landscape_on_the_pool_equals_one_process(problem, pool3):
     planner, _ = problem
     xs, ys = [-3.0, -1.0, 1.0], [-3.0, 2.5]
     here = nbv.compute_landscape(planner.evaluation_function, xs, ys, 1.2)
-    there = pool2.compute_landscape(planner, xs, ys, 1.2)
+    there = pool3.compute_landscape(planner, xs, ys, 1.2)
     assert np.array_equal(here.f_e, there.f_e)
     assert np.array_equal(here.yaw, there.yaw)
     assert np.array_equal(here.evaluations, there.evaluations)
 
 
-def test_worker_error_is_raised_with_its_traceback(problem, pool2):
-    planner, _ = problem
-    with pytest.raises(ValueError, match="worker traceback"):
-        pool2.compute_landscape(planner, [0.0], [float("nan")], 1.2)  # NaN position
-    # The pool starts fresh workers and goes on.
-    planner2, pose = problem
-    assert pool2.plan(planner2, pose).breakdown.unknown_voxels >= 0
+def test_worker_error_is_raised_with_its_traceback(problem):
+    planner, pose = problem
+    with PlanningPool(1, local=False) as pool:  # one worker process, nothing here
+        assert len(pool.pids) == 1
+        with pytest.raises(ValueError, match="worker traceback"):
+            pool.compute_landscape(planner, [0.0], [float("nan")], 1.2)  # NaN position
+        # The pool starts a fresh worker and goes on.
+        _same_search(pool.plan(planner, pose), planner.plan(pose))
+    with PlanningPool(2) as pool, pytest.raises(ValueError):  # wherever the chunk runs
+        pool.compute_landscape(planner, [0.0, 1.0], [float("nan")], 1.2)
 
 
 def test_dead_worker_is_an_error_not_a_hang(problem):
@@ -143,7 +146,7 @@ def test_workers_die_with_their_parent(tmp_path):
             """
             import os, sys, time
             from humanoid_nbv.pool import PlanningPool
-            pool = PlanningPool(2)
+            pool = PlanningPool(3)
             print(" ".join(str(p) for p in pool.pids), flush=True)
             time.sleep(60)
             """
@@ -195,7 +198,8 @@ def test_one_caller_at_a_time_and_closed(problem):
         resolve_workers(-1)
 
 
-def test_modeling_run_same_views_for_1_and_2_workers(tmp_path, monkeypatch):
+@pytest.mark.parametrize("coarse", [1, 2])
+def test_modeling_run_same_views_for_1_and_2_workers(tmp_path, monkeypatch, coarse):
     from humanoid_nbv import modeling
 
     monkeypatch.setenv("HNBV_CACHE_DIR", str(tmp_path / "cache"))
@@ -208,6 +212,7 @@ def test_modeling_run_same_views_for_1_and_2_workers(tmp_path, monkeypatch):
             "render_width": 40,
             "render_height": 30,
             "ring_starts": 4,
+            "coarse_render_factor": coarse,  # 2: the search at 20×15, recounted at 40×30
         },
         "nbv": {"d_min": 0.5, "max_restarts": 1, "max_evaluations_per_run": 60},
         "posture": {"time_limit": 10.0},

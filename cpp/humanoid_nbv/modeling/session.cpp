@@ -12,6 +12,7 @@
 #include "humanoid_nbv/grid/distance_field.h"
 #include "humanoid_nbv/grid/landmark_picking.h"
 #include "humanoid_nbv/modeling/view_planner.h"
+#include "humanoid_nbv/nbv/coarse_to_fine.h"
 #include "humanoid_nbv/nbv/evaluation.h"
 #include "humanoid_nbv/nbv/planner.h"
 #include "humanoid_nbv/render/visibility_counter.h"
@@ -98,6 +99,12 @@ const OptionTable<ModelingOptions>& ModelingOptions::table() {
                  "Views per ring of the ring/ring2 baselines (and the oracle's ring2 poses).")
         .integer("oracle_candidates", &O::oracleCandidates, "", R::closed(1, 1024),
                  "Candidate views the oracle scores per view.")
+        .integer("coarse_render_factor", &O::coarseRenderFactor, "", R::closed(1, 16),
+                 "Coarse-to-fine counting (opt-in): the NBV search renders this many times "
+                 "smaller in each direction, its refine_candidates best starts are recounted at "
+                 "the full render size (1: off, the search counts at full size).")
+        .integer("refine_candidates", &O::refineCandidates, "", R::closed(1, 64),
+                 "Best starts of a coarse search recounted at the full render size.")
         .integer("workers", &O::workers, "", R::closed(0, 64),
                  "Worker processes of each NBV search, one GL context each (0: one per core; "
                  "1: none, the search runs in the run's process); same result for any count.")
@@ -407,6 +414,19 @@ ViewRecord ModelingSession::step(const ModelingCallback& callback) {
   backendUsed_ = planner.backendUsed();
   backendFallback_ = planner.backendFallback();
   posture_->setDistanceField(planner.distanceField());
+  // Coarse-to-fine (opt-in: coarse_render_factor > 1; nbv/coarse_to_fine.h): the search runs on
+  // a planner rendering factor× smaller, its best starts are recounted on `planner`.
+  std::unique_ptr<NbvPlanner> coarse;
+  if (options_.coarseRenderFactor > 1) {
+    const RenderOptions full = renderOptions();
+    const RenderOptions small = coarseRender(full, camera_.intrinsics, options_.coarseRenderFactor);
+    coarse = std::make_unique<NbvPlanner>(
+        snapshot,
+        landmarksForRender(state_.landmarks, full.renderIntrinsics(camera_.intrinsics),
+                           small.renderIntrinsics(camera_.intrinsics)),
+        params, backendUsed_, camera_.intrinsics, small, state_.forbidden, starts_);
+  }
+  NbvPlanner& searched = coarse ? *coarse : planner;
   rec.seconds.snapshot = secondsSince(t0);
 
   for (int attempt = 0; attempt < options_.maxPostureAttempts; ++attempt) {
@@ -415,9 +435,13 @@ ViewRecord ModelingSession::step(const ModelingCallback& callback) {
     const SearchProgressCallback progress = [&](const SearchProgress& p) {
       report("nbv", attempt, &p);
     };
-    const NbvSearchResult nbvResult =
-        executor_ ? planWithExecutor(planner, *executor_, rec.achieved, progress)
-                  : planner.plan(rec.achieved, progress);
+    NbvSearchResult nbvResult = executor_
+                                    ? planWithExecutor(searched, *executor_, rec.achieved, progress)
+                                    : searched.plan(rec.achieved, progress);
+    if (coarse)
+      nbvResult =
+          refineAtFullResolution(planner, std::move(nbvResult), planner.parametersAt(rec.achieved),
+                                 options_.refineCandidates);
     const double nbvSeconds = secondsSince(t0);
     rec.seconds.nbv += nbvSeconds;
 
@@ -445,6 +469,7 @@ ViewRecord ModelingSession::step(const ModelingCallback& callback) {
     }
     state_.forbidden.push_back(nbvResult.best);
     planner.addForbidden(nbvResult.best);
+    if (coarse) coarse->addForbidden(nbvResult.best);
   }
   finish("posture_failed");
   return rec;

@@ -116,6 +116,12 @@ struct ModelingOptions {
   std::string planner = "nbv";
   int ringViews = 8;          ///< views per ring of "ring"/"ring2" (and the oracle's ring2 poses)
   int oracleCandidates = 32;  ///< candidate views the oracle scores per view (ring2 + random)
+  /// Coarse-to-fine counting (issue 20; nbv/coarse_to_fine.h), opt-in: with a factor > 1 the NBV
+  /// search renders factor× smaller in each direction (landmarks' pmin_i scaled to its pixels)
+  /// and its `refineCandidates` best starts are counted again at the full render size; the
+  /// lowest full-size f_e is the next view. 1 (default): off.
+  int coarseRenderFactor = 1;
+  int refineCandidates = 3;
   /// Worker processes of each NBV search (issue 20): its starts are spread over them, each with
   /// its own GL context, and the result is the same for every count. 0 = one per core (the
   /// default); 1 = no pool, the search runs in this process. The pool is the Python package's

@@ -17,7 +17,7 @@ class ModelingOptions:
     """
     Settings of the modeling loop (paper §III-B): grid, landmarks, stop rules, visibility render and the extra NBV starts around and inside the object.
     
-    ModelingOptions(**fields): every field by keyword (validated); fields: resolution, roi_margin, landmarks_per_view, landmark_min_pixels_fraction, max_views, coverage_target, min_expected_gain, max_posture_attempts, backend, render_width, render_height, render_far_plane, ring_starts, ring_radius, centre_starts, inner_ring_starts, inner_ring_scale, fit_camera_height_to_robot, shadow_depth, frustum_check, planner, ring_views, oracle_candidates, workers, seed, initial_pose. to_dict()/from_dict(), to_toml()/from_toml() and pickling round-trip every field; see docs/configuration.md (section [modeling]).
+    ModelingOptions(**fields): every field by keyword (validated); fields: resolution, roi_margin, landmarks_per_view, landmark_min_pixels_fraction, max_views, coverage_target, min_expected_gain, max_posture_attempts, backend, render_width, render_height, render_far_plane, ring_starts, ring_radius, centre_starts, inner_ring_starts, inner_ring_scale, fit_camera_height_to_robot, shadow_depth, frustum_check, planner, ring_views, oracle_candidates, coarse_render_factor, refine_candidates, workers, seed, initial_pose. to_dict()/from_dict(), to_toml()/from_toml() and pickling round-trip every field; see docs/configuration.md (section [modeling]).
     """
     __hash__: typing.ClassVar[None] = None
     section: typing.ClassVar[str] = 'modeling'
@@ -87,6 +87,14 @@ class ModelingOptions:
         """
     @centre_starts.setter
     def centre_starts(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def coarse_render_factor(self) -> int:
+        """
+        Coarse-to-fine counting (opt-in): the NBV search renders this many times smaller in each direction, its refine_candidates best starts are recounted at the full render size (1: off, the search counts at full size). Range: in [1, 16]. Default: 1.
+        """
+    @coarse_render_factor.setter
+    def coarse_render_factor(self, arg1: typing.Any) -> None:
         ...
     @property
     def coverage_target(self) -> float:
@@ -191,6 +199,14 @@ class ModelingOptions:
         """
     @planner.setter
     def planner(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def refine_candidates(self) -> int:
+        """
+        Best starts of a coarse search recounted at the full render size. Range: in [1, 64]. Default: 3.
+        """
+    @refine_candidates.setter
+    def refine_candidates(self, arg1: typing.Any) -> None:
         ...
     @property
     def render_far_plane(self) -> float | None:

@@ -6,6 +6,7 @@
 #include <numeric>
 #include <random>
 
+#include "humanoid_nbv/nbv/coarse_to_fine.h"
 #include "humanoid_nbv/nbv/parallel_starts.h"
 #include "humanoid_nbv/nbv/planner.h"
 #include "window_scene.h"
@@ -105,6 +106,44 @@ TEST(ParallelStarts, AMissingOutcomeIsAnError) {
                std::runtime_error);
   EXPECT_THROW(combineStarts(planner.evaluationFunction(), planner.parameters(), {}),
                std::invalid_argument);
+}
+
+TEST(CoarseToFine, RenderAndLandmarkPixelsScaleTogether) {
+  const CameraIntrinsics sensor = CameraIntrinsics::fromHorizontalFov(25.0, 320, 240);
+  RenderOptions full;
+  full.width = 160;
+  full.height = 120;
+  const RenderOptions small = coarseRender(full, sensor, 2);
+  EXPECT_EQ(small.width, 80);
+  EXPECT_EQ(small.height, 60);
+  EXPECT_EQ(small.farPlane, full.farPlane);
+  EXPECT_THROW(coarseRender(full, sensor, 0), std::invalid_argument);
+  Landmark a, b;
+  a.minPixels = 40.0;
+  b.minPixels = 2.0;
+  const auto scaled =
+      landmarksForRender({a, b}, full.renderIntrinsics(sensor), small.renderIntrinsics(sensor));
+  EXPECT_NEAR(scaled[0].minPixels, 10.0, 1e-9);  // a quarter of the pixels
+  EXPECT_EQ(scaled[1].minPixels, 1.0);           // at least one pixel, as when picked
+}
+
+TEST(CoarseToFine, TheFullResolutionValueChoosesAmongTheBestStarts) {
+  NbvPlanner planner = windowPlanner();
+  const CameraPose current({-3.0, 1.5, 1.3}, {0.0, 0.0, 0.0});
+  const NbvParameters p = planner.parametersAt(current);
+  const NbvSearchResult search = planner.plan(current);
+  // One candidate: the search's own winner, evaluated once more.
+  const NbvSearchResult one = refineAtFullResolution(planner, search, p, 1);
+  EXPECT_EQ(one.best.vector(), search.best.vector());
+  EXPECT_EQ(one.breakdown.fE, search.breakdown.fE);
+  EXPECT_EQ(one.evaluations, search.evaluations + 1);
+  // Every start a candidate: the lowest f_e among their poses, which is the winner's here.
+  const int n = static_cast<int>(search.starts.size());
+  const NbvSearchResult all = refineAtFullResolution(planner, search, p, n);
+  EXPECT_EQ(all.evaluations, search.evaluations + n);
+  for (const StartResult& s : search.starts)
+    EXPECT_LE(all.breakdown.fE, planner.evaluate(s.bestWrapped).fE);
+  EXPECT_THROW(refineAtFullResolution(planner, search, p, 0), std::invalid_argument);
 }
 
 }  // namespace
