@@ -30,6 +30,12 @@ set(HNBV_STAGES core scene sensor grid render nbv robot posture modeling)
 
 add_subdirectory(cpp)
 
+# The OctoMap castRay baselines: compared against by the tests and benchmarks, not offered to
+# users (benchmarks/baselines/).
+if((HNBV_BUILD_TESTS OR HNBV_BUILD_BENCHMARKS) AND TARGET hnbv::render)
+  add_subdirectory(benchmarks/baselines)
+endif()
+
 if(HNBV_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests/cpp)

@@ -17,7 +17,7 @@ endif()
 
 if(TARGET hnbv::render)
   add_executable(render_bench render_bench.cpp)
-  target_link_libraries(render_bench PRIVATE hnbv::render)
+  target_link_libraries(render_bench PRIVATE hnbv::render hnbv::octomap_baseline)
 endif()
 
 # Information-gain metrics (issue 16): reference vs fast engine, agreement and speed.

@@ -55,8 +55,11 @@ struct CarvedHouse {
         grid(OccupancyGrid::regionAround(scene), resolution) {
     cloud = StereoSensor(scene, camera).capture(view, 1);
     grid.carve(cloud);
-    landmarks = pickLandmarks(grid, cloud, view, render.renderIntrinsics(camera.intrinsics),
-                              {/*count=*/10, /*seed=*/1});
+    LandmarkRequest request;
+    request.count = 10;
+    request.seed = 1;
+    landmarks =
+        pickLandmarks(grid, cloud, view, render.renderIntrinsics(camera.intrinsics), request);
     snapshot = grid.snapshot();
   }
 

@@ -18,6 +18,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <ctime>
 #include <fstream>
@@ -80,6 +81,8 @@ std::string rateJson(const Rate& r) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // llvmpipe renders on the calling thread (the per-core figures; Mesa reads it at driver load).
+  setenv("LP_NUM_THREADS", "0", /*overwrite=*/0);
   std::string out;
   double resolution = 0.1, seconds = 2.0;
   std::size_t poseCount = 100;
@@ -122,7 +125,7 @@ int main(int argc, char** argv) {
   double maxRel[8] = {0, 0, 0, 0, 0, 0, 0, 0}, mean[8] = {0, 0, 0, 0, 0, 0, 0, 0};
   bool countsIdentical = true;
   double referenceSteps = 0, fastSteps = 0;  // per ray, mean over the poses
-  const double rays = double(render.width) * render.height;
+  const double rays = double(*render.width) * *render.height;
   for (const CameraPose& pose : poses) {
     const GainValues a = reference.evaluate(pose), b = fast.evaluate(pose);
     referenceSteps += a.traversalSteps / rays / double(poses.size());
@@ -175,7 +178,7 @@ int main(int argc, char** argv) {
   if (!out.empty()) {
     std::ostringstream j;
     j << "{\n  \"benchmark\": \"gain_bench\",\n  \"resolution_m\": " << resolution
-      << ",\n  \"image\": [" << render.width << ", " << render.height
+      << ",\n  \"image\": [" << *render.width << ", " << *render.height
       << "],\n  \"poses\": " << poses.size() << ",\n  \"voxels\": " << house.snapshot.size()
       << ",\n  \"signatures\": " << fast.signatureCount()
       << ",\n  \"mean_homogeneous_radius\": " << fast.meanRadius()

@@ -77,18 +77,9 @@ def gain_task(
 ) -> dict[str, Any]:
     """One modeling run stepped view by view (studies.sweep's task signature): coverage of the
     observable surface and map entropy after each view."""
-    from humanoid_nbv import modeling
+    from humanoid_nbv import modeling, studies
 
-    sections = dict(options or {})
-    config = modeling.RunConfig(
-        scene=scene,
-        seed=int(seed),
-        modeling=dict(sections.get("modeling", {})),
-        nbv=dict(parameters),
-        posture=dict(sections.get("posture", {})),
-        observable=dict(sections.get("observable", {})),
-        pictures=False,
-    )
+    config = studies.task_config(parameters, scene, seed, options)  # as studies.run_task
     session = modeling.build_session(config)
     mask, _ = modeling.observable_mask(session, config.to_dict()["observable"])
     session.set_observable_mask(mask)
@@ -255,4 +246,7 @@ def main() -> None:
 
 
 if __name__ == "__main__":
+    from humanoid_nbv import render
+
+    render.use_single_threaded_llvmpipe()  # the per-core figures of BENCHMARKS.md
     main()

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <string>
@@ -22,6 +23,8 @@
 using namespace hnbv;
 
 int main(int argc, char** argv) {
+  // llvmpipe renders on the calling thread (the per-core figures; Mesa reads it at driver load).
+  setenv("LP_NUM_THREADS", "0", /*overwrite=*/0);
   std::string out = "benchmarks/results/nbv_landscape.json";
   int n = 6;  // n × n positions
   for (int i = 1; i + 1 < argc; i += 2) {
@@ -67,7 +70,7 @@ int main(int argc, char** argv) {
   }
   std::ofstream f(out);
   f << "{\n  \"benchmark\": \"nbv_landscape\",\n  \"positions\": " << n * n << ",\n  \"render\": \""
-    << render.width << "x" << render.height << "\",\n  \"rows\": [\n";
+    << *render.width << "x" << *render.height << "\",\n  \"rows\": [\n";
   std::printf("%-10s %7s %9s %11s %13s\n", "backend", "threads", "seconds", "evaluations",
               "positions/s");
   for (std::size_t i = 0; i < rows.size(); ++i) {

@@ -9,6 +9,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <string>
@@ -49,6 +50,8 @@ std::string json(double v) { return std::isfinite(v) ? std::to_string(v) : "null
 }  // namespace
 
 int main(int argc, char** argv) {
+  // llvmpipe renders on the calling thread (the per-core figures; Mesa reads it at driver load).
+  setenv("LP_NUM_THREADS", "0", /*overwrite=*/0);
   std::string backend = "gl", out = "benchmarks/results/nbv_step.json";
   int repeats = 3;
   for (int i = 1; i + 1 < argc; i += 2) {
@@ -163,8 +166,8 @@ int main(int argc, char** argv) {
 
   std::ofstream o(out);
   o << "{\n  \"benchmark\": \"nbv_step\",\n  \"scene\": \"house after one view, 0.1 m\",\n"
-    << "  \"backend\": \"" << counter->backendName() << "\",\n  \"render\": \"" << render.width
-    << "x" << render.height << "\",\n  \"landmarks\": " << landmarks.size()
+    << "  \"backend\": \"" << counter->backendName() << "\",\n  \"render\": \"" << *render.width
+    << "x" << *render.height << "\",\n  \"landmarks\": " << landmarks.size()
     << ",\n  \"unknown_voxels_in_grid\": " << c[1] << ",\n  \"setup_seconds\": " << setupSeconds
     << ",\n  \"seconds_per_evaluation\": " << perEvaluation
     << ",\n  \"cpu_seconds_per_evaluation\": " << perEvaluationCpu

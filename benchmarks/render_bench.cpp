@@ -19,6 +19,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <ctime>
 #include <fstream>
@@ -28,6 +29,7 @@
 #include <thread>
 #include <vector>
 
+#include "baselines/octomap_visibility_counter.h"
 #include "carved_house.h"
 #include "humanoid_nbv/core/check.h"
 #include "humanoid_nbv/grid/occupancy_grid.h"
@@ -128,7 +130,7 @@ Rate runProcesses(const House& h, const std::string& backend, const RenderOption
   for (int p = 0; p < processes; ++p) {
     const pid_t pid = fork();
     if (pid == 0) {
-      auto counter = makeVisibilityCounter(backend, h.snapshot, h.landmarks, h.intrinsics, o);
+      auto counter = makeCounterOrBaseline(backend, h.snapshot, h.landmarks, h.intrinsics, o);
       for (int n = 0; n < 3; ++n) counter->count(h.poses[n]);
       char c = 1;
       if (write(ready[1], &c, 1) != 1) _exit(1);
@@ -165,7 +167,7 @@ Rate runThreads(const House& h, const std::string& backend, const RenderOptions&
   std::vector<std::thread> threads;
   for (int t = 0; t < 2; ++t)
     threads.emplace_back([&, t] {
-      auto counter = makeVisibilityCounter(backend, h.snapshot, h.landmarks, h.intrinsics, o);
+      auto counter = makeCounterOrBaseline(backend, h.snapshot, h.landmarks, h.intrinsics, o);
       rates[t] = run(*counter, h.poses, seconds, /*threadCpu=*/true);
     });
   for (auto& t : threads) t.join();
@@ -211,6 +213,8 @@ int million(const std::string& out) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // llvmpipe renders on the calling thread (the per-core figures; Mesa reads it at driver load).
+  setenv("LP_NUM_THREADS", "0", /*overwrite=*/0);
   std::string out = "benchmarks/results/render_bench.json";
   double seconds = 1.0;
   bool doMillion = false;
@@ -280,7 +284,7 @@ int main(int argc, char** argv) {
       double roiRate = 0, cameraRate = 0;  // the two castRay baselines, evaluations per s
       std::vector<std::pair<std::string, Rate>> rates;
       for (const std::string& b : backends) {
-        auto counter = makeVisibilityCounter(b, h.snapshot, h.landmarks, h.intrinsics, o);
+        auto counter = makeCounterOrBaseline(b, h.snapshot, h.landmarks, h.intrinsics, o);
         const Rate rate = run(*counter, h.poses, seconds);
         if (b == "octomap") roiRate = rate.perWall();
         if (b == "octomap_camera") cameraRate = rate.perWall();

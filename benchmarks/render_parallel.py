@@ -57,4 +57,5 @@ def main() -> None:
 
 
 if __name__ == "__main__":
+    render.use_single_threaded_llvmpipe()  # the per-core figures of BENCHMARKS.md
     main()

@@ -24,20 +24,10 @@ import platform
 import time
 from pathlib import Path
 
-from humanoid_nbv import paper, studies, viz
+from humanoid_nbv import paper
 from humanoid_nbv._durable import write_text_durably
 
 ROOT = Path(__file__).resolve().parents[1]
-CACHED: set[str] = set()  # names read from --cache (their timings are not measured)
-
-
-def _cached(folder: Path | None, name: str, config: paper.ReproduceConfig, compute):
-    """compute(), or its pickle from `folder` (humanoid_nbv.paper.cached: keyed by the name and
-    the configuration, shared with `humanoid-nbv reproduce --cache`)."""
-    value, was_cached = paper.cached(folder, name, config, compute)
-    if was_cached:
-        CACHED.add(name)
-    return value
 
 
 def main() -> None:
@@ -69,45 +59,10 @@ def main() -> None:
     xs = ys = config.axis()
     args.out.mkdir(parents=True, exist_ok=True)
     args.results.mkdir(parents=True, exist_ok=True)
-
-    t0 = time.perf_counter()
-    fig2 = _cached(args.cache, "fig2", config, lambda: paper.fig2_pair(config, args.processes))
-    t_fig2 = time.perf_counter() - t0
-    carved = studies.carve_once(setup)
-    viz.plot_fig2(
-        fig2["landscape"],
-        carved.scene,
-        carved.snapshot,
-        carved.carving_pose,
-        args.out / "fig2_landscape.png",
-        compare=fig2["without_landmarks"],
-    )
-
-    t0 = time.perf_counter()
-    study = _cached(
-        args.cache,
-        "fig3",
-        config,
-        lambda: studies.fig3_study(
-            setup,
-            xs,
-            ys,
-            args.height,
-            forbidden_xy=config.forbidden_xy,
-            delta=args.delta,
-            before=fig2["landscape"],
-            processes=args.processes,
-        ),
-    )
-    t_fig3 = time.perf_counter() - t0
-    viz.plot_fig3(
-        study.before,
-        study.after,
-        study.forbidden,
-        args.out / "fig3_forbidden_pose.png",
-        carving_pose=carved.carving_pose,
-        object_bounds=carved.scene.object_bounds(),
-    )
+    # The same code draws the report's figures (humanoid_nbv.paper.draw_figures).
+    figures = paper.draw_figures(config, args.out, cache=args.cache, processes=args.processes)
+    fig2, study = figures.fig2, figures.fig3
+    t_fig2, t_fig3 = figures.fig2_seconds, figures.fig3_seconds
 
     record = {
         "positions": len(xs) * len(ys),
@@ -130,9 +85,9 @@ def main() -> None:
         "load_average_1_5_15_min_at_end": [round(v, 1) for v in os.getloadavg()],
         "date_utc": time.strftime("%Y-%m-%d %H:%M", time.gmtime()),
     }
-    if CACHED:
-        record["read_from_cache"] = sorted(CACHED)
-        print(f"not writing timings: {sorted(CACHED)} came from {args.cache}")
+    if figures.read_from_cache:
+        record["read_from_cache"] = sorted(figures.read_from_cache)
+        print(f"not writing timings: {sorted(figures.read_from_cache)} came from {args.cache}")
     else:
         write_text_durably(args.results / "figures.json", json.dumps(record, indent=2) + "\n")
     print(json.dumps(record, indent=2))

@@ -55,6 +55,29 @@ void bind_modeling(py::module_ m) {
         "Seed of one draw: SplitMix64 mix of the session seed, the view index and the stage "
         "(0 sensor noise, 1 landmarks, 2 NBV random sampling).");
 
+  py::enum_<StopReason>(m, "StopReason",
+                        "Why the modeling loop stopped (modeling/records.h); str() is the run "
+                        "log's text ('' for NONE).")
+      .value("NONE", StopReason::None)
+      .value("COVERAGE_TARGET", StopReason::CoverageTarget)
+      .value("MAX_VIEWS", StopReason::MaxViews)
+      .value("LOW_GAIN", StopReason::LowGain)
+      .value("POSTURE_FAILED", StopReason::PostureFailed)
+      .def("__str__", [](StopReason r) { return std::string(toString(r)); })
+      .def_static("parse", &parseStopReason, py::arg("text"),
+                  "The value of a run log's text ('' → NONE); ValueError for another text.")
+      .def_static("names", &stopReasonNames, "The run log's texts, in order (NONE excluded).");
+  py::enum_<PostureStatus>(m, "PostureStatus",
+                           "What became of one attempt's posture (modeling/records.h); str() is "
+                           "the run log's text.")
+      .value("REACHED", PostureStatus::Reached)
+      .value("FAILED", PostureStatus::Failed)
+      .value("NOT_ATTEMPTED", PostureStatus::NotAttempted)
+      .def("__str__", [](PostureStatus s) { return std::string(toString(s)); })
+      .def_static("parse", &parsePostureStatus, py::arg("text"),
+                  "The value of a run log's text; ValueError for another text.")
+      .def_static("names", &postureStatusNames, "The run log's texts, in order.");
+
   py::class_<PostureAttempt>(m, "PostureAttempt", "One NBV search + posture attempt.")
       .def(py::init<>())
       .def_readonly("desired", &PostureAttempt::desired, "the NBV's best pose")
@@ -66,7 +89,10 @@ void bind_modeling(py::module_ m) {
       .def_readonly("nbv_evaluations", &PostureAttempt::nbvEvaluations)
       .def_readonly("nbv_seconds", &PostureAttempt::nbvSeconds)
       .def_readonly("nbv_stop_reason", &PostureAttempt::nbvStopReason)
-      .def_readonly("success", &PostureAttempt::success, "posture found")
+      .def_readonly("status", &PostureAttempt::status,
+                    "PostureStatus: reached, failed or not "
+                    "attempted")
+      .def_property_readonly("success", &PostureAttempt::success, "posture found (REACHED)")
       .def_readonly("reason", &PostureAttempt::reason, "posture result or why not attempted")
       .def_readonly("posture_iterations", &PostureAttempt::postureIterations)
       .def_readonly("posture_seconds", &PostureAttempt::postureSeconds)

@@ -105,8 +105,8 @@ py::bytes packInputs(const GridSnapshot& s, const std::vector<Landmark>& landmar
   put(b, k.fy);
   put(b, k.cx);
   put(b, k.cy);
-  put(b, o.width);
-  put(b, o.height);
+  put(b, o.width.value_or(0));  // 0: None (valid values are ≥ 1)
+  put(b, o.height.value_or(0));
   put(b, o.scale.value_or(0.0));  // 0: None (valid values are > 0)
   put(b, o.nearPlane);
   put(b, o.farPlane.value_or(0.0));
@@ -146,8 +146,8 @@ std::unique_ptr<VisibilityCounter> counterFromPacked(const py::bytes& data,
   k.cx = get<double>(b, at);
   k.cy = get<double>(b, at);
   RenderOptions o;
-  o.width = get<int>(b, at);
-  o.height = get<int>(b, at);
+  if (const int w = get<int>(b, at); w > 0) o.width = w;
+  if (const int h = get<int>(b, at); h > 0) o.height = h;
   if (const double scale = get<double>(b, at); scale > 0) o.scale = scale;
   o.nearPlane = get<double>(b, at);
   if (const double far = get<double>(b, at); far > 0) o.farPlane = far;
@@ -161,10 +161,7 @@ void bind_render(py::module_ m) {
       R"doc(Visibility counter (paper §II-A): N_uv, unknown pixels and landmark pixels per pose.
 
 Backends: 'osmesa' and 'egl' (GL renders of the faces bordering free space, ids as colours),
-'raycast' (exact Amanatides–Woo at pixel centres), 'octomap' (OcTree.castRay from the ROI box
-entry, baseline) and 'octomap_camera' (OcTree.castRay from the camera centre through the ROI's
-free surroundings, the baseline as an OctoMap user would call it);
-'gl' picks the GL default (environment variable HNBV_GL = osmesa | egl).
+'raycast' (exact Amanatides–Woo at pixel centres, the reference); 'gl' picks the GL default (environment variable HNBV_GL = osmesa | egl).
 )doc";
 
   py::enum_<GLBackend>(m, "GLBackend", "Off-screen GL backend.")
@@ -175,6 +172,14 @@ free surroundings, the baseline as an OctoMap user would call it);
         "EGL. RuntimeError if none starts.");
   m.def("gl_backend_compiled", &isGLBackendCompiled, py::arg("backend"),
         "Whether the backend was compiled into this build.");
+  m.def("disable_gl_backend", &disableGLBackend, py::arg("backend"), py::arg("why"),
+        "Switch a GL backend off in this process: its contexts then raise RuntimeError "
+        "'<name> disabled: <why>' and the default skips it (render.isolate_gl does this after "
+        "a failed probe).");
+  m.def("enable_gl_backend", &enableGLBackend, py::arg("backend"),
+        "Undo disable_gl_backend (tests).");
+  m.def("gl_backend_disabled_reason", &glBackendDisabledReason, py::arg("backend"),
+        "Why the backend was switched off, '' when it is not.");
   m.def(
       "gl_renderer",
       [](GLBackend backend) {
@@ -417,31 +422,6 @@ and corners step x, then y, then z).
            py::arg("options") = RenderOptions{})
       .def_property_readonly("intrinsics", &RaycastVisibilityCounter::intrinsics);
 
-  py::enum_<OctomapRays>(m, "OctomapRays", "Where OctomapVisibilityCounter starts its rays.")
-      .value("CLIPPED_TO_BOX", OctomapRays::ClippedToBox,
-             "From the ROI box entry (or the near plane); the tree holds the snapshot only "
-             "(backend 'octomap').")
-      .value("FROM_CAMERA", OctomapRays::FromCamera,
-             "From the camera centre, castRay(eye, dir, end, False, far plane); the tree also "
-             "holds the ROI grown by 8 m in x, y and from its bottom to 2 m above its top as "
-             "free (backend 'octomap_camera').");
-
-  py::class_<OctomapVisibilityCounter, VisibilityCounter>(m, "OctomapVisibilityCounter", R"doc(
-Baseline: octomap.OcTree.castRay (ignoreUnknown = False) per pixel through a tree built from the
-snapshot (unknown voxels absent); `rays` picks where the rays start (OctomapRays).
-)doc")
-      .def(py::init<const GridSnapshot&, const std::vector<Landmark>&, const CameraIntrinsics&,
-                    RenderOptions, OctomapRays>(),
-           py::arg("snapshot"), py::arg("landmarks"), py::arg("intrinsics"),
-           py::arg("options") = RenderOptions{}, py::arg("rays") = OctomapRays::ClippedToBox)
-      .def_property_readonly("rays", &OctomapVisibilityCounter::rays)
-      .def_property_readonly("tree_bytes", &OctomapVisibilityCounter::treeBytes,
-                             "Bytes held by the OcTree.")
-      .def_property_readonly("tree_nodes", &OctomapVisibilityCounter::treeNodes,
-                             "Nodes of the OcTree (inner and leaves).")
-      .def_property_readonly("build_seconds", &OctomapVisibilityCounter::buildSeconds,
-                             "Seconds the tree took to build, s.");
-
   m.def("visibility_backend_names", &visibilityBackendNames,
         "Backend names for make_visibility_counter.");
   m.def(
@@ -454,9 +434,8 @@ snapshot (unknown voxels absent); `rays` picks where the rays start (OctomapRays
       py::arg("backend"), py::arg("snapshot"), py::arg("landmarks"), py::arg("intrinsics"),
       py::arg("options") = RenderOptions{},
       "A counter of the named backend: 'gl' (default GL, falling back to the other), 'osmesa', "
-      "'egl', 'raycast', 'octomap', 'octomap_camera'. ValueError for another name, RuntimeError "
-      "when GL cannot "
-      "start (saying what was tried).");
+      "'egl', 'raycast'. ValueError for another name, RuntimeError when GL cannot start "
+      "(saying what was tried).");
   py::class_<InformationGainCounter, VisibilityCounter>(m, "InformationGainCounter", R"doc(
 A visibility counter whose counts also hold one information-gain metric (counts.gain): N_uv and
 the landmark pixels from the inner backend, the metric from the exact reference engine or the

@@ -46,8 +46,10 @@ inline OptionValue fromPython(OptionKind kind, const std::string& qualified, con
     case OptionKind::Bool:
       if (py::isinstance<py::bool_>(v)) return OptionValue(v.cast<bool>());
       throw std::invalid_argument(concat(qualified, " must be true or false, got ", describe(v)));
+    case OptionKind::OptionalInt:
     case OptionKind::Int:
     case OptionKind::Seed: {
+      if (kind == OptionKind::OptionalInt && v.is_none()) return OptionValue();
       py::object integer;
       if (!py::isinstance<py::bool_>(v) && PyIndex_Check(v.ptr())) {
         integer = py::reinterpret_steal<py::object>(PyNumber_Index(v.ptr()));
@@ -60,7 +62,7 @@ inline OptionValue fromPython(OptionKind kind, const std::string& qualified, con
         PyErr_Clear();
         throw std::invalid_argument(concat(qualified, " must be an integer, got ", describe(v)));
       }
-      if (kind == OptionKind::Int) {
+      if (kind == OptionKind::Int || kind == OptionKind::OptionalInt) {
         int overflow = 0;
         const long long x = PyLong_AsLongLongAndOverflow(integer.ptr(), &overflow);
         requireArg(overflow == 0, qualified, " is out of range: ", describe(v));
@@ -124,6 +126,7 @@ inline py::object toPlain(OptionKind kind, const OptionValue& v) {
     case OptionKind::Bool:
       return py::bool_(std::get<bool>(v));
     case OptionKind::Int:
+    case OptionKind::OptionalInt:
       return py::int_(std::get<std::int64_t>(v));
     case OptionKind::Seed:
       return py::int_(std::get<std::uint64_t>(v));
@@ -224,6 +227,16 @@ void defProperty(py::class_<T>& cls, const OptionTable<T>& table, const OptionFi
       cls.def_property(
           name.c_str(), [value](const T& t) { return std::get<double>(value(t)); }, set,
           doc.c_str());
+      break;
+    case OptionKind::OptionalInt:
+      cls.def_property(
+          name.c_str(),
+          [value](const T& t) -> std::optional<std::int64_t> {
+            const OptionValue v = value(t);
+            if (std::holds_alternative<std::monostate>(v)) return std::nullopt;
+            return std::get<std::int64_t>(v);
+          },
+          set, doc.c_str());
       break;
     case OptionKind::OptionalReal:
       cls.def_property(

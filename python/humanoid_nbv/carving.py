@@ -30,7 +30,7 @@ class CarvingSetup:
         landmarks: landmarks picked in the carving view (seeded).
         seed: seed of the sensor noise and the landmark choice.
         backend: visibility counter backend ("raycast" is exact and needs no GL; "gl", "osmesa",
-            "egl", "octomap", "octomap_camera": render.visibility_backend_names()).
+            "egl": render.visibility_backend_names()).
         render_width, render_height: pixels of the visibility renders.
         render_far_plane: far plane of the visibility renders, m: None (default) the stereo
             camera's max_range, as the modeling loop renders (voxels beyond the sensor's reach

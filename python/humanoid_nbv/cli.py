@@ -313,6 +313,9 @@ range and default: docs/configuration.md), e.g. params.toml:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
+    from .render import use_single_threaded_llvmpipe
+
+    use_single_threaded_llvmpipe()  # the launcher's choice for llvmpipe (BENCHMARKS.md, render)
     parser = build_parser()
     args = parser.parse_args(argv)
     try:

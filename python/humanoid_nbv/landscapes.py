@@ -257,8 +257,12 @@ class _RefinePool:
 
     def __enter__(self) -> _RefinePool:
         if self.processes > 0:
+            from .render import use_single_threaded_llvmpipe
+
             self._pool = _cf.ProcessPoolExecutor(
-                max_workers=self.processes, mp_context=_mp.get_context("spawn")
+                max_workers=self.processes,
+                mp_context=_mp.get_context("spawn"),
+                initializer=use_single_threaded_llvmpipe,  # one core per worker process
             )
         return self
 

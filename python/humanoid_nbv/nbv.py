@@ -22,6 +22,13 @@ _WORKER_FUNCTION: EvaluationFunction | None = None
 _WORKER_PLANNER: NbvPlanner | None = None
 
 
+def _init_pool_worker(make_function: NbvPlanner | Callable[[], Any]) -> None:
+    from .render import use_single_threaded_llvmpipe
+
+    use_single_threaded_llvmpipe()  # a worker process of this package: one core each
+    _init_worker(make_function)
+
+
 def _init_worker(make_function: NbvPlanner | Callable[[], Any]) -> None:
     global _WORKER_FUNCTION, _WORKER_PLANNER
     made = make_function if isinstance(make_function, NbvPlanner) else make_function()
@@ -84,7 +91,7 @@ def compute_landscape_parallel(
     with _ProcessPoolExecutor(
         max_workers=processes,
         mp_context=_mp.get_context("spawn"),
-        initializer=_init_worker,
+        initializer=_init_pool_worker,
         initargs=(make_function,),
     ) as pool:
         parts = list(pool.map(_landscape_part, tasks))

@@ -13,10 +13,11 @@ from typing import Any
 
 import numpy as np
 
-from ._core.modeling import SessionState, ViewRecord
+from ._core.modeling import PostureStatus, SessionState, StopReason, ViewRecord
 
 SCHEMA = "humanoid_nbv.run_log"
-SCHEMA_VERSION = 1
+#: 2: posture attempts carry posture_status (issue 14); version-1 logs lack it.
+SCHEMA_VERSION = 2
 
 #: How "observable" is defined (copied into every run log).
 OBSERVABLE_DEFINITION = (
@@ -52,6 +53,7 @@ def attempt_dict(a) -> dict[str, Any]:
         "f_e": float(a.f_e),
         "nbv_evaluations": int(a.nbv_evaluations),
         "nbv_stop_reason": a.nbv_stop_reason,
+        "posture_status": str(a.status),
         "posture_success": bool(a.success),
         "posture_reason": a.reason,
         "posture_iterations": int(a.posture_iterations),
@@ -83,17 +85,13 @@ def view_dict(r: ViewRecord) -> dict[str, Any]:
         "landmarks_total": int(r.landmarks_total),
         "nbv_evaluations": int(r.nbv_evaluations),
         "posture_attempts": [attempt_dict(a) for a in r.attempts],
-        "posture_failures": sum(1 for a in r.attempts if _posture_failed(a)),
-        "stop_reason": r.stop_reason or None,
+        "posture_failures": sum(1 for a in r.attempts if a.status == PostureStatus.FAILED),
+        "stop_reason": str(r.stop_reason) or None,
         "files": {
             "grid": f"grids/view_{r.index:02d}.bt",
             "picture": f"views/view_{r.index:02d}.png",
         },
     }
-
-
-def _posture_failed(a) -> bool:
-    return not a.success and not a.reason.startswith("not attempted")
 
 
 def timing_dict(r: ViewRecord) -> dict[str, Any]:
@@ -133,7 +131,7 @@ def state_dict(s: SessionState) -> dict[str, Any]:
         "landmarks": [landmark_dict(lm) for lm in s.landmarks],
         "forbidden": [pose_dict(p) for p in s.forbidden],
         "finished": bool(s.finished),
-        "stop_reason": s.stop_reason,
+        "stop_reason": str(s.stop_reason),
     }
 
 
@@ -155,7 +153,7 @@ def state_from_dict(d: Mapping[str, Any]) -> SessionState:
     ]
     s.forbidden = [pose_from_dict(p) for p in d["forbidden"]]
     s.finished = bool(d["finished"])
-    s.stop_reason = d["stop_reason"]
+    s.stop_reason = StopReason.parse(d["stop_reason"])
     return s
 
 

@@ -25,9 +25,38 @@ from ._core.render import (
     RenderOptions,
     _counter_from_packed,
     _pack_counter_inputs,
+    disable_gl_backend,
     gl_backend_compiled,
+    gl_backend_disabled_reason,
     gl_renderer,
 )
+
+# --- process-wide GL settings of the launcher ------------------------------------------------
+#: Environment variable through which a process passes the GL backends it found unusable
+#: (isolate_gl) to its child processes, which switch them off when this module is imported.
+GL_DISABLED_ENV = "HNBV_GL_DISABLE"
+
+
+def use_single_threaded_llvmpipe() -> None:
+    """Sets LP_NUM_THREADS=0 (unless already set): Mesa's llvmpipe then renders on the calling
+    thread instead of its own rasteriser threads, which at 160×120 cost more than they give and
+    take the core a second worker process would use (BENCHMARKS.md, render section). Mesa reads
+    it when the driver loads, i.e. before the first GL context of the process. The CLI, the
+    benchmarks, the tests and this package's worker processes call it; a library user chooses."""
+    _os.environ.setdefault("LP_NUM_THREADS", "0")
+
+
+def _switch_off_inherited() -> None:
+    """Switches off the GL backends a parent process found unusable (GL_DISABLED_ENV)."""
+    for name in filter(None, _os.environ.get(GL_DISABLED_ENV, "").lower().split(",")):
+        if name.strip() in ("osmesa", "egl"):
+            disable_gl_backend(
+                GLBackend.__members__[name.strip().upper()],
+                f"switched off by {GL_DISABLED_ENV} (its driver failed a parent process's probe)",
+            )
+
+
+_switch_off_inherited()
 
 
 def gl_available(backend: GLBackend | str | None = None) -> bool:
@@ -52,7 +81,8 @@ def gl_available(backend: GLBackend | str | None = None) -> bool:
 # A broken GL driver can kill the process that loads it: Mesa's zink (or a GALLIUM_DRIVER that
 # Mesa lacks) segfaults inside OSMesaCreateContextAttribs, and the CLI died with exit 139 and no
 # message (issue 18 C3). So a backend is started first in a short child process; one that fails
-# there is switched off in this process (HNBV_GL_DISABLE) before any GL library is loaded here.
+# there is switched off in this process (disable_gl_backend, and GL_DISABLED_ENV for the
+# process's children) before any GL library is loaded here.
 
 _PROBE_CODE = (
     "import sys; sys.path.insert(0, sys.argv[1]); "
@@ -64,7 +94,6 @@ _GL_ENV = (
     "MESA_LOADER_DRIVER_OVERRIDE",
     "LIBGL_ALWAYS_SOFTWARE",
     "EGL_PLATFORM",
-    "HNBV_GL_DISABLE",
     "LD_LIBRARY_PATH",
     "LD_PRELOAD",
 )
@@ -88,6 +117,10 @@ def _probe_all(backends: Sequence[str], timeout: float = 60.0) -> dict[str, str 
         name = backend.lower()
         if name not in ("osmesa", "egl"):
             raise ValueError(f"probe_gl: backend must be 'osmesa' or 'egl', got {backend!r}")
+        switched_off = gl_backend_disabled_reason(GLBackend.__members__[name.upper()])
+        if switched_off:  # disable_gl_backend in this process: nothing to probe
+            out[name] = f"disabled: {switched_off}"
+            continue
         if (name, env) in _probe_cache:
             out[name] = _probe_cache[(name, env)]
             continue
@@ -128,7 +161,8 @@ def _probe_all(backends: Sequence[str], timeout: float = 60.0) -> dict[str, str 
 
 def isolate_gl(backend: str) -> str | None:
     """Before a run with visibility `backend` uses GL in this process: probe the GL backends it
-    may use (:func:`probe_gl`) and switch off the failing ones here (HNBV_GL_DISABLE). Returns
+    may use (:func:`probe_gl`) and switch off the failing ones here (disable_gl_backend; and
+    GL_DISABLED_ENV, so that this process's children skip them too). Returns
     a one-line warning when some failed and the run goes on without them ('auto': another GL
     backend, else the exact CPU ray cast); raises RuntimeError when the backend named
     ('osmesa', 'egl', or 'gl' = either) cannot start. Other backends: nothing to do, None."""
@@ -138,8 +172,10 @@ def isolate_gl(backend: str) -> str | None:
     candidates = [b for b in candidates if gl_backend_compiled(GLBackend.__members__[b.upper()])]
     failed = {b: why for b, why in _probe_all(candidates).items() if why is not None}
     if failed:
-        disabled = _os.environ.get("HNBV_GL_DISABLE", "")
-        _os.environ["HNBV_GL_DISABLE"] = ",".join(filter(None, [disabled, *failed]))
+        for b, why in failed.items():
+            disable_gl_backend(GLBackend.__members__[b.upper()], why)
+        disabled = _os.environ.get(GL_DISABLED_ENV, "")
+        _os.environ[GL_DISABLED_ENV] = ",".join(filter(None, [disabled, *failed]))
     reasons = "; ".join(f"{b}: {why}" for b, why in failed.items())
     working = [b for b in candidates if b not in failed]
     if backend == "auto":
@@ -161,6 +197,7 @@ _worker_counter: Any = None
 
 def _worker_init(packed: bytes, backend: str) -> None:
     global _worker_counter
+    use_single_threaded_llvmpipe()
     _worker_counter = _counter_from_packed(packed, backend)
 
 

@@ -147,7 +147,7 @@ def _summary(log: dict[str, Any], state: SessionState, session: ModelingSession)
     failures = sum(v["posture_failures"] for v in views)
     return {
         "finished": bool(state.finished),
-        "stop_reason": state.stop_reason or None,
+        "stop_reason": str(state.stop_reason) or None,
         "views": len(views),
         "coverage_all": last["coverage_all"] if last else 0.0,
         "coverage_observable": last["coverage_observable"] if last else 0.0,

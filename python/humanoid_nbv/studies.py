@@ -37,17 +37,18 @@ from .landscapes import (  # noqa: F401  (_pose_at: used by humanoid_nbv.paper)
     fig3_landscapes,
     fig3_study,
 )
+from .planner_comparison import compare_planners
 from .sweeps import (
     OPTION_SECTIONS,
     OUTCOME_COLUMNS,
     QUICK_RUN_OPTIONS,
     QUICK_RUN_PARAMETERS,
-    compare_planners,
     default_executor,
     outcomes_of_log,
     parameter_grid,
     run_task,
     sweep,
+    task_config,
     task_key,
 )
 
@@ -71,5 +72,6 @@ __all__ = [
     "parameter_grid",
     "run_task",
     "sweep",
+    "task_config",
     "task_key",
 ]

@@ -1,7 +1,8 @@
 """Sweeps of modeling runs (re-exported by humanoid_nbv.studies): :func:`sweep` runs
-:func:`run_task` (or any module-level task of the same signature) for every parameter set ×
-scene × seed on any concurrent.futures.Executor, with an on-disk cache of one JSON file per
-task; the result is a pandas DataFrame in task order.
+:func:`run_task` (humanoid_nbv.run_tasks, or any module-level task of the same signature) for
+every parameter set × scene × seed on any concurrent.futures.Executor, with an on-disk cache of
+one JSON file per task; the result is a pandas DataFrame in task order. The planner comparison
+built on it: humanoid_nbv.planner_comparison.
 """
 
 from __future__ import annotations
@@ -12,7 +13,6 @@ import itertools
 import json
 import multiprocessing as _mp
 import os
-import threading
 from collections.abc import Callable, Iterable, Mapping, Sequence
 from pathlib import Path
 from typing import Any
@@ -20,28 +20,15 @@ from typing import Any
 import numpy as np
 
 from ._progress import tqdm_class
-
-# --- Sweeps --------------------------------------------------------------------------------
-
-#: The outcome columns of :func:`run_task` (every task function returns a dict; these are the
-#: ones run_task fills). ``seconds`` is wall time and differs between runs; every other column
-#: is a deterministic function of (parameters, scene, seed, options). run_task also returns
-#: ``coverage_curve`` (a list: in the table with ``sweep(..., keep_curves=True)``).
-OUTCOME_COLUMNS = (
-    "views",
-    "views_to_coverage",
-    "final_coverage",
-    "posture_failures",
-    "nbv_evaluations",
-    "stop_reason",
-    "seconds",
+from .run_tasks import (  # noqa: F401  (re-exported: studies and older callers import them here)
+    OPTION_SECTIONS,
+    OUTCOME_COLUMNS,
+    outcomes_of_log,
+    run_task,
+    task_config,
 )
 
-
-#: The sections of a RunConfig that a sweep's `options` may set (the "nbv" section comes from
-#: the parameter set, the scene and the seed from the sweep's axes).
-OPTION_SECTIONS = ("modeling", "posture", "observable", "camera", "obstacles")
-
+# --- Sweeps --------------------------------------------------------------------------------
 
 #: A modeling run of the "small" scene that takes about 0.3 s (for smoke tests, benchmarks and
 #: trying a sweep): at most 4 views, the exact ray-cast counter at 32×24 (no GL context, so
@@ -78,92 +65,6 @@ QUICK_RUN_PARAMETERS: dict[str, Any] = {
     "max_evaluations_per_run": 25,
     "start_offsets": [[0.0] * 6, [1.5, 0.0, 0.0, 0.0, 0.0, 0.0], [-1.5, 0.0, 0.0, 0.0, 0.0, 0.0]],
 }
-
-#: Serializes run_task within a process (see its docstring).
-_RUN_LOCK = threading.Lock()
-
-
-def run_task(
-    parameters: Mapping[str, Any],
-    scene: str,
-    seed: int,
-    options: Mapping[str, Any] | None = None,
-) -> dict[str, Any]:
-    """The unit of work of :func:`sweep`: one run of the modeling stage
-    (``humanoid_nbv.modeling.run_modeling`` on a ``RunConfig``) in a temporary output folder,
-    without pictures, reduced to a dict of outcomes.
-
-    Args:
-        parameters: NbvParameters fields by name (the config's "nbv" section, over the C++
-            defaults).
-        scene: a built-in scene name or a mesh path (RunConfig.scene).
-        seed: RunConfig.seed (sensor noise, landmark choice).
-        options: the config's other sections by name, each merged over the modeling stage's
-            defaults: "modeling" (ModelingOptions: max_views, coverage_target, render_width, ...),
-            "posture", "observable", "camera" (dicts) and "obstacles" (a list of boxes).
-
-    Returns:
-        OUTCOME_COLUMNS from the run log: ``views`` (views sensed), ``views_to_coverage`` (the
-        first view count whose coverage_observable reaches the config's coverage_target, None
-        when never), ``final_coverage`` (coverage_observable after the last view),
-        ``posture_failures``, ``nbv_evaluations``, ``stop_reason`` (the log's: coverage_target,
-        low_gain, max_views, posture_failed), ``seconds`` (the log's total_seconds, wall time),
-        plus ``coverage_curve`` (coverage_observable after each view).
-
-    The observable-surface mask is cached under ``$HNBV_CACHE_DIR`` (the modeling stage's
-    cache; set it before the executor's workers start to keep it elsewhere). Module-level, so
-    it pickles to worker processes. Bad parameters or options raise ValueError.
-
-    Runs in threads of one process are serialized here: the posture stage serialises its Ipopt
-    solves itself (sequential MUMPS is not thread-safe), but a whole run's GL context, caches
-    and grids have not been shown safe to share a process with another run's threads.
-    Parallel sweeps need process-based executors (the default pool, a Dask LocalCluster with
-    ``processes=True``).
-    """
-    import tempfile
-
-    from . import modeling
-
-    sections = dict(options or {})
-    unknown = sorted(set(sections) - set(OPTION_SECTIONS))
-    if unknown:
-        raise ValueError(
-            f"unknown run_task option section(s) {unknown}; valid: {list(OPTION_SECTIONS)}"
-        )
-    config = modeling.RunConfig(
-        scene=scene,
-        seed=int(seed),
-        modeling=dict(sections.get("modeling", {})),
-        nbv=dict(parameters),
-        posture=dict(sections.get("posture", {})),
-        observable=dict(sections.get("observable", {})),
-        camera=dict(sections.get("camera", {})),
-        obstacles=[dict(o) for o in sections.get("obstacles", [])],
-        pictures=False,
-    )
-    with _RUN_LOCK, tempfile.TemporaryDirectory(prefix="hnbv_task_") as out:
-        log = modeling.run_modeling(config, out, progress=False).log
-    return outcomes_of_log(log)
-
-
-def outcomes_of_log(log: Mapping[str, Any]) -> dict[str, Any]:
-    """The outcome row of a run log (see :func:`run_task`)."""
-    views = log["views"]
-    result = log["result"] or {}
-    target = float(log["config"]["modeling"]["coverage_target"])
-    curve = [float(v["coverage_observable"]) for v in views]
-    reached = [i + 1 for i, c in enumerate(curve) if c >= target]
-    timings = log.get("timings", {})
-    return {
-        "views": len(views),
-        "views_to_coverage": reached[0] if reached else None,
-        "final_coverage": float(result.get("coverage_observable", curve[-1] if curve else 0.0)),
-        "posture_failures": int(result.get("posture_failures", 0)),
-        "nbv_evaluations": int(result.get("nbv_evaluations", 0)),
-        "stop_reason": result.get("stop_reason"),
-        "seconds": float(timings.get("total_seconds", float("nan"))),
-        "coverage_curve": curve,
-    }
 
 
 def parameter_grid(**axes: Iterable[Any]) -> list[dict[str, Any]]:
@@ -370,79 +271,4 @@ def sweep(
         if not keep_curves:
             outcome = {k: v for k, v in outcome.items() if not isinstance(v, (list, dict))}
         rows.append({**p, "scene": s, "seed": seed, **outcome, "key": key, "cached": key in cached})
-    return pd.DataFrame(rows)
-
-
-# --- Planner comparison --------------------------------------------------------------------
-
-
-def compare_planners(
-    scenes: Sequence[str] | str,
-    planners: Sequence[str] = ("nbv", "ring", "ring2", "random", "oracle"),
-    seeds: Sequence[int] | int = (0, 1, 2),
-    options: Mapping[str, Any] | None = None,
-    *,
-    parameters: Mapping[str, Any] | None = None,
-    max_views: int = 20,
-    executor: _cf.Executor | None = None,
-    cache_dir: str | os.PathLike[str] | None = None,
-    progress: bool = True,
-):
-    """Coverage after each view of every planner (ModelingOptions.planner:
-    ``modeling.view_planner_names()``) on every scene and seed, in the same modeling loop (same
-    sensor, carving, posture generator and observable-coverage measure).
-
-    Each run is :func:`run_task` with ``options`` (merged: "modeling" gets ``planner``,
-    ``max_views`` and coverage_target 1.0, so that every run senses ``max_views`` views unless
-    a planner stops on low gain or posture failure) and ``parameters`` (the "nbv" section).
-    Runs through :func:`sweep` (``executor``, ``cache_dir``, ``progress`` as there).
-
-    Returns:
-        DataFrame, one row per (scene, planner, seed, view): columns "scene", "planner",
-        "seed", "views" (views sensed so far, 1 …), "coverage" (observable coverage after that
-        view; a run that stopped early keeps its last coverage for the remaining view counts),
-        "stop_reason" and "sensed" (False for those carried-over rows).
-    """
-    import pandas as pd
-
-    from .modeling import view_planner_names
-
-    scenes = [scenes] if isinstance(scenes, str) else list(scenes)
-    seeds = list(range(seeds)) if isinstance(seeds, int) else list(seeds)
-    planners = list(planners)
-    unknown = [p for p in planners if p not in view_planner_names()]
-    if unknown or not planners:
-        raise ValueError(f"unknown planner(s) {unknown}; valid: {view_planner_names()}")
-    if max_views < 1:
-        raise ValueError(f"max_views must be >= 1, got {max_views}")
-    rows = []
-    for planner in planners:
-        sections = {k: dict(v) if isinstance(v, Mapping) else v for k, v in (options or {}).items()}
-        modeling = dict(sections.get("modeling", {}))
-        modeling.update(planner=planner, max_views=int(max_views), coverage_target=1.0)
-        sections["modeling"] = modeling
-        table = sweep(
-            [dict(parameters or {})],
-            scenes,
-            seeds,
-            sections,
-            executor=executor,
-            cache_dir=cache_dir,
-            progress=progress,
-            keep_curves=True,
-        )
-        for record in table.to_dict("records"):
-            curve = list(record["coverage_curve"])
-            for v in range(1, max_views + 1):
-                rows.append(
-                    {
-                        "scene": record["scene"],
-                        "planner": planner,
-                        "seed": int(record["seed"]),
-                        "views": v,
-                        "coverage": float(curve[min(v, len(curve)) - 1]) if curve else 0.0,
-                        "stop_reason": record["stop_reason"],
-                        "sensed": v <= len(curve),
-                    }
-                )
     return pd.DataFrame(rows)

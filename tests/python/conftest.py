@@ -9,6 +9,26 @@ from __future__ import annotations
 
 import os
 
+import pytest
+
+# The launcher's llvmpipe setting (humanoid_nbv.render.use_single_threaded_llvmpipe), before any
+# GL context of the test process starts.
+os.environ.setdefault("LP_NUM_THREADS", "0")
+
+
+@pytest.fixture
+def no_gl():
+    """Every GL backend switched off in this process (as on a machine without GL), then back."""
+    from humanoid_nbv import render
+
+    backends = [render.GLBackend.OSMESA, render.GLBackend.EGL]
+    for b in backends:
+        render.disable_gl_backend(b, "test: as on a machine without GL")
+    yield
+    for b in backends:
+        render.enable_gl_backend(b)
+
+
 try:
     from hypothesis import HealthCheck, settings
 except ImportError:  # the property tests skip themselves

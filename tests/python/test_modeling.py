@@ -348,6 +348,20 @@ def test_run_logs_follow_the_json_schema(reference):
     # The config sections are the option types' field tables, key for key.
     for section, cls in config.SECTIONS.items():
         assert list(log["config"][section]) == [f["name"] for f in cls.fields()], section
+    # The texts of the typed values are the C++ enums' (modeling/records.h), written once.
+    views_def = schema["$defs"]["view"]["properties"]
+    assert views_def["stop_reason"]["anyOf"][0]["enum"] == modeling.StopReason.names()
+    result_def = schema["properties"]["result"]["anyOf"][0]["properties"]
+    assert result_def["stop_reason"]["anyOf"][0]["enum"] == modeling.StopReason.names()
+    attempt_def = schema["$defs"]["attempt"]["properties"]
+    assert attempt_def["posture_status"]["enum"] == modeling.PostureStatus.names()
+    statuses = [a["posture_status"] for v in log["views"] for a in v["posture_attempts"]]
+    assert statuses and set(statuses) <= set(modeling.PostureStatus.names())
+    assert (
+        str(modeling.StopReason.parse(log["result"]["stop_reason"])) == log["result"]["stop_reason"]
+    )
+    with pytest.raises(ValueError, match="low_gain"):
+        modeling.StopReason.parse("tired")
     bad = json.loads(json.dumps(log))
     bad["views"][-1]["stop_reason"] = "tired"
     del bad["views"][0]["revealed"]

@@ -26,7 +26,7 @@ def _hand_built():
 
 def _counters(gl: bool):
     snapshot, landmarks, intrinsics, options = _hand_built()
-    names = ["raycast", "octomap", "octomap_camera"]
+    names = ["raycast"]  # the OctoMap baselines are C++ test/benchmark code only
     if gl:
         names += [b for b in ("osmesa", "egl") if render.gl_available(b)]
     return [
@@ -129,15 +129,15 @@ def test_bad_input_is_a_value_error() -> None:
         render.RaycastVisibilityCounter(snapshot, [outside], intrinsics, options)
 
 
-def test_no_gl_is_a_runtime_error_naming_what_was_tried(monkeypatch) -> None:
+def test_no_gl_is_a_runtime_error_naming_what_was_tried(monkeypatch, no_gl) -> None:
     snapshot, landmarks, intrinsics, options = _hand_built()
-    monkeypatch.setenv("HNBV_GL_DISABLE", "osmesa,egl")
     with pytest.raises(RuntimeError, match="osmesa.*egl"):
         render.make_visibility_counter("gl", snapshot, landmarks, intrinsics, options)
-    with pytest.raises(RuntimeError, match="HNBV_GL_DISABLE"):
+    with pytest.raises(RuntimeError, match="disabled: test"):
         render.GLVisibilityCounter(snapshot, landmarks, intrinsics, options, render.GLBackend.EGL)
     assert not render.gl_available()
-    monkeypatch.delenv("HNBV_GL_DISABLE")
+    assert "OctomapVisibilityCounter" not in dir(render)  # a benchmark baseline, not a backend
+    assert set(render.visibility_backend_names()) == {"gl", "osmesa", "egl", "raycast"}
     monkeypatch.setenv("HNBV_GL", "directx")
     with pytest.raises(ValueError, match="HNBV_GL"):
         render.default_gl_backend()
@@ -191,8 +191,14 @@ def test_render_options_default_to_the_sensor_intrinsics() -> None:
     assert (half.width, half.height, half.fx) == (160, 120, 150.0)
     small = render.RenderOptions(80, 60).render_intrinsics(sensor)
     assert (small.width, small.height, small.fx) == (80, 60, 75.0)
-    with pytest.raises(ValueError, match="both be 0"):
+    # None (not a 0 sentinel) is the sensor's size; a size is ≥ 1 px, and both or neither.
+    assert render.RenderOptions().width is None and render.RenderOptions().height is None
+    with pytest.raises(ValueError, match="render.width must be in"):
         render.RenderOptions(0, 120)
+    with pytest.raises(ValueError, match="both be set or both None"):
+        render.RenderOptions(width=80)
+    back = render.RenderOptions.from_dict(render.RenderOptions().to_dict())
+    assert back == render.RenderOptions() and back.width is None
 
 
 def test_gain_counters_reference_and_fast_agree_and_drive_f_e() -> None:

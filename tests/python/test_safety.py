@@ -150,7 +150,7 @@ def test_one_cpu_counter_shared_by_four_threads_counts_exactly() -> None:
     views = [
         hn.CameraPose([-2.5 + 0.1 * i, 0.2 * i, 1.0], [0, 0.05 * i, 0.1 * i]) for i in range(20)
     ]
-    for backend in ("raycast", "octomap"):
+    for backend in ("raycast",):  # the OctoMap baseline: tests/cpp/nbv/test_thread_model.cpp
         counter = render.make_visibility_counter(
             backend, snap, [], options.render_intrinsics(k), options
         )
@@ -281,8 +281,7 @@ def test_probe_reports_a_crash_in_words(monkeypatch) -> None:
         render.probe_gl("vulkan")
 
 
-def test_an_explicit_gl_backend_that_cannot_start_is_a_clear_error(monkeypatch) -> None:
-    monkeypatch.setenv("HNBV_GL_DISABLE", "osmesa,egl")
+def test_an_explicit_gl_backend_that_cannot_start_is_a_clear_error(no_gl) -> None:
     with pytest.raises(RuntimeError, match="--backend raycast"):
         render.isolate_gl("osmesa")
     assert render.isolate_gl("raycast") is None

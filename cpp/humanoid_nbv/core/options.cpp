@@ -11,6 +11,8 @@ const char* toString(OptionKind kind) {
       return "bool";
     case OptionKind::Int:
       return "int";
+    case OptionKind::OptionalInt:
+      return "int or None";
     case OptionKind::Seed:
       return "uint64";
     case OptionKind::Real:
@@ -106,6 +108,7 @@ std::string formatOptionValue(OptionKind kind, const OptionValue& v, bool toml) 
     case OptionKind::Bool:
       return std::get<bool>(v) ? (toml ? "true" : "True") : (toml ? "false" : "False");
     case OptionKind::Int:
+    case OptionKind::OptionalInt:
       return std::to_string(std::get<std::int64_t>(v));
     case OptionKind::Seed:
       return std::to_string(std::get<std::uint64_t>(v));
@@ -141,6 +144,10 @@ void validateOptionValue(const std::string& qualified, OptionKind kind, const Op
   switch (kind) {
     case OptionKind::Int:
       inRange(static_cast<double>(std::get<std::int64_t>(v)));
+      break;
+    case OptionKind::OptionalInt:
+      if (!std::holds_alternative<std::monostate>(v))
+        inRange(static_cast<double>(std::get<std::int64_t>(v)));
       break;
     case OptionKind::Real:
       inRange(std::get<double>(v));

@@ -32,6 +32,7 @@ namespace hnbv {
 enum class OptionKind {
   Bool,          ///< bool
   Int,           ///< std::int64_t (int fields, range-checked)
+  OptionalInt,   ///< std::monostate (None: the documented automatic choice) or std::int64_t
   Seed,          ///< std::uint64_t: the full 64-bit range (no detour through double)
   Real,          ///< double, finite unless the range allows infinity
   OptionalReal,  ///< std::monostate (None: the documented automatic choice) or double
@@ -46,7 +47,7 @@ const char* toString(OptionKind kind);
 using OptionValue = std::variant<std::monostate, bool, std::int64_t, std::uint64_t, double,
                                  std::string, std::vector<double>>;
 
-/// Allowed interval of a numeric field (Int, Real, OptionalReal when set).
+/// Allowed interval of a numeric field (Int, Real, OptionalInt / OptionalReal when set).
 struct OptionRange {
   double min = -std::numeric_limits<double>::infinity();
   double max = std::numeric_limits<double>::infinity();
@@ -120,6 +121,25 @@ class OptionTable {
       requireArg(x >= std::numeric_limits<I>::min() && x <= std::numeric_limits<I>::max(),
                  qualified, " is out of range: ", x);
       t.*m = static_cast<I>(x);
+    };
+    return add(std::move(f));
+  }
+  OptionTable& optionalInteger(const char* name, std::optional<int> T::*m, const char* unit,
+                               OptionRange r, const char* doc) {
+    OptionField<T> f{name, OptionKind::OptionalInt, unit, doc, r, {}, nullptr, nullptr};
+    f.get = [m](const T& t) {
+      return t.*m ? OptionValue(static_cast<std::int64_t>(*(t.*m))) : OptionValue();
+    };
+    const std::string qualified = qualify(name);
+    f.set = [m, qualified](T& t, const OptionValue& v) {
+      if (std::holds_alternative<std::monostate>(v)) {
+        t.*m = std::nullopt;
+        return;
+      }
+      const std::int64_t x = std::get<std::int64_t>(v);
+      requireArg(x >= std::numeric_limits<int>::min() && x <= std::numeric_limits<int>::max(),
+                 qualified, " is out of range: ", x);
+      t.*m = static_cast<int>(x);
     };
     return add(std::move(f));
   }

@@ -323,7 +323,7 @@ ViewRecord ModelingSession::step(const ModelingCallback& callback) {
   }
 
   state_.nextView = v + 1;
-  auto finish = [&](const char* reason) {
+  auto finish = [&](StopReason reason) {
     state_.finished = true;
     state_.stopReason = reason;
     rec.stopReason = reason;
@@ -331,12 +331,12 @@ ViewRecord ModelingSession::step(const ModelingCallback& callback) {
   };
   if (rec.coverageObservable >= options_.coverageTarget) {
     rec.seconds.snapshot = secondsSince(t0);
-    finish("coverage_target");
+    finish(StopReason::CoverageTarget);
     return rec;
   }
   if (v + 1 >= options_.maxViews) {
     rec.seconds.snapshot = secondsSince(t0);
-    finish("max_views");
+    finish(StopReason::MaxViews);
     return rec;
   }
 
@@ -347,7 +347,7 @@ ViewRecord ModelingSession::step(const ModelingCallback& callback) {
     const PostureResult pr = posture_->solve(a.desired);
     const double postureSeconds = secondsSince(tp);
     rec.seconds.posture += postureSeconds;
-    a.success = pr.success;
+    a.status = pr.success ? PostureStatus::Reached : PostureStatus::Failed;
     a.reason = pr.reason;
     a.postureIterations = pr.iterations;
     a.postureSeconds = postureSeconds;
@@ -393,7 +393,7 @@ ViewRecord ModelingSession::step(const ModelingCallback& callback) {
         return rec;
       }
     }
-    finish("posture_failed");
+    finish(StopReason::PostureFailed);
     return rec;
   }
 
@@ -425,10 +425,10 @@ ViewRecord ModelingSession::step(const ModelingCallback& callback) {
     rec.nbvEvaluations += nbvResult.evaluations;
 
     if (double(nbvResult.breakdown.unknownVoxels) < options_.minExpectedGain) {
-      a.searched = true;
+      a.status = PostureStatus::NotAttempted;  // searched, but no posture tried
       a.reason = "not attempted (expected gain below min_expected_gain)";
       rec.attempts.push_back(a);
-      finish("low_gain");
+      finish(StopReason::LowGain);
       return rec;
     }
     if (attemptPosture(a, attempt)) {
@@ -439,7 +439,7 @@ ViewRecord ModelingSession::step(const ModelingCallback& callback) {
     state_.forbidden.push_back(nbvResult.best);
     planner.addForbidden(nbvResult.best);
   }
-  finish("posture_failed");
+  finish(StopReason::PostureFailed);
   return rec;
 }
 

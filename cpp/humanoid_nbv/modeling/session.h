@@ -39,6 +39,7 @@
 #include "humanoid_nbv/grid/landmark.h"
 #include "humanoid_nbv/grid/observable_surface.h"
 #include "humanoid_nbv/grid/occupancy_grid.h"
+#include "humanoid_nbv/modeling/records.h"
 #include "humanoid_nbv/nbv/parameters.h"
 #include "humanoid_nbv/nbv/search.h"
 #include "humanoid_nbv/nbv/start_patterns.h"
@@ -138,9 +139,11 @@ struct PostureAttempt {
   std::int64_t nbvEvaluations = 0;
   double nbvSeconds = 0.0;
   std::string nbvStopReason;
-  bool searched = true;  ///< false when the gain test stopped the loop before the posture
-  bool success = false;  ///< posture found
-  std::string reason;    ///< posture result ("converged", "infeasible", ...) or "not attempted"
+  PostureStatus status = PostureStatus::NotAttempted;  ///< reached, failed or not attempted
+  /// The posture generator's result ("converged", "infeasible", ...; PostureResult::reason), or
+  /// why it was not attempted.
+  std::string reason;
+  bool success() const { return status == PostureStatus::Reached; }  ///< posture found
   int postureIterations = 0;
   double postureSeconds = 0.0;
   CameraPose achieved;         ///< FK of the posture (meaningful when success)
@@ -177,8 +180,8 @@ struct ViewRecord {
   int landmarksTotal = 0;
   std::vector<PostureAttempt> attempts;  ///< planning for the next view, in order
   std::int64_t nbvEvaluations = 0;       ///< summed over the attempts
-  /// Set on the last view: "coverage_target", "low_gain", "max_views", "posture_failed".
-  std::string stopReason;
+  /// Set on the last view (records.h); None before.
+  StopReason stopReason = StopReason::None;
   StageTimes seconds;
 };
 
@@ -193,7 +196,7 @@ struct SessionState {
   std::vector<Landmark> landmarks;
   std::vector<CameraPose> forbidden;
   bool finished = false;
-  std::string stopReason;
+  StopReason stopReason = StopReason::None;
 };
 
 /// Reported during step(): `stage` is "sense", "carve", "landmarks", "snapshot", "nbv",
@@ -234,7 +237,7 @@ class ModelingSession {
   /// step() until finished(); returns the new records.
   std::vector<ViewRecord> run(const ModelingCallback& callback = {});
   bool finished() const { return state_.finished; }
-  const std::string& stopReason() const { return state_.stopReason; }
+  StopReason stopReason() const { return state_.stopReason; }
 
   const SessionState& state() const { return state_; }
   /// Continues from a checkpoint: the grid as saved after view state.nextView − 1 (e.g. loaded

@@ -1,7 +1,7 @@
 # The visibility counter. GL functions are loaded per context through OSMesaGetProcAddress /
 # eglGetProcAddress (gl_context.h), so neither libGL nor libOpenGL is linked: only the context
 # libraries, whichever were found (at least one: cmake/Dependencies.cmake).
-set(_render_deps hnbv::grid hnbv::dep::octomap)
+set(_render_deps hnbv::grid)
 set(_render_defs)
 if(HNBV_HAVE_OSMESA)
   list(APPEND _render_deps hnbv::dep::osmesa)

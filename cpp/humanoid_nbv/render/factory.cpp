@@ -6,9 +6,7 @@
 
 namespace hnbv {
 
-std::vector<std::string> visibilityBackendNames() {
-  return {"gl", "osmesa", "egl", "raycast", "octomap", "octomap_camera"};
-}
+std::vector<std::string> visibilityBackendNames() { return {"gl", "osmesa", "egl", "raycast"}; }
 
 std::unique_ptr<VisibilityCounter> makeVisibilityCounter(const std::string& backend,
                                                          const GridSnapshot& snapshot,
@@ -17,11 +15,6 @@ std::unique_ptr<VisibilityCounter> makeVisibilityCounter(const std::string& back
                                                          const RenderOptions& options) {
   if (backend == "raycast")
     return std::make_unique<RaycastVisibilityCounter>(snapshot, landmarks, intrinsics, options);
-  if (backend == "octomap")
-    return std::make_unique<OctomapVisibilityCounter>(snapshot, landmarks, intrinsics, options);
-  if (backend == "octomap_camera")
-    return std::make_unique<OctomapVisibilityCounter>(snapshot, landmarks, intrinsics, options,
-                                                      OctomapRays::FromCamera);
   if (backend == "osmesa" || backend == "egl")
     return std::make_unique<GLVisibilityCounter>(snapshot, landmarks, intrinsics, options,
                                                  parseGLBackend(backend));

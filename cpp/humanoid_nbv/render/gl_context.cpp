@@ -30,17 +30,13 @@ std::string lower(std::string s) {
   return s;
 }
 
-/// HNBV_GL_DISABLE="osmesa,egl" makes the listed backends fail to start, as on a machine
-/// without them (used by the tests of the "no GL" error path).
-bool disabledByEnv(GLBackend backend) {
-  const char* env = std::getenv("HNBV_GL_DISABLE");
-  if (!env) return false;
-  return lower(env).find(toString(backend)) != std::string::npos;
-}
+std::mutex gDisabledMutex;
+std::string gDisabled[2];  // why each backend is switched off ("" = usable), by GLBackend
 
-/// llvmpipe's rasteriser threads cost more than they give at 160×120 and steal the core that a
-/// second worker process would use: one thread per context unless the user chose otherwise.
-void defaultLlvmpipeThreads() { setenv("LP_NUM_THREADS", "0", /*overwrite=*/0); }
+std::string disabledReason(GLBackend backend) {
+  std::lock_guard<std::mutex> lock(gDisabledMutex);
+  return gDisabled[static_cast<int>(backend)];
+}
 
 template <typename Loader>
 void loadFunctions(GLFunctions& gl, Loader load, const char* loaderName) {
@@ -181,6 +177,18 @@ bool isGLBackendCompiled(GLBackend backend) {
   return false;
 }
 
+void disableGLBackend(GLBackend backend, const std::string& why) {
+  std::lock_guard<std::mutex> lock(gDisabledMutex);
+  gDisabled[static_cast<int>(backend)] = why.empty() ? "switched off (disableGLBackend)" : why;
+}
+
+void enableGLBackend(GLBackend backend) {
+  std::lock_guard<std::mutex> lock(gDisabledMutex);
+  gDisabled[static_cast<int>(backend)].clear();
+}
+
+std::string glBackendDisabledReason(GLBackend backend) { return disabledReason(backend); }
+
 GLBackend defaultGLBackend() {
   const char* env = std::getenv("HNBV_GL");
   if (env && *env) {
@@ -192,11 +200,11 @@ GLBackend defaultGLBackend() {
     }
   }
   // Probe once per process (a 1×1 OSMesa context costs about a millisecond); only a success is
-  // remembered, and only while HNBV_GL_DISABLE does not exclude it.
+  // remembered, and only while disableGLBackend has not switched it off.
   static std::mutex mutex;
   static int cached = -1;
   std::lock_guard<std::mutex> lock(mutex);
-  if (cached >= 0 && !disabledByEnv(static_cast<GLBackend>(cached)))
+  if (cached >= 0 && disabledReason(static_cast<GLBackend>(cached)).empty())
     return static_cast<GLBackend>(cached);
   std::string why;
   for (GLBackend b : {GLBackend::OSMesa, GLBackend::EGL}) {
@@ -261,9 +269,8 @@ GLContext::GLContext(GLBackend backend, int width, int height)
         concat(name,
                " backend not compiled in (its development package was not found when "
                "humanoid_nbv was built)"));
-  if (disabledByEnv(backend))
-    throw std::runtime_error(concat(name, " disabled by the environment variable HNBV_GL_DISABLE"));
-  defaultLlvmpipeThreads();
+  if (const std::string why = disabledReason(backend); !why.empty())
+    throw std::runtime_error(concat(name, " disabled: ", why));
   pixels_.assign(static_cast<std::size_t>(width) * height, 0u);
 
   if (backend == GLBackend::OSMesa) {

@@ -29,6 +29,17 @@ GLBackend parseGLBackend(const std::string& name);
 /// Whether the backend was compiled in (HNBV_HAVE_OSMESA / HNBV_HAVE_EGL).
 bool isGLBackendCompiled(GLBackend backend);
 
+/// Switches `backend` off for the rest of the process (or until enableGLBackend): a GLContext of
+/// it then throws std::runtime_error "<name> disabled: <why>", and defaultGLBackend() skips it.
+/// The Python package does this for a backend whose driver failed (or crashed) a probe in a
+/// child process (humanoid_nbv.render.isolate_gl); tests use it to take the "no GL" paths.
+/// Thread-safe.
+void disableGLBackend(GLBackend backend, const std::string& why);
+/// Undoes disableGLBackend (tests). Thread-safe.
+void enableGLBackend(GLBackend backend);
+/// Why `backend` is switched off ("" when it is not).
+std::string glBackendDisabledReason(GLBackend backend);
+
 /// The backend named by the environment variable HNBV_GL ("osmesa" | "egl"). Unset or empty:
 /// OSMesa if it is compiled in and a context starts, else EGL (the probe runs once per process).
 /// An invalid value → std::invalid_argument; no backend able to start → std::runtime_error
@@ -65,9 +76,11 @@ struct GLFunctions {
 /// buffer, a framebuffer object for both backends (OSMesa's own RGBA8 client buffer is only
 /// made current, not drawn). RAII; not copyable.
 ///
-/// Threads: a context may be used by one thread at a time; llvmpipe renders on the calling
-/// thread (LP_NUM_THREADS is set to 0 unless the user set it), so parallelism comes from
-/// processes, one context each (measured: BENCHMARKS.md, render section).
+/// Threads: a context may be used by one thread at a time. llvmpipe's rasteriser threads are
+/// Mesa's choice (LP_NUM_THREADS, read when the driver loads): the CLI, the benchmarks and the
+/// package's worker processes set it to 0 (render on the calling thread), which at 160×120
+/// beats llvmpipe's threads and leaves the other core to a second process; parallelism comes
+/// from processes, one context each (measured: BENCHMARKS.md, render section).
 class GLContext {
  public:
   /// Throws std::runtime_error saying which calls failed (and std::invalid_argument on a

@@ -14,10 +14,11 @@ const OptionTable<RenderOptions>& RenderOptions::table() {
   static const OptionTable<O> t = [] {
     OptionTable<O> t("RenderOptions", "render",
                      "Resolution and clipping of the visibility render (N_uv and pv_i).");
-    t.integer("width", &O::width, "px", R::closed(0, 8192),
-              "Render width: the sensor intrinsics are rescaled to width × height (both 0: the "
-              "sensor's own size).")
-        .integer("height", &O::height, "px", R::closed(0, 8192), "Render height (see width).")
+    t.optionalInteger("width", &O::width, "px", R::closed(1, 8192),
+                      "Render width: the sensor intrinsics are rescaled to width × height; None "
+                      "(both): the sensor's own size.")
+        .optionalInteger("height", &O::height, "px", R::closed(1, 8192),
+                         "Render height (see width).")
         .optionalReal("scale", &O::scale, "", R::leftOpen(0, 16),
                       "When set, overrides width/height: the sensor's size times this, rounded; "
                       "None: width/height.")
@@ -27,11 +28,11 @@ const OptionTable<RenderOptions>& RenderOptions::table() {
                       "Depth beyond which nothing is seen; None: no limit (everything in the "
                       "snapshot box).")
         .check([](const O& o) {
-          if (!o.scale && !(o.width == 0 && o.height == 0))
-            requireArg(o.width > 0 && o.height > 0,
-                       "render.width and render.height must both be "
-                       "0 (the sensor's size) or both positive, got ",
-                       o.width, "×", o.height);
+          requireArg(o.width.has_value() == o.height.has_value(),
+                     "render.width and render.height must both be set or both None (the "
+                     "sensor's size), got ",
+                     o.width ? std::to_string(*o.width) : "None", " × ",
+                     o.height ? std::to_string(*o.height) : "None");
           if (o.farPlane)
             requireArg(*o.farPlane > o.nearPlane, "render.far_plane (", *o.farPlane,
                        " m) must be larger than render.near_plane (", o.nearPlane, " m)");
@@ -53,8 +54,8 @@ CameraIntrinsics RenderOptions::renderIntrinsics(const CameraIntrinsics& sensor)
                " pixels, more than 8192");
     return sensor.scaled(w, h);
   }
-  if (width == 0 && height == 0) return sensor;
-  return sensor.scaled(width, height);
+  if (!width) return sensor;  // both unset (validated)
+  return sensor.scaled(*width, *height);
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -48,11 +48,11 @@ struct VisibilityCounts {
 
 /// Resolution and clipping of the visibility render.
 struct RenderOptions {
-  /// Pixels: the sensor intrinsics are rescaled to width × height. Both 0 (the default): the
-  /// sensor's own intrinsics. NBV searches usually render smaller than the sensor (160×120 for
-  /// a 320×240 camera: a quarter of the cost, BENCHMARKS.md).
-  int width = 0;
-  int height = 0;
+  /// Pixels: the sensor intrinsics are rescaled to width × height. Both unset (the default):
+  /// the sensor's own intrinsics; one set alone is an error. NBV searches usually render smaller
+  /// than the sensor (160×120 for a 320×240 camera: a quarter of the cost, BENCHMARKS.md).
+  std::optional<int> width;
+  std::optional<int> height;
   /// When set, overrides width/height: the sensor's own resolution times `scale`
   /// (e.g. 0.5 for half the sensor's size), rounded; in (0, 16].
   std::optional<double> scale;
@@ -175,7 +175,7 @@ class VisibilityCounter {
  public:
   virtual ~VisibilityCounter();
   virtual VisibilityCounts count(const CameraPose& pose) = 0;
-  /// Name of the backend ("osmesa", "egl", "raycast", "octomap", "octomap_camera").
+  /// Name of the backend ("osmesa", "egl", "raycast"; the baselines "octomap", "octomap_camera").
   virtual const char* backendName() const = 0;
 
   /// The per-pixel ids of one view (the render backends implement it; the default throws
@@ -193,9 +193,9 @@ std::vector<VisibilityCounts> countBatch(VisibilityCounter& counter,
                                          const std::vector<CameraPose>& poses);
 
 /// Names accepted by makeVisibilityCounter: "gl" (defaultGLBackend(), falling back to the other
-/// GL backend), "osmesa", "egl", "raycast", "octomap" (castRay from the ROI box entry through a
-/// tree of the snapshot) and "octomap_camera" (castRay from the camera centre through a tree of
-/// the snapshot and its free surroundings; see OctomapRays in raycast_visibility_counter.h).
+/// GL backend), "osmesa", "egl" and "raycast" (the exact CPU reference). The OctoMap castRay
+/// baselines that the benchmarks compare against are not user backends
+/// (benchmarks/baselines/octomap_visibility_counter.h).
 std::vector<std::string> visibilityBackendNames();
 
 /// A counter of the named backend (std::invalid_argument listing the valid names otherwise;

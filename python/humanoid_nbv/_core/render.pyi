@@ -2,10 +2,7 @@
 Visibility counter (paper §II-A): N_uv, unknown pixels and landmark pixels per pose.
 
 Backends: 'osmesa' and 'egl' (GL renders of the faces bordering free space, ids as colours),
-'raycast' (exact Amanatides–Woo at pixel centres), 'octomap' (OcTree.castRay from the ROI box
-entry, baseline) and 'octomap_camera' (OcTree.castRay from the camera centre through the ROI's
-free surroundings, the baseline as an OctoMap user would call it);
-'gl' picks the GL default (environment variable HNBV_GL = osmesa | egl).
+'raycast' (exact Amanatides–Woo at pixel centres, the reference); 'gl' picks the GL default (environment variable HNBV_GL = osmesa | egl).
 """
 from __future__ import annotations
 import humanoid_nbv._core.core
@@ -13,7 +10,7 @@ import humanoid_nbv._core.grid
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['GLBackend', 'GLVisibilityCounter', 'GainMetric', 'GainOptions', 'InformationGainCounter', 'OctomapRays', 'OctomapVisibilityCounter', 'RaycastVisibilityCounter', 'RenderOptions', 'VisibilityCounter', 'VisibilityCounts', 'VoxelFaceMesh', 'VoxelIds', 'default_gl_backend', 'gain_metric_names', 'gl_backend_compiled', 'gl_renderer', 'make_gain_counter', 'make_visibility_counter', 'visibility_backend_names']
+__all__: list[str] = ['GLBackend', 'GLVisibilityCounter', 'GainMetric', 'GainOptions', 'InformationGainCounter', 'RaycastVisibilityCounter', 'RenderOptions', 'VisibilityCounter', 'VisibilityCounts', 'VoxelFaceMesh', 'VoxelIds', 'default_gl_backend', 'disable_gl_backend', 'enable_gl_backend', 'gain_metric_names', 'gl_backend_compiled', 'gl_backend_disabled_reason', 'gl_renderer', 'make_gain_counter', 'make_visibility_counter', 'visibility_backend_names']
 class GLBackend:
     """
     Off-screen GL backend.
@@ -131,9 +128,9 @@ class RenderOptions:
     def far_plane(self, arg1: typing.Any) -> None:
         ...
     @property
-    def height(self) -> int:
+    def height(self) -> int | None:
         """
-        Render height (see width). Unit: px. Range: in [0, 8192]. Default: 0.
+        Render height (see width). Unit: px. Range: in [1, 8192]. Default: None.
         """
     @height.setter
     def height(self, arg1: typing.Any) -> None:
@@ -155,9 +152,9 @@ class RenderOptions:
     def scale(self, arg1: typing.Any) -> None:
         ...
     @property
-    def width(self) -> int:
+    def width(self) -> int | None:
         """
-        Render width: the sensor intrinsics are rescaled to width × height (both 0: the sensor's own size). Unit: px. Range: in [0, 8192]. Default: 0.
+        Render width: the sensor intrinsics are rescaled to width × height; None (both): the sensor's own size. Unit: px. Range: in [1, 8192]. Default: None.
         """
     @width.setter
     def width(self, arg1: typing.Any) -> None:
@@ -413,70 +410,6 @@ class RaycastVisibilityCounter(VisibilityCounter):
     @property
     def intrinsics(self) -> humanoid_nbv._core.core.CameraIntrinsics:
         ...
-class OctomapRays:
-    """
-    Where OctomapVisibilityCounter starts its rays.
-    
-    Members:
-    
-      CLIPPED_TO_BOX : From the ROI box entry (or the near plane); the tree holds the snapshot only (backend 'octomap').
-    
-      FROM_CAMERA : From the camera centre, castRay(eye, dir, end, False, far plane); the tree also holds the ROI grown by 8 m in x, y and from its bottom to 2 m above its top as free (backend 'octomap_camera').
-    """
-    CLIPPED_TO_BOX: typing.ClassVar[OctomapRays]
-    FROM_CAMERA: typing.ClassVar[OctomapRays]
-    __members__: typing.ClassVar[dict[str, OctomapRays]]
-    def __eq__(self, other: typing.Any) -> bool:
-        ...
-    def __getstate__(self) -> int:
-        ...
-    def __hash__(self) -> int:
-        ...
-    def __index__(self) -> int:
-        ...
-    def __init__(self, value: int) -> None:
-        ...
-    def __int__(self) -> int:
-        ...
-    def __ne__(self, other: typing.Any) -> bool:
-        ...
-    def __repr__(self) -> str:
-        ...
-    def __setstate__(self, state: int) -> None:
-        ...
-    def __str__(self) -> str:
-        ...
-    @property
-    def name(self) -> str:
-        ...
-    @property
-    def value(self) -> int:
-        ...
-class OctomapVisibilityCounter(VisibilityCounter):
-    """
-    Baseline: octomap.OcTree.castRay (ignoreUnknown = False) per pixel through a tree built from the
-    snapshot (unknown voxels absent); `rays` picks where the rays start (OctomapRays).
-    """
-    def __init__(self, snapshot: humanoid_nbv._core.grid.GridSnapshot, landmarks: list[humanoid_nbv._core.grid.Landmark], intrinsics: humanoid_nbv._core.core.CameraIntrinsics, options: RenderOptions = ..., rays: OctomapRays = ...) -> None:
-        ...
-    @property
-    def build_seconds(self) -> float:
-        """
-        Seconds the tree took to build, s.
-        """
-    @property
-    def rays(self) -> OctomapRays:
-        ...
-    @property
-    def tree_bytes(self) -> int:
-        """
-        Bytes held by the OcTree.
-        """
-    @property
-    def tree_nodes(self) -> int:
-        """
-        Nodes of the OcTree (inner and leaves).
-        """
 class InformationGainCounter(VisibilityCounter):
     """
     A visibility counter whose counts also hold one information-gain metric (counts.gain): N_uv and
@@ -502,6 +435,14 @@ def default_gl_backend() -> GLBackend:
     """
     The GL backend named by HNBV_GL ('osmesa' | 'egl'); unset: OSMesa if it starts, else EGL. RuntimeError if none starts.
     """
+def disable_gl_backend(backend: GLBackend, why: str) -> None:
+    """
+    Switch a GL backend off in this process: its contexts then raise RuntimeError '<name> disabled: <why>' and the default skips it (render.isolate_gl does this after a failed probe).
+    """
+def enable_gl_backend(backend: GLBackend) -> None:
+    """
+    Undo disable_gl_backend (tests).
+    """
 def gain_metric_names() -> list[str]:
     """
     The eight metrics' names, in GainMetric order.
@@ -509,6 +450,10 @@ def gain_metric_names() -> list[str]:
 def gl_backend_compiled(backend: GLBackend) -> bool:
     """
     Whether the backend was compiled into this build.
+    """
+def gl_backend_disabled_reason(backend: GLBackend) -> str:
+    """
+    Why the backend was switched off, '' when it is not.
     """
 def gl_renderer(backend: GLBackend) -> str:
     """
@@ -520,7 +465,7 @@ def make_gain_counter(metric: typing.Any, backend: str, snapshot: humanoid_nbv._
     """
 def make_visibility_counter(backend: str, snapshot: humanoid_nbv._core.grid.GridSnapshot, landmarks: list[humanoid_nbv._core.grid.Landmark], intrinsics: humanoid_nbv._core.core.CameraIntrinsics, options: RenderOptions = ...) -> VisibilityCounter:
     """
-    A counter of the named backend: 'gl' (default GL, falling back to the other), 'osmesa', 'egl', 'raycast', 'octomap', 'octomap_camera'. ValueError for another name, RuntimeError when GL cannot start (saying what was tried).
+    A counter of the named backend: 'gl' (default GL, falling back to the other), 'osmesa', 'egl', 'raycast'. ValueError for another name, RuntimeError when GL cannot start (saying what was tried).
     """
 def visibility_backend_names() -> list[str]:
     """

@@ -21,6 +21,7 @@ from typing import Any
 
 import numpy as np
 
+from .._core.modeling import PostureStatus
 from ._mpl import frustum_corners, intrinsics_tuple
 from .run_files import Run, load_run
 
@@ -99,7 +100,7 @@ def run_payload(run_dir: str | os.PathLike[str] | Run, *, true_object: bool = Tr
         failed = [
             a["desired"]
             for a in view["posture_attempts"]
-            if not a["posture_success"] and not a["posture_reason"].startswith("not attempted")
+            if a["posture_status"] == str(PostureStatus.FAILED)
         ]
         views.append(
             {

@@ -13,6 +13,7 @@ from typing import Any
 
 import numpy as np
 
+from .._core.modeling import PostureStatus
 from ._mpl import draw_frustum, label_axes_3d, new_figure, save_png, set_axes_equal
 from .posture_plot import draw_capsules
 
@@ -61,9 +62,7 @@ def view_picture_data(session: Any, record: Any) -> dict[str, Any]:
     occ, unk = grid_points(snap)
     robot = session.robot
     k = session.camera.intrinsics
-    failed = [
-        a.desired for a in record.attempts if not a.success and not a.reason.startswith("not")
-    ]
+    failed = [a.desired for a in record.attempts if a.status == PostureStatus.FAILED]
     return {
         "occupied": _subsample(occ, MAX_POINTS),
         "unknown": _subsample(unk, MAX_POINTS),

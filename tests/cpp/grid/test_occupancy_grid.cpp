@@ -279,7 +279,9 @@ TEST(ObservableSurface, CameraSpaceBoundsTheObservableVoxelsAndCoverageCountsThe
   ASSERT_EQ(mask.size(), truth.surfaceMask().size());
   std::int64_t observable = 0;
   for (std::size_t i = 0; i < mask.size(); ++i) {
-    if (mask[i]) EXPECT_TRUE(truth.surfaceMask()[i]);
+    if (mask[i]) {
+      EXPECT_TRUE(truth.surfaceMask()[i]);
+    }
     observable += mask[i];
   }
   // Cameras at 0.5-1.5 m around a box standing 0.53-1.33 m see all four sides; its top needs a

@@ -87,7 +87,7 @@ TEST(ModelingSession, LoopInvariantsOnTheSmallScene) {
     }
     if (v + 1 < records.size()) {
       ASSERT_FALSE(r.attempts.empty());
-      EXPECT_TRUE(r.attempts.back().success);
+      EXPECT_TRUE(r.attempts.back().success());
       // The next view's desired pose is this view's successful NBV.
       EXPECT_LT((records[v + 1].desired.position() - r.attempts.back().desired.position()).norm(),
                 1e-12);

@@ -9,6 +9,7 @@
 #include <thread>
 #include <vector>
 
+#include "baselines/octomap_visibility_counter.h"
 #include "humanoid_nbv/nbv/search.h"
 #include "humanoid_nbv/render/raycast_visibility_counter.h"
 #include "humanoid_nbv/render/visibility_counter.h"
@@ -36,7 +37,7 @@ std::vector<CameraPose> posesInFront(int n) {
 /// (before the counters were serialised: 2 475 / 4 000 wrong, then a double free).
 void expectSharedCounterExact(const std::string& backend) {
   testing::WindowScene scene;
-  auto counter = makeVisibilityCounter(backend, scene.snapshot, scene.landmarks, scene.intrinsics,
+  auto counter = makeCounterOrBaseline(backend, scene.snapshot, scene.landmarks, scene.intrinsics,
                                        sceneOptions(scene));
   const std::vector<CameraPose> poses = posesInFront(50);
   std::vector<VisibilityCounts> expected;

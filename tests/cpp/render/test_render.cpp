@@ -3,11 +3,13 @@
 #include <gtest/gtest.h>
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <cstdlib>
 #include <fstream>
 #include <set>
 #include <string>
 
+#include "baselines/octomap_visibility_counter.h"
 #include "humanoid_nbv/render/gl_visibility_counter.h"
 #include "humanoid_nbv/render/raycast_visibility_counter.h"
 #include "test_support.h"
@@ -239,6 +241,16 @@ TEST(RenderHouse, HandMadeHouseAgreement) {
 
 // --- errors, memory, ids -------------------------------------------------------------------------
 
+TEST(RenderErrors, OctomapBaselinesAreNotUserBackends) {
+  const GridSnapshot s = handBuiltGrid();
+  for (const std::string& name : octomapBaselineNames()) {
+    EXPECT_THROW(makeVisibilityCounter(name, s, {}, handIntrinsics(), {}), std::invalid_argument);
+    EXPECT_EQ(makeCounterOrBaseline(name, s, {}, handIntrinsics(), {})->backendName(), name);
+  }
+  const auto names = visibilityBackendNames();
+  EXPECT_EQ(std::count(names.begin(), names.end(), "octomap"), 0);
+}
+
 TEST(RenderErrors, UnknownBackendNamesTheValidOnes) {
   const GridSnapshot s = handBuiltGrid();
   try {
@@ -246,9 +258,10 @@ TEST(RenderErrors, UnknownBackendNamesTheValidOnes) {
     FAIL() << "expected std::invalid_argument";
   } catch (const std::invalid_argument& e) {
     const std::string what = e.what();
-    for (const char* name :
-         {"'gl'", "'osmesa'", "'egl'", "'raycast'", "'octomap'", "'octomap_camera'"})
+    for (const char* name : {"'gl'", "'osmesa'", "'egl'", "'raycast'"})
       EXPECT_NE(what.find(name), std::string::npos) << what;
+    // The OctoMap baselines are for the tests and benchmarks, not user backends.
+    EXPECT_EQ(what.find("octomap"), std::string::npos) << what;
   }
   EnvVar env("HNBV_GL", "directx");
   EXPECT_THROW(defaultGLBackend(), std::invalid_argument);
@@ -256,20 +269,41 @@ TEST(RenderErrors, UnknownBackendNamesTheValidOnes) {
 
 TEST(RenderErrors, NoGLSaysWhatWasTried) {
   const GridSnapshot s = handBuiltGrid();
-  EnvVar env("HNBV_GL_DISABLE", "osmesa,egl");
-  try {
-    makeVisibilityCounter("gl", s, {}, handIntrinsics(), {});
-    FAIL() << "expected std::runtime_error";
-  } catch (const std::runtime_error& e) {
-    const std::string what = e.what();
-    EXPECT_NE(what.find("osmesa"), std::string::npos) << what;
-    EXPECT_NE(what.find("egl"), std::string::npos) << what;
-    EXPECT_NE(what.find("HNBV_GL_DISABLE"), std::string::npos) << what;
+  // As on a machine without GL (what the Python package does after a failed probe).
+  struct Off {
+    Off() {
+      for (GLBackend b : {GLBackend::OSMesa, GLBackend::EGL}) disableGLBackend(b, "test: no GL");
+    }
+    ~Off() {
+      for (GLBackend b : {GLBackend::OSMesa, GLBackend::EGL}) enableGLBackend(b);
+    }
+  };
+  {
+    const Off off;
+    EXPECT_EQ(glBackendDisabledReason(GLBackend::EGL), "test: no GL");
+    try {
+      makeVisibilityCounter("gl", s, {}, handIntrinsics(), {});
+      FAIL() << "expected std::runtime_error";
+    } catch (const std::runtime_error& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find("osmesa"), std::string::npos) << what;
+      EXPECT_NE(what.find("egl"), std::string::npos) << what;
+      EXPECT_NE(what.find("disabled: test: no GL"), std::string::npos) << what;
+    }
+    EXPECT_THROW(GLContext(GLBackend::OSMesa, 4, 4), std::runtime_error);
+    EXPECT_THROW(GLContext(GLBackend::EGL, 4, 4), std::runtime_error);
+    // The CPU backends do not need GL.
+    EXPECT_NO_THROW(makeVisibilityCounter("raycast", s, {}, handIntrinsics(), {}));
   }
-  EXPECT_THROW(GLContext(GLBackend::OSMesa, 4, 4), std::runtime_error);
-  EXPECT_THROW(GLContext(GLBackend::EGL, 4, 4), std::runtime_error);
-  // The CPU backends do not need GL.
-  EXPECT_NO_THROW(makeVisibilityCounter("raycast", s, {}, handIntrinsics(), {}));
+  EXPECT_EQ(glBackendDisabledReason(GLBackend::OSMesa), "");
+  for (GLBackend b : {GLBackend::OSMesa, GLBackend::EGL})
+    if (isGLBackendCompiled(b)) {
+      try {
+        GLContext again(b, 4, 4);  // enabled again (where the driver works)
+      } catch (const std::runtime_error& e) {
+        EXPECT_EQ(std::string(e.what()).find("disabled"), std::string::npos) << e.what();
+      }
+    }
 }
 
 TEST(RenderErrors, BadArguments) {

@@ -106,7 +106,10 @@ inline CarvedHouse carvedHouse(double r = 0.1) {
   const PointCloud cloud = sensor.capture(view, 1);
   grid.carve(cloud);
   CarvedHouse h;
-  h.landmarks = pickLandmarks(grid, cloud, view, camera.intrinsics, {/*count=*/10, /*seed=*/1});
+  LandmarkRequest request;
+  request.count = 10;
+  request.seed = 1;
+  h.landmarks = pickLandmarks(grid, cloud, view, camera.intrinsics, request);
   h.snapshot = grid.snapshot();
   h.intrinsics = camera.intrinsics;
   return h;
