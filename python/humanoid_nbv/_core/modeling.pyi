@@ -12,12 +12,12 @@ import humanoid_nbv._core.sensor
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ModelingEvent', 'ModelingOptions', 'ModelingSession', 'PostureAttempt', 'PostureStatus', 'SessionState', 'StageTimes', 'StopReason', 'ViewRecord', 'ring_poses', 'view_planner_names', 'view_seed']
+__all__: list[str] = ['ModelingEvent', 'ModelingOptions', 'ModelingSession', 'PostureAttempt', 'SessionState', 'StageTimes', 'ViewRecord', 'ring_poses', 'view_planner_names', 'view_seed']
 class ModelingOptions:
     """
     Settings of the modeling loop (paper §III-B): grid, landmarks, stop rules, visibility render and the extra NBV starts around and inside the object.
     
-    ModelingOptions(**fields): every field by keyword (validated); fields: resolution, roi_margin, landmarks_per_view, landmark_min_pixels_fraction, max_views, coverage_target, min_expected_gain, max_posture_attempts, backend, render_width, render_height, render_far_plane, ring_starts, ring_radius, centre_starts, inner_ring_starts, inner_ring_scale, fit_camera_height_to_robot, shadow_depth, frustum_check, planner, ring_views, oracle_candidates, seed, initial_pose. to_dict()/from_dict(), to_toml()/from_toml() and pickling round-trip every field; see docs/configuration.md (section [modeling]).
+    ModelingOptions(**fields): every field by keyword (validated); fields: resolution, roi_margin, landmarks_per_view, landmark_min_pixels_fraction, max_views, coverage_target, min_expected_gain, max_posture_attempts, backend, render_width, render_height, render_far_plane, ring_starts, ring_radius, centre_starts, inner_ring_starts, inner_ring_scale, fit_camera_height_to_robot, shadow_depth, frustum_check, planner, ring_views, oracle_candidates, workers, seed, initial_pose. to_dict()/from_dict(), to_toml()/from_toml() and pickling round-trip every field; see docs/configuration.md (section [modeling]).
     """
     __hash__: typing.ClassVar[None] = None
     section: typing.ClassVar[str] = 'modeling'
@@ -272,137 +272,13 @@ class ModelingOptions:
     @shadow_depth.setter
     def shadow_depth(self, arg1: typing.Any) -> None:
         ...
-class StopReason:
-    """
-    Why the modeling loop stopped (modeling/records.h); str() is the run log's text ('' for NONE).
-    
-    Members:
-    
-      NONE
-    
-      COVERAGE_TARGET
-    
-      MAX_VIEWS
-    
-      LOW_GAIN
-    
-      POSTURE_FAILED
-    """
-    COVERAGE_TARGET: typing.ClassVar[StopReason]
-    LOW_GAIN: typing.ClassVar[StopReason]
-    MAX_VIEWS: typing.ClassVar[StopReason]
-    NONE: typing.ClassVar[StopReason]
-    POSTURE_FAILED: typing.ClassVar[StopReason]
-    __members__: typing.ClassVar[dict[str, StopReason]]
-    @staticmethod
-    def name(*args, **kwargs):
-        """
-        __str__(*args, **kwargs)
-        Overloaded function.
-        
-        1. __str__(self: handle) -> str
-        
-        2. __str__(self: humanoid_nbv._core.modeling.StopReason) -> str
-        """
-    @staticmethod
-    def names() -> list[str]:
-        """
-        The run log's texts, in order (NONE excluded).
-        """
-    @staticmethod
-    def parse(text: str) -> StopReason:
-        """
-        The value of a run log's text ('' → NONE); ValueError for another text.
-        """
-    def __eq__(self, other: typing.Any) -> bool:
-        ...
-    def __getstate__(self) -> int:
-        ...
-    def __hash__(self) -> int:
-        ...
-    def __index__(self) -> int:
-        ...
-    def __init__(self, value: int) -> None:
-        ...
-    def __int__(self) -> int:
-        ...
-    def __ne__(self, other: typing.Any) -> bool:
-        ...
-    def __repr__(self) -> str:
-        ...
-    def __setstate__(self, state: int) -> None:
-        ...
-    @typing.overload
-    def __str__(self) -> str:
-        ...
-    @typing.overload
-    def __str__(self) -> str:
-        ...
     @property
-    def value(self) -> int:
-        ...
-class PostureStatus:
-    """
-    What became of one attempt's posture (modeling/records.h); str() is the run log's text.
-    
-    Members:
-    
-      REACHED
-    
-      FAILED
-    
-      NOT_ATTEMPTED
-    """
-    FAILED: typing.ClassVar[PostureStatus]
-    NOT_ATTEMPTED: typing.ClassVar[PostureStatus]
-    REACHED: typing.ClassVar[PostureStatus]
-    __members__: typing.ClassVar[dict[str, PostureStatus]]
-    @staticmethod
-    def name(*args, **kwargs):
+    def workers(self) -> int:
         """
-        __str__(*args, **kwargs)
-        Overloaded function.
-        
-        1. __str__(self: handle) -> str
-        
-        2. __str__(self: humanoid_nbv._core.modeling.PostureStatus) -> str
+        Worker processes of each NBV search, one GL context each (0: one per core; 1: none, the search runs in the run's process); same result for any count. Range: in [0, 64]. Default: 0.
         """
-    @staticmethod
-    def names() -> list[str]:
-        """
-        The run log's texts, in order.
-        """
-    @staticmethod
-    def parse(text: str) -> PostureStatus:
-        """
-        The value of a run log's text; ValueError for another text.
-        """
-    def __eq__(self, other: typing.Any) -> bool:
-        ...
-    def __getstate__(self) -> int:
-        ...
-    def __hash__(self) -> int:
-        ...
-    def __index__(self) -> int:
-        ...
-    def __init__(self, value: int) -> None:
-        ...
-    def __int__(self) -> int:
-        ...
-    def __ne__(self, other: typing.Any) -> bool:
-        ...
-    def __repr__(self) -> str:
-        ...
-    def __setstate__(self, state: int) -> None:
-        ...
-    @typing.overload
-    def __str__(self) -> str:
-        ...
-    @typing.overload
-    def __str__(self) -> str:
-        ...
-    @property
-    def value(self) -> int:
+    @workers.setter
+    def workers(self, arg1: typing.Any) -> None:
         ...
 class PostureAttempt:
     """
@@ -459,14 +335,9 @@ class PostureAttempt:
         posture result or why not attempted
         """
     @property
-    def status(self) -> PostureStatus:
-        """
-        PostureStatus: reached, failed or not attempted
-        """
-    @property
     def success(self) -> bool:
         """
-        posture found (REACHED)
+        posture found
         """
 class StageTimes:
     """
@@ -576,7 +447,7 @@ class ViewRecord:
     def seconds(self) -> StageTimes:
         ...
     @property
-    def stop_reason(self) -> StopReason:
+    def stop_reason(self) -> str:
         """
         set on the last view
         """
@@ -599,7 +470,7 @@ class SessionState:
     next_predicted_at_achieved: int
     next_q: numpy.typing.NDArray[numpy.float64]
     next_view: int
-    stop_reason: StopReason
+    stop_reason: str
     def __init__(self) -> None:
         ...
 class ModelingEvent:
@@ -648,6 +519,10 @@ class ModelingSession:
     def set_observable_mask(self, mask: typing.Any) -> None:
         """
         (nx, ny, nz) 0/1 mask, or None for all surface voxels.
+        """
+    def set_start_executor(self, executor: humanoid_nbv._core.nbv.StartExecutor) -> None:
+        """
+        Where each NBV search's starts run (nbv.StartExecutor, e.g. humanoid_nbv.pool.PlanningPool; None: this process). Same results either way.
         """
     def snapshot(self) -> humanoid_nbv._core.grid.GridSnapshot:
         ...
@@ -715,12 +590,15 @@ class ModelingSession:
     def scene(self) -> humanoid_nbv._core.scene.Scene:
         ...
     @property
+    def start_executor(self) -> humanoid_nbv._core.nbv.StartExecutor:
+        ...
+    @property
     def state(self) -> SessionState:
         """
         a copy of the SessionState
         """
     @property
-    def stop_reason(self) -> StopReason:
+    def stop_reason(self) -> str:
         ...
 def ring_poses(scene: humanoid_nbv._core.scene.Scene, camera: humanoid_nbv._core.sensor.StereoCamera, nbv: humanoid_nbv._core.nbv.NbvParameters, count: int, azimuth0: float, camera_z: float, aim_z: float) -> list[humanoid_nbv._core.core.CameraPose]:
     """
