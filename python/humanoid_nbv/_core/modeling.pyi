@@ -12,7 +12,7 @@ import humanoid_nbv._core.sensor
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ModelingEvent', 'ModelingOptions', 'ModelingSession', 'PostureAttempt', 'SessionState', 'StageTimes', 'ViewRecord', 'ring_poses', 'view_planner_names', 'view_seed']
+__all__: list[str] = ['ModelingEvent', 'ModelingOptions', 'ModelingSession', 'PostureAttempt', 'PostureStatus', 'SessionState', 'StageTimes', 'StopReason', 'ViewRecord', 'ring_poses', 'view_planner_names', 'view_seed']
 class ModelingOptions:
     """
     Settings of the modeling loop (paper §III-B): grid, landmarks, stop rules, visibility render and the extra NBV starts around and inside the object.
@@ -280,6 +280,138 @@ class ModelingOptions:
     @workers.setter
     def workers(self, arg1: typing.Any) -> None:
         ...
+class StopReason:
+    """
+    Why the modeling loop stopped (modeling/records.h); str() is the run log's text ('' for NONE).
+    
+    Members:
+    
+      NONE
+    
+      COVERAGE_TARGET
+    
+      MAX_VIEWS
+    
+      LOW_GAIN
+    
+      POSTURE_FAILED
+    """
+    COVERAGE_TARGET: typing.ClassVar[StopReason]
+    LOW_GAIN: typing.ClassVar[StopReason]
+    MAX_VIEWS: typing.ClassVar[StopReason]
+    NONE: typing.ClassVar[StopReason]
+    POSTURE_FAILED: typing.ClassVar[StopReason]
+    __members__: typing.ClassVar[dict[str, StopReason]]
+    @staticmethod
+    def name(*args, **kwargs):
+        """
+        __str__(*args, **kwargs)
+        Overloaded function.
+        
+        1. __str__(self: handle) -> str
+        
+        2. __str__(self: humanoid_nbv._core.modeling.StopReason) -> str
+        """
+    @staticmethod
+    def names() -> list[str]:
+        """
+        The run log's texts, in order (NONE excluded).
+        """
+    @staticmethod
+    def parse(text: str) -> StopReason:
+        """
+        The value of a run log's text ('' → NONE); ValueError for another text.
+        """
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    def __init__(self, value: int) -> None:
+        ...
+    def __int__(self) -> int:
+        ...
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: int) -> None:
+        ...
+    @typing.overload
+    def __str__(self) -> str:
+        ...
+    @typing.overload
+    def __str__(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
+class PostureStatus:
+    """
+    What became of one attempt's posture (modeling/records.h); str() is the run log's text.
+    
+    Members:
+    
+      REACHED
+    
+      FAILED
+    
+      NOT_ATTEMPTED
+    """
+    FAILED: typing.ClassVar[PostureStatus]
+    NOT_ATTEMPTED: typing.ClassVar[PostureStatus]
+    REACHED: typing.ClassVar[PostureStatus]
+    __members__: typing.ClassVar[dict[str, PostureStatus]]
+    @staticmethod
+    def name(*args, **kwargs):
+        """
+        __str__(*args, **kwargs)
+        Overloaded function.
+        
+        1. __str__(self: handle) -> str
+        
+        2. __str__(self: humanoid_nbv._core.modeling.PostureStatus) -> str
+        """
+    @staticmethod
+    def names() -> list[str]:
+        """
+        The run log's texts, in order.
+        """
+    @staticmethod
+    def parse(text: str) -> PostureStatus:
+        """
+        The value of a run log's text; ValueError for another text.
+        """
+    def __eq__(self, other: typing.Any) -> bool:
+        ...
+    def __getstate__(self) -> int:
+        ...
+    def __hash__(self) -> int:
+        ...
+    def __index__(self) -> int:
+        ...
+    def __init__(self, value: int) -> None:
+        ...
+    def __int__(self) -> int:
+        ...
+    def __ne__(self, other: typing.Any) -> bool:
+        ...
+    def __repr__(self) -> str:
+        ...
+    def __setstate__(self, state: int) -> None:
+        ...
+    @typing.overload
+    def __str__(self) -> str:
+        ...
+    @typing.overload
+    def __str__(self) -> str:
+        ...
+    @property
+    def value(self) -> int:
+        ...
 class PostureAttempt:
     """
     One NBV search + posture attempt.
@@ -335,9 +467,14 @@ class PostureAttempt:
         posture result or why not attempted
         """
     @property
+    def status(self) -> PostureStatus:
+        """
+        PostureStatus: reached, failed or not attempted
+        """
+    @property
     def success(self) -> bool:
         """
-        posture found
+        posture found (REACHED)
         """
 class StageTimes:
     """
@@ -447,7 +584,7 @@ class ViewRecord:
     def seconds(self) -> StageTimes:
         ...
     @property
-    def stop_reason(self) -> str:
+    def stop_reason(self) -> StopReason:
         """
         set on the last view
         """
@@ -470,7 +607,7 @@ class SessionState:
     next_predicted_at_achieved: int
     next_q: numpy.typing.NDArray[numpy.float64]
     next_view: int
-    stop_reason: str
+    stop_reason: StopReason
     def __init__(self) -> None:
         ...
 class ModelingEvent:
@@ -598,7 +735,7 @@ class ModelingSession:
         a copy of the SessionState
         """
     @property
-    def stop_reason(self) -> str:
+    def stop_reason(self) -> StopReason:
         ...
 def ring_poses(scene: humanoid_nbv._core.scene.Scene, camera: humanoid_nbv._core.sensor.StereoCamera, nbv: humanoid_nbv._core.nbv.NbvParameters, count: int, azimuth0: float, camera_z: float, aim_z: float) -> list[humanoid_nbv._core.core.CameraPose]:
     """
