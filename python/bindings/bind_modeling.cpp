@@ -55,28 +55,34 @@ void bind_modeling(py::module_ m) {
         "Seed of one draw: SplitMix64 mix of the session seed, the view index and the stage "
         "(0 sensor noise, 1 landmarks, 2 NBV random sampling).");
 
-  py::enum_<StopReason>(m, "StopReason",
-                        "Why the modeling loop stopped (modeling/records.h); str() is the run "
-                        "log's text ('' for NONE).")
-      .value("NONE", StopReason::None)
+  // str() of the enums is the run log's text: set as the type's __str__ (a .def would only
+  // add an overload behind pybind11's own __str__, which accepts every value).
+  py::enum_<StopReason> stopReason(m, "StopReason",
+                                   "Why the modeling loop stopped (modeling/records.h); str() is "
+                                   "the run log's text ('' for NONE).");
+  stopReason.value("NONE", StopReason::None)
       .value("COVERAGE_TARGET", StopReason::CoverageTarget)
       .value("MAX_VIEWS", StopReason::MaxViews)
       .value("LOW_GAIN", StopReason::LowGain)
       .value("POSTURE_FAILED", StopReason::PostureFailed)
-      .def("__str__", [](StopReason r) { return std::string(toString(r)); })
       .def_static("parse", &parseStopReason, py::arg("text"),
                   "The value of a run log's text ('' → NONE); ValueError for another text.")
       .def_static("names", &stopReasonNames, "The run log's texts, in order (NONE excluded).");
-  py::enum_<PostureStatus>(m, "PostureStatus",
-                           "What became of one attempt's posture (modeling/records.h); str() is "
-                           "the run log's text.")
-      .value("REACHED", PostureStatus::Reached)
+  stopReason.attr("__str__") =
+      py::cpp_function([](StopReason r) { return std::string(toString(r)); }, py::name("__str__"),
+                       py::is_method(stopReason));
+  py::enum_<PostureStatus> postureStatus(m, "PostureStatus",
+                                         "What became of one attempt's posture "
+                                         "(modeling/records.h); str() is the run log's text.");
+  postureStatus.value("REACHED", PostureStatus::Reached)
       .value("FAILED", PostureStatus::Failed)
       .value("NOT_ATTEMPTED", PostureStatus::NotAttempted)
-      .def("__str__", [](PostureStatus s) { return std::string(toString(s)); })
       .def_static("parse", &parsePostureStatus, py::arg("text"),
                   "The value of a run log's text; ValueError for another text.")
       .def_static("names", &postureStatusNames, "The run log's texts, in order.");
+  postureStatus.attr("__str__") =
+      py::cpp_function([](PostureStatus s) { return std::string(toString(s)); },
+                       py::name("__str__"), py::is_method(postureStatus));
 
   py::class_<PostureAttempt>(m, "PostureAttempt", "One NBV search + posture attempt.")
       .def(py::init<>())

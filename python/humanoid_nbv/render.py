@@ -155,7 +155,8 @@ def _probe_all(backends: Sequence[str], timeout: float = 60.0) -> dict[str, str 
             last = lines[-1] if lines else f"its probe process exited {child.returncode}"
             out[name] = last.removeprefix("RuntimeError: ")
     for name, why in out.items():
-        _probe_cache[(name, env)] = why
+        if not (why or "").startswith("disabled: "):  # switched off here: may come back
+            _probe_cache[(name, env)] = why
     return out
 
 

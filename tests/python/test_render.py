@@ -117,7 +117,7 @@ def test_gl_agrees_with_raycast_on_random_poses() -> None:
 
 def test_bad_input_is_a_value_error() -> None:
     snapshot, landmarks, intrinsics, options = _hand_built()
-    with pytest.raises(ValueError, match="'raycast'.*'octomap'"):
+    with pytest.raises(ValueError, match="'egl', 'raycast'$"):
         render.make_visibility_counter("vulkan", snapshot, landmarks, intrinsics, options)
     counter = render.RaycastVisibilityCounter(snapshot, landmarks, intrinsics, options)
     with pytest.raises(ValueError, match=r"poses must have shape \(N, 6\)"):

@@ -303,16 +303,6 @@ class StopReason:
     POSTURE_FAILED: typing.ClassVar[StopReason]
     __members__: typing.ClassVar[dict[str, StopReason]]
     @staticmethod
-    def name(*args, **kwargs):
-        """
-        __str__(*args, **kwargs)
-        Overloaded function.
-        
-        1. __str__(self: handle) -> str
-        
-        2. __str__(self: humanoid_nbv._core.modeling.StopReason) -> str
-        """
-    @staticmethod
     def names() -> list[str]:
         """
         The run log's texts, in order (NONE excluded).
@@ -340,11 +330,10 @@ class StopReason:
         ...
     def __setstate__(self, state: int) -> None:
         ...
-    @typing.overload
     def __str__(self) -> str:
         ...
-    @typing.overload
-    def __str__(self) -> str:
+    @property
+    def name(self) -> str:
         ...
     @property
     def value(self) -> int:
@@ -365,16 +354,6 @@ class PostureStatus:
     NOT_ATTEMPTED: typing.ClassVar[PostureStatus]
     REACHED: typing.ClassVar[PostureStatus]
     __members__: typing.ClassVar[dict[str, PostureStatus]]
-    @staticmethod
-    def name(*args, **kwargs):
-        """
-        __str__(*args, **kwargs)
-        Overloaded function.
-        
-        1. __str__(self: handle) -> str
-        
-        2. __str__(self: humanoid_nbv._core.modeling.PostureStatus) -> str
-        """
     @staticmethod
     def names() -> list[str]:
         """
@@ -403,11 +382,10 @@ class PostureStatus:
         ...
     def __setstate__(self, state: int) -> None:
         ...
-    @typing.overload
     def __str__(self) -> str:
         ...
-    @typing.overload
-    def __str__(self) -> str:
+    @property
+    def name(self) -> str:
         ...
     @property
     def value(self) -> int:

@@ -48,7 +48,7 @@ class ReproduceConfig:
     criterion_seeds: int = 3
 
     def setup(self):
-        from .studies import CarvingSetup
+        from ..studies import CarvingSetup
 
         return CarvingSetup(
             scene=self.scene,
@@ -85,8 +85,8 @@ def _side(x: float, centre_x: float, carving_x: float) -> str:
 def fig2_pair(config: ReproduceConfig, processes: int | None = None) -> dict[str, Any]:
     """Fig. 2's landscape with the default weights and with λl = 0 (no landmark term), and
     where each puts its lowest f_e."""
-    from . import studies
-    from .viz.landscape_plots import landscape_optimum
+    from .. import studies
+    from ..viz.landscape_plots import landscape_optimum
 
     setup = config.setup()
     xs = ys = config.axis()
@@ -124,8 +124,8 @@ def delta_sweep(
 ) -> list[dict[str, Any]]:
     """For each δ of ``config.deltas``: the converged Fig. 3 pair on a window of ±sweep_half m
     around the forbidden position, and how much the constraint still shows there."""
-    from . import studies
-    from .core import pose_l1_distance
+    from .. import studies
+    from ..core import pose_l1_distance
 
     setup = config.setup()
     fx, fy = config.forbidden_xy
@@ -167,7 +167,7 @@ def delta_sweep(
 
 
 def _pose(v: Sequence[float]):
-    from .core import CameraPose
+    from ..core import CameraPose
 
     return CameraPose([float(x) for x in v[:3]], [float(x) for x in v[3:]])
 
@@ -175,8 +175,8 @@ def _pose(v: Sequence[float]):
 def restart_study(config: ReproduceConfig) -> list[dict[str, Any]]:
     """§II-E's two techniques from the carving pose: the best f_e of the NEWUOA search with
     and without restarts, with one start and with the start pattern."""
-    from . import studies
-    from .nbv import search_next_best_view
+    from .. import studies
+    from ..nbv import search_next_best_view
 
     setup = config.setup()
     f = studies.make_evaluation_function(setup)
@@ -215,8 +215,8 @@ def _run_log(scene: str, seed: int, nbv: dict[str, Any], modeling: dict[str, Any
     import copy
     import tempfile
 
-    from . import modeling as _modeling
-    from .studies import QUICK_RUN_OPTIONS
+    from .. import modeling as _modeling
+    from ..studies import QUICK_RUN_OPTIONS
 
     sections = copy.deepcopy(QUICK_RUN_OPTIONS)
     sections["modeling"].update(modeling)
