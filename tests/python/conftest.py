@@ -17,10 +17,12 @@ os.environ.setdefault("LP_NUM_THREADS", "0")
 
 
 @pytest.fixture
-def no_gl():
-    """Every GL backend switched off in this process (as on a machine without GL), then back."""
+def no_gl(monkeypatch):
+    """Every GL backend switched off in this process (as on a machine without GL), then back;
+    render.GL_DISABLED_ENV, which render.isolate_gl sets for child processes, is restored too."""
     from humanoid_nbv import render
 
+    monkeypatch.setenv(render.GL_DISABLED_ENV, "")  # restored (removed) at the end
     backends = [render.GLBackend.OSMESA, render.GLBackend.EGL]
     for b in backends:
         render.disable_gl_backend(b, "test: as on a machine without GL")
