@@ -104,6 +104,7 @@ class _Worker:
         # Links not followed (a dev build's modules link into python/, which has no _core).
         package_root = str(Path(os.path.abspath(__file__)).parent.parent)
         env = dict(os.environ)
+        env.setdefault("LP_NUM_THREADS", "0")  # the package's worker: llvmpipe on its own thread
         env["PYTHONPATH"] = os.pathsep.join(
             [package_root] + [p for p in env.get("PYTHONPATH", "").split(os.pathsep) if p]
         )

@@ -333,7 +333,7 @@ ViewRecord ModelingSession::step(const ModelingCallback& callback) {
   }
 
   state_.nextView = v + 1;
-  auto finish = [&](const char* reason) {
+  auto finish = [&](StopReason reason) {
     state_.finished = true;
     state_.stopReason = reason;
     rec.stopReason = reason;
@@ -341,12 +341,12 @@ ViewRecord ModelingSession::step(const ModelingCallback& callback) {
   };
   if (rec.coverageObservable >= options_.coverageTarget) {
     rec.seconds.snapshot = secondsSince(t0);
-    finish("coverage_target");
+    finish(StopReason::CoverageTarget);
     return rec;
   }
   if (v + 1 >= options_.maxViews) {
     rec.seconds.snapshot = secondsSince(t0);
-    finish("max_views");
+    finish(StopReason::MaxViews);
     return rec;
   }
 
@@ -357,7 +357,7 @@ ViewRecord ModelingSession::step(const ModelingCallback& callback) {
     const PostureResult pr = posture_->solve(a.desired);
     const double postureSeconds = secondsSince(tp);
     rec.seconds.posture += postureSeconds;
-    a.success = pr.success;
+    a.status = pr.success ? PostureStatus::Reached : PostureStatus::Failed;
     a.reason = pr.reason;
     a.postureIterations = pr.iterations;
     a.postureSeconds = postureSeconds;
@@ -403,7 +403,7 @@ ViewRecord ModelingSession::step(const ModelingCallback& callback) {
         return rec;
       }
     }
-    finish("posture_failed");
+    finish(StopReason::PostureFailed);
     return rec;
   }
 
@@ -456,10 +456,10 @@ ViewRecord ModelingSession::step(const ModelingCallback& callback) {
     rec.nbvEvaluations += nbvResult.evaluations;
 
     if (double(nbvResult.breakdown.unknownVoxels) < options_.minExpectedGain) {
-      a.searched = true;
+      a.status = PostureStatus::NotAttempted;  // searched, but no posture tried
       a.reason = "not attempted (expected gain below min_expected_gain)";
       rec.attempts.push_back(a);
-      finish("low_gain");
+      finish(StopReason::LowGain);
       return rec;
     }
     if (attemptPosture(a, attempt)) {
@@ -471,7 +471,7 @@ ViewRecord ModelingSession::step(const ModelingCallback& callback) {
     planner.addForbidden(nbvResult.best);
     if (coarse) coarse->addForbidden(nbvResult.best);
   }
-  finish("posture_failed");
+  finish(StopReason::PostureFailed);
   return rec;
 }
 
