@@ -39,7 +39,7 @@ from typing import Any
 import numpy as np
 
 from ._core.grid import ObservableOptions, compute_observable_surface
-from ._core.modeling import ModelingSession, SessionState
+from ._core.modeling import ModelingSession, PostureStatus, SessionState
 from ._durable import write_bytes_durably, write_text_durably
 from .checkpoint import CheckpointError, CheckpointWriter, read_checkpoint, scene_digest
 from .config import RunConfig, build_session
@@ -189,6 +189,7 @@ def _missing_pictures(session: ModelingSession, log: Mapping[str, Any], out: Pat
         attempts = [
             SimpleNamespace(
                 desired=CameraPose(a["desired"]["position"], a["desired"]["angles"]),
+                status=PostureStatus.parse(a["posture_status"]),
                 success=a["posture_success"],
                 reason=a["posture_reason"],
             )
