@@ -60,6 +60,12 @@ def main() -> None:
     ap.add_argument("--processes", type=int, default=2)
     ap.add_argument("--out", default=str(ROOT / "benchmarks/results/planning_quality.json"))
     ap.add_argument("--cache-dir", default=None, help="task cache (resume an interrupted run)")
+    ap.add_argument(
+        "--options", default=None, help='JSON run options, e.g. \'{"modeling": {"workers": 1}}\''
+    )
+    ap.add_argument(
+        "--parameters", default=None, help='JSON NBV parameters, e.g. \'{"method": "bobyqa"}\''
+    )
     args = ap.parse_args()
     t0 = time.time()
     load = os.getloadavg()
@@ -69,6 +75,8 @@ def main() -> None:
             args.planners,
             seeds=args.seeds,
             max_views=args.views,
+            options=json.loads(args.options) if args.options else None,
+            parameters=json.loads(args.parameters) if args.parameters else None,
             executor=pool,
             cache_dir=args.cache_dir,
         )
@@ -83,6 +91,8 @@ def main() -> None:
         "planners": args.planners,
         "seeds": args.seeds,
         "views": args.views,
+        "options": json.loads(args.options) if args.options else {},
+        "parameters": json.loads(args.parameters) if args.parameters else {},
         "table": table_of(frame, args.views),
         "curves": {
             f"{s}/{p}/{seed}": part.sort_values("views")["coverage"].round(4).tolist()

@@ -163,6 +163,9 @@ const OptionTable<NbvParameters>& NbvParameters::table() {
                  {NbvMethod::Sbplx, "sbplx"},
                  {NbvMethod::RandomSampling, "random_sampling"}},
                 "Local method of each search run (§II-E: NEWUOA), or seeded random sampling.")
+        .flag("bobyqa_bounds", &P::bobyqaBounds,
+              "BOBYQA only: bound each run by [z_min, z_max], [roll_min, roll_max], [pitch_min, "
+              "pitch_max] (start clamped into the box); off: every variable free.")
         .real("position_scale", &P::positionScale, "m", R::above(0), "m per scaled unit.")
         .real("angle_scale", &P::angleScale, "rad", R::above(0), "rad per scaled unit.")
         .real("initial_radius", &P::initialRadius, "scaled units", R::above(0),

@@ -110,6 +110,9 @@ struct NbvParameters {
 
   // --- search (§II-E) -------------------------------------------------------------------------
   NbvMethod method = NbvMethod::NEWUOA;
+  /// BOBYQA only (issue 20, opt-in): bound its runs by the box of eq. 1, 3, 4 on height, roll
+  /// and pitch (the start clamped into it) instead of leaving every variable free.
+  bool bobyqaBounds = false;
   double positionScale = 1.0;  ///< m per scaled unit
   double angleScale = 0.5;     ///< rad per scaled unit
   double initialRadius = 1.0;  ///< initial trust radius / simplex step, scaled units (1 m, 0.5 rad)

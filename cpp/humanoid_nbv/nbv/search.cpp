@@ -2,6 +2,7 @@
 
 #include <nlopt.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <exception>
@@ -169,13 +170,39 @@ LocalRunResult runLocalSearch(EvaluationFunction& f, const CameraPose& start,
   if (!opt) throw std::runtime_error("nlopt_create failed");
   obj.opt = opt.get();
   nlopt_set_min_objective(opt.get(), &Objective::call, &obj);
-  if (p.method == NbvMethod::BOBYQA) {
+  if (p.method == NbvMethod::BOBYQA && !p.bobyqaBounds) {
     // BOBYQA is a bound-constrained method: give it bounds far outside any useful pose
     // (±1e4 scaled units) so that it behaves as the unconstrained trust-region method.
     nlopt_set_lower_bounds1(opt.get(), -1e4);
     nlopt_set_upper_bounds1(opt.get(), 1e4);
+    nlopt_set_initial_step1(opt.get(), p.initialRadius);
+  } else if (p.method == NbvMethod::BOBYQA) {
+    // bobyqa_bounds (issue 20, opt-in): the box of eq. 1, 3 and 4 on the height,
+    // roll and pitch ([z_min, z_max], [roll_min, roll_max], [pitch_min, pitch_max]), x, y and
+    // yaw free (±1e4 scaled units). The run starts at the start clamped into the box, and each
+    // bounded variable's initial step is at most half its box (BOBYQA needs 2·step ≤ width).
+    const double inf = std::numeric_limits<double>::infinity();
+    const double lo[6] = {-inf, -inf, p.zMin, p.rollMin, p.pitchMin, -inf};
+    const double hi[6] = {inf, inf, p.zMax, p.rollMax, p.pitchMax, inf};
+    std::vector<double> lower(n, -1e4), upper(n, 1e4), step(n, p.initialRadius);
+    for (unsigned k = 0; k < n; ++k) {
+      const int i = obj.freeIndex[k];
+      if (!std::isfinite(lo[i])) continue;
+      obj.origin[i] = std::clamp(obj.origin[i], lo[i], hi[i]);
+      lower[k] = (lo[i] - obj.origin[i]) / obj.scale[i];
+      upper[k] = (hi[i] - obj.origin[i]) / obj.scale[i];
+      if (upper[k] - lower[k] < 2e-6) {  // a range of one value (z_min = z_max): pinned there
+        lower[k] -= 1e-6;
+        upper[k] += 1e-6;
+      }
+      step[k] = std::min(p.initialRadius, 0.5 * (upper[k] - lower[k]));
+    }
+    nlopt_set_lower_bounds(opt.get(), lower.data());
+    nlopt_set_upper_bounds(opt.get(), upper.data());
+    nlopt_set_initial_step(opt.get(), step.data());
+  } else {
+    nlopt_set_initial_step1(opt.get(), p.initialRadius);
   }
-  nlopt_set_initial_step1(opt.get(), p.initialRadius);
   nlopt_set_xtol_abs1(opt.get(), p.finalRadius);  // absolute: the start is often near 0
   nlopt_set_xtol_rel(opt.get(), 0.0);
   nlopt_set_ftol_rel(opt.get(), 0.0);

@@ -140,7 +140,7 @@ class NbvParameters:
     """
     Every parameter of the next-best-view step (paper §II-B to §II-E): the weights and shapes of the terms of f_e (eq. 13) and the search settings.
     
-    NbvParameters(**fields): every field by keyword (validated); fields: lambda_z, lambda_x, lambda_y, lambda_d, lambda_l, lambda_f, lambda_n, lambda_p, z_min, z_max, z_scale, roll_min, roll_max, roll_scale, pitch_min, pitch_max, pitch_scale, d_min, beta, phi, eta, nlm_min, delta, criterion, method, position_scale, angle_scale, initial_radius, final_radius, function_tolerance, max_evaluations_per_run, max_restarts, position_agreement, angle_agreement, start_offsets, random_samples, random_position_radius, seed. to_dict()/from_dict(), to_toml()/from_toml() and pickling round-trip every field; see docs/configuration.md (section [nbv]).
+    NbvParameters(**fields): every field by keyword (validated); fields: lambda_z, lambda_x, lambda_y, lambda_d, lambda_l, lambda_f, lambda_n, lambda_p, z_min, z_max, z_scale, roll_min, roll_max, roll_scale, pitch_min, pitch_max, pitch_scale, d_min, beta, phi, eta, nlm_min, delta, criterion, method, bobyqa_bounds, position_scale, angle_scale, initial_radius, final_radius, function_tolerance, max_evaluations_per_run, max_restarts, position_agreement, angle_agreement, start_offsets, random_samples, random_position_radius, seed. to_dict()/from_dict(), to_toml()/from_toml() and pickling round-trip every field; see docs/configuration.md (section [nbv]).
     """
     __hash__: typing.ClassVar[None] = None
     section: typing.ClassVar[str] = 'nbv'
@@ -218,6 +218,14 @@ class NbvParameters:
         """
     @beta.setter
     def beta(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def bobyqa_bounds(self) -> bool:
+        """
+        BOBYQA only: bound each run by [z_min, z_max], [roll_min, roll_max], [pitch_min, pitch_max] (start clamped into the box); off: every variable free. Default: False.
+        """
+    @bobyqa_bounds.setter
+    def bobyqa_bounds(self, arg1: typing.Any) -> None:
         ...
     @property
     def criterion(self) -> str:

@@ -146,5 +146,49 @@ TEST(CoarseToFine, TheFullResolutionValueChoosesAmongTheBestStarts) {
   EXPECT_THROW(refineAtFullResolution(planner, search, p, 0), std::invalid_argument);
 }
 
+// Every pose a search evaluates, for checking where the optimiser went.
+class RecordingCounter : public VisibilityCounter {
+ public:
+  explicit RecordingCounter(VisibilityCounter& inner) : inner_(inner) {}
+  VisibilityCounts count(const CameraPose& pose) override {
+    poses.push_back(pose);
+    return inner_.count(pose);
+  }
+  const char* backendName() const override { return "recording"; }
+  std::vector<CameraPose> poses;
+
+ private:
+  VisibilityCounter& inner_;
+};
+
+TEST(BobyqaBounds, EveryEvaluationStaysInTheHeightRollPitchBox) {
+  NbvPlanner planner = windowPlanner();
+  RecordingCounter counter(planner.counter());
+  NbvParameters p = planner.parameters();
+  p.method = NbvMethod::BOBYQA;
+  p.bobyqaBounds = true;
+  EvaluationFunction f(counter, *planner.distanceField(), planner.landmarks(), {}, p);
+  // The start lies above z_max and rolled beyond roll_max: the run starts clamped into the box.
+  const CameraPose start({-3.0, 1.5, p.zMax + 0.5}, {p.rollMax + 0.3, 0.0, 0.2});
+  const LocalRunResult r = runLocalSearch(f, start, p);
+  ASSERT_GT(r.evaluations, 10);
+  ASSERT_EQ(counter.poses.size(), static_cast<std::size_t>(r.evaluations));
+  for (const CameraPose& q : counter.poses) {
+    EXPECT_GE(q.position().z(), p.zMin - 1e-9);
+    EXPECT_LE(q.position().z(), p.zMax + 1e-9);
+    EXPECT_GE(q.angles().x(), p.rollMin - 1e-9);
+    EXPECT_LE(q.angles().x(), p.rollMax + 1e-9);
+    EXPECT_GE(q.angles().y(), p.pitchMin - 1e-9);
+    EXPECT_LE(q.angles().y(), p.pitchMax + 1e-9);
+  }
+  // Without the bounds BOBYQA leaves the box from the same start (the behaviour kept by default).
+  counter.poses.clear();
+  p.bobyqaBounds = false;
+  f.setParameters(p);
+  runLocalSearch(f, start, p);
+  EXPECT_TRUE(std::any_of(counter.poses.begin(), counter.poses.end(),
+                          [&](const CameraPose& q) { return q.position().z() > p.zMax + 1e-9; }));
+}
+
 }  // namespace
 }  // namespace hnbv
