@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cctype>
 #include <cstdlib>
+#include <cstring>
 #include <mutex>
 #include <stdexcept>
 
@@ -102,8 +103,9 @@ std::string eglError() {
   return concat(eglErrorName(e), " (0x", std::hex, e, ")");
 }
 
-/// Surfaceless Mesa platform first (llvmpipe or Mesa's GPU drivers), then the EGL devices
-/// (EGL_EXT_platform_device: NVIDIA's driver), then the default display.
+/// A hardware EGL device first (EGL_EXT_platform_device: NVIDIA's driver, Mesa's DRM devices),
+/// then the surfaceless Mesa platform (llvmpipe or Mesa's GPU drivers), then Mesa's software
+/// device, then the default display.
 EGLDisplay acquireEglDisplay(std::string& why) {
   std::lock_guard<std::mutex> lock(gEglMutex);
   if (gEglDisplay != EGL_NO_DISPLAY) {
@@ -128,21 +130,33 @@ EGLDisplay acquireEglDisplay(std::string& why) {
     gEglPlatform = name;
     return true;
   };
+  auto queryDeviceString = reinterpret_cast<PFNEGLQUERYDEVICESTRINGEXTPROC>(
+      eglGetProcAddress("eglQueryDeviceStringEXT"));
   bool ok = false;
   if (getPlatformDisplay) {
-    ok = tryDisplay(getPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr),
-                    "EGL_PLATFORM_SURFACELESS_MESA");
-    if (!ok && queryDevices) {
-      EGLDeviceEXT devices[16];
-      EGLint n = 0;
-      if (queryDevices(16, devices, &n)) {
-        for (EGLint i = 0; i < n && !ok; ++i)
-          ok = tryDisplay(getPlatformDisplay(EGL_PLATFORM_DEVICE_EXT, devices[i], nullptr),
-                          concat("EGL_PLATFORM_DEVICE_EXT device ", i));
-      } else {
-        why += concat("eglQueryDevicesEXT failed (", eglError(), "); ");
-      }
-    }
+    EGLDeviceEXT devices[16];
+    EGLint n = 0;
+    const bool listed = queryDevices && queryDevices(16, devices, &n);
+    if (queryDevices && !listed) why += concat("eglQueryDevicesEXT failed (", eglError(), "); ");
+    // A GPU first (issue 20): the EGL devices that are not Mesa's software renderer
+    // (EGL_MESA_device_software: llvmpipe), in the driver's order; then the surfaceless Mesa
+    // platform (llvmpipe or Mesa's GPU drivers), then any device.
+    auto software = [&](EGLDeviceEXT d) {
+      const char* ext = queryDeviceString ? queryDeviceString(d, EGL_EXTENSIONS) : nullptr;
+      return ext != nullptr && std::strstr(ext, "EGL_MESA_device_software") != nullptr;
+    };
+    for (EGLint i = 0; listed && i < n && !ok; ++i)
+      if (!software(devices[i]))
+        ok = tryDisplay(getPlatformDisplay(EGL_PLATFORM_DEVICE_EXT, devices[i], nullptr),
+                        concat("EGL_PLATFORM_DEVICE_EXT device ", i));
+    if (!ok)
+      ok = tryDisplay(
+          getPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr),
+          "EGL_PLATFORM_SURFACELESS_MESA");
+    for (EGLint i = 0; listed && i < n && !ok; ++i)
+      if (software(devices[i]))
+        ok = tryDisplay(getPlatformDisplay(EGL_PLATFORM_DEVICE_EXT, devices[i], nullptr),
+                        concat("EGL_PLATFORM_DEVICE_EXT device ", i, " (software)"));
   } else {
     why += "eglGetPlatformDisplayEXT unavailable; ";
   }
