@@ -8,7 +8,7 @@ the NBV search's time per view (median, sum) and the other stages; whether every
 counts, postures: the run log without its timings) is identical to the first count's; the
 load average before and after each run.
 
-    .venv/bin/python benchmarks/parallel_nbv.py --workers 1 2 [--repeat 2] [--extra ARG ...]
+    .venv/bin/python benchmarks/parallel_nbv.py --workers 1 2 [--repeat 2] [--params FILE]
     .venv/bin/python benchmarks/parallel_nbv.py --step --workers 1 2 3   # NBV step vs workers
 """
 
@@ -160,7 +160,7 @@ def main() -> int:
     ap.add_argument("--workers", type=int, nargs="+", default=[1, 2])
     ap.add_argument("--repeat", type=int, default=1, help="rounds over the worker counts")
     ap.add_argument("--result", type=Path, default=ROOT / "benchmarks/results/parallel_nbv.json")
-    ap.add_argument("--extra", nargs="*", default=[], help="more `model` arguments")
+    ap.add_argument("--params", default=None, help="a parameter file for every timed run")
     ap.add_argument("--step", action="store_true", help="only the NBV step benchmark")
     ap.add_argument("--step-views", type=int, default=5, help="views before the timed step")
     ap.add_argument("--step-rounds", type=int, default=5)
@@ -189,7 +189,8 @@ def main() -> int:
     runs = []
     for r in range(args.repeat):
         for w in args.workers:
-            run = run_job(w, work / f"w{w}_{r}", env, list(args.extra))
+            extra = ["--params", args.params] if args.params else []
+            run = run_job(w, work / f"w{w}_{r}", env, extra)
             runs.append(run)
             print(
                 f"workers {w}: {run['views']} views, {run['wall_seconds']:.1f} s wall "
