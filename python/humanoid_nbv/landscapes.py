@@ -36,13 +36,16 @@ def compute_landscape(
     yaw_starts: int = 1,
     processes: int | None = None,
     chunks_per_process: int = 4,
+    pool=None,
 ):
     """f_e and its terms over xs × ys at `height` (m), best orientation per position (NEWUOA over
     the orientation, humanoid_nbv.nbv.compute_landscape) on the carved scene of `setup`.
 
     Each start faces ``look_at`` (default: the object's centre). ``processes``: worker processes
     (default: the cores; 0: this process); each carves the scene once and builds its own counter.
-    Returns a humanoid_nbv.nbv.Landscape (arrays (ny, nx)).
+    ``pool``: a humanoid_nbv.pool.PlanningPool to use instead (the scene is carved once, here;
+    the workers get its snapshot through shared memory). Returns a humanoid_nbv.nbv.Landscape
+    (arrays (ny, nx)).
     """
     from .nbv import LandscapeOptions, compute_landscape_parallel
 
@@ -52,6 +55,19 @@ def compute_landscape(
         look_at = _object_centre(builtin_scene(setup.scene))
     processes = (os.cpu_count() or 1) if processes is None else int(processes)
     options = LandscapeOptions(look_at=[float(v) for v in look_at], yaw_starts=int(yaw_starts))
+    if pool is not None:
+        from .carving import make_planner
+
+        return compute_landscape_parallel(
+            make_planner(setup),
+            [float(x) for x in xs],
+            [float(y) for y in ys],
+            float(height),
+            setup.nbv_parameters(),
+            options,
+            chunks_per_process=chunks_per_process,
+            pool=pool,
+        )
     return compute_landscape_parallel(
         functools.partial(make_evaluation_function, setup),
         [float(x) for x in xs],

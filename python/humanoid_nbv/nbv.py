@@ -54,6 +54,8 @@ def compute_landscape_parallel(
     options: LandscapeOptions | None = None,
     processes: int = 2,
     chunks_per_process: int = 4,
+    *,
+    pool: Any = None,
 ) -> Landscape:
     """A landscape (see :func:`compute_landscape`) split over worker processes.
 
@@ -63,9 +65,21 @@ def compute_landscape_parallel(
     ``make_function()`` once (picklable: a module-level function or a ``functools.partial`` of
     one, returning an EvaluationFunction or an NbvPlanner) and computes ranges of positions;
     the parts are merged.
-    ``processes=0`` computes everything in this process (no pickling needed). Workers are
+    ``processes=0`` computes everything in this process (no pickling needed). ``pool``: a
+    :class:`humanoid_nbv.pool.PlanningPool` to compute on instead of a new process pool
+    (``processes`` is then ignored; `make_function` must give an NbvPlanner). Workers are
     started with the 'spawn' method (a GL context must not be inherited through fork).
     """
+    if pool is not None:  # a humanoid_nbv.pool.PlanningPool kept by the caller (issue 20)
+        planner = make_function if isinstance(make_function, NbvPlanner) else make_function()
+        if not isinstance(planner, NbvPlanner):
+            raise TypeError(
+                "compute_landscape_parallel(pool=...) needs an NbvPlanner (or a function "
+                f"returning one), got {type(planner).__name__}"
+            )
+        return pool.compute_landscape(
+            planner, xs, ys, height, parameters, options, chunks_per_worker=chunks_per_process
+        )
     if processes < 0 or chunks_per_process < 1:
         raise ValueError(
             f"processes must be ≥ 0 and chunks_per_process ≥ 1, got {processes} and "

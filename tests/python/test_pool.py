@@ -115,6 +115,25 @@ def test_landscape_on_the_pool_equals_one_process(problem, pool3):
     assert np.array_equal(here.evaluations, there.evaluations)
 
 
+def test_studies_landscape_on_a_pool_equals_one_process(pool3):
+    from humanoid_nbv import studies
+
+    setup = studies.CarvingSetup(
+        scene="small",
+        carving_pose=(-2.5, 0.0, 1.3, 0.0, 0.3, 0.0),
+        landmarks=8,
+        render_width=32,
+        render_height=24,
+    ).with_parameters(max_restarts=0, max_evaluations_per_run=30)
+    xs, ys = [-2.0, 2.0], [0.0, 2.0]
+    one = studies.compute_landscape(setup, xs, ys, processes=0)
+    there = studies.compute_landscape(setup, xs, ys, pool=pool3, chunks_per_process=1)
+    np.testing.assert_array_equal(one.f_e, there.f_e)
+    np.testing.assert_array_equal(one.unknown_voxels, there.unknown_voxels)
+    with pytest.raises(TypeError, match="needs an NbvPlanner"):
+        nbv.compute_landscape_parallel(lambda: 3, xs, ys, 1.3, pool=pool3)
+
+
 def test_worker_error_is_raised_with_its_traceback(problem):
     planner, pose = problem
     with PlanningPool(1, local=False) as pool:  # one worker process, nothing here
