@@ -241,9 +241,10 @@ def _summary(log: dict[str, Any], state: SessionState, session: ModelingSession)
     }
 
 
-def _isolate_gl(backend: str) -> None:
+def _isolate_gl(backend: str) -> bool:
     """GL drivers are probed in a child process before this one loads them (render.isolate_gl):
-    a crashing driver becomes a one-line warning and the CPU fallback, never exit 139."""
+    a crashing driver becomes a one-line warning and the CPU fallback, never exit 139. Whether
+    it warned."""
     from . import _core
 
     if hasattr(_core, "render"):
@@ -252,6 +253,8 @@ def _isolate_gl(backend: str) -> None:
         warning = isolate_gl(backend)
         if warning:
             print(f"humanoid-nbv: warning: {warning}", file=sys.stderr)
+            return True
+    return False
 
 
 def _planning_pool(session: ModelingSession, modeling: Mapping[str, Any]) -> Any:
@@ -287,7 +290,7 @@ def run_modeling(
     state_path = ckpt_dir / "state.json"
     session = build_session(config)
     full = config.to_dict()
-    _isolate_gl(str(full["modeling"]["backend"]))
+    gl_warned = _isolate_gl(str(full["modeling"]["backend"]))
     config_key = config_digest(full)
     # Started now (after the GL probe, whose HNBV_GL_DISABLE they inherit), so that their
     # start-up overlaps the observable surface.
@@ -433,7 +436,8 @@ def run_modeling(
             log["backend"] = session.backend_used or log["backend"]
             if session.backend_fallback and not log.get("backend_fallback"):
                 log["backend_fallback"] = session.backend_fallback
-                _log.warning("%s", session.backend_fallback)
+                if not gl_warned:  # the probe's warning said it already: one line, not two
+                    _log.warning("%s", session.backend_fallback)
             state = session.state
             log["result"] = _summary(log, state, session)
             log["timings"]["total_seconds"] = base_seconds + time.perf_counter() - t_start

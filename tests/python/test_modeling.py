@@ -332,7 +332,11 @@ def test_auto_backend_falls_back_explicitly_when_no_gl_starts(tmp_path):
     assert log["backend"] == "raycast"
     message = log["backend_fallback"]
     assert "no GL context started" in message and "'raycast'" in message
-    assert message in r.stderr  # the warning of the humanoid_nbv.runner logger
+    # One line on stderr: the GL probe's warning (render.isolate_gl) says it; the session's own
+    # note of the fallback (the humanoid_nbv.runner logger) is kept in the log, not repeated.
+    lines = [ln for ln in r.stderr.splitlines() if ln.strip()]
+    assert len(lines) == 1 and "GL backend unusable" in lines[0], r.stderr
+    assert "ray-cast" in lines[0]
 
 
 def test_run_logs_follow_the_json_schema(reference):

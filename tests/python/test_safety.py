@@ -264,6 +264,8 @@ def test_crashing_gl_driver_is_a_warning_and_the_cpu_fallback(tmp_path, driver) 
     if not warnings:  # this Mesa survives the driver: then GL simply worked
         return
     assert len(warnings) == 1 and "osmesa" in warnings[0], done.stderr
+    # ... and nothing else: one line on stderr (the session's own fallback note is not repeated).
+    assert [ln for ln in done.stderr.splitlines() if ln.strip()] == warnings, done.stderr
     import json
 
     log = json.loads((tmp_path / "run" / "run_log.json").read_text())
