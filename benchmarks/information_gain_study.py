@@ -51,11 +51,14 @@ OBJECTIVES = [
 OPTIONS: dict[str, Any] = {
     "modeling": {
         "coverage_target": 0.9,
+        "stop_at_coverage_target": True,
         "min_expected_gain": 0.0,
+        "min_gain_fraction": 0.0,
         "backend": "auto",
         "render_width": 48,
         "render_height": 36,
         "ring_starts": 0,
+        "framing_starts": 0,
         "centre_starts": 0,
         "fit_camera_height_to_robot": False,
     },

@@ -145,14 +145,27 @@ std::vector<WorldStart> worldStartsFrom(const py::handle& items) {
   if (items.is_none()) return out;
   for (py::handle item : py::iter(items)) {
     const auto v = item.cast<std::vector<double>>();
-    requireArg(v.size() == 3, "a start is (x, y, yaw) in m and rad, got ", v.size(), " values");
+    requireArg(v.size() == 3 || v.size() == 5,
+               "a start is (x, y, yaw) or (x, y, yaw, z, pitch) in m and rad, got ", v.size(),
+               " values");
     WorldStart w;
     w.xy = Eigen::Vector2d(v[0], v[1]);
     w.yaw = v[2];
     requireArg(w.xy.allFinite() && std::isfinite(w.yaw), "a start holds NaN or infinity");
+    if (v.size() == 5) {
+      requireArg(std::isfinite(v[3]) && std::isfinite(v[4]), "a start holds NaN or infinity");
+      w.z = v[3];
+      w.pitch = v[4];
+    }
     out.push_back(w);
   }
   return out;
+}
+
+/// (x, y, yaw) for a start at the current height with a level gaze, else (x, y, yaw, z, pitch).
+py::tuple worldStartTuple(const WorldStart& w) {
+  if (w.planar()) return py::make_tuple(w.xy.x(), w.xy.y(), w.yaw);
+  return py::make_tuple(w.xy.x(), w.xy.y(), w.yaw, w.z, w.pitch);
 }
 
 py::tuple landmarkTuple(const Landmark& l) {
@@ -461,7 +474,7 @@ Every array has shape (ny, nx) (row iy, column ix); positions not computed hold 
   py::class_<NbvPlanner>(m, "NbvPlanner", R"doc(
 The NBV planning problem of one view (nbv/planner.h): the grid snapshot, its distance field
 (K_d), the visibility counter of `backend` bound to the snapshot and the landmarks, the
-landmarks, the forbidden poses (eq. 12), the world starts (x, y, yaw) added to the local start
+landmarks, the forbidden poses (eq. 12), the world starts (x, y, yaw[, z, pitch]) added to the local start
 pattern, and the multi-start NEWUOA search of f_e (eq. 13). plan(current) -> NbvSearchResult;
 add_forbidden(pose) after a posture failure. Picklable: the state is the snapshot, landmarks,
 parameters, backend, intrinsics, render options, forbidden poses and starts; the counter is
@@ -486,7 +499,7 @@ thread (per process for GL backends).
            "snapshot: GridSnapshot; intrinsics: the SENSOR's CameraIntrinsics (rescaled by "
            "`render` for the counter); landmarks picked in render_intrinsics' pixels; backend: "
            "render.visibility_backend_names() or 'auto' (GL, else raycast); forbidden: "
-           "CameraPose or (6,) each; starts: (x, y, yaw) world starts, m and rad.")
+           "CameraPose or (6,) each; starts: (x, y, yaw) or (x, y, yaw, z, pitch) world starts, m and rad (no z: the current height, pitch 0).")
       .def_static(
           "from_view",
           [](OccupancyGrid& grid, const PointCloud& cloud, const CameraPose& pose,
@@ -548,7 +561,7 @@ thread (per process for GL backends).
                              [](const NbvPlanner& p) {
                                std::vector<py::tuple> out;
                                for (const WorldStart& w : p.worldStarts())
-                                 out.push_back(py::make_tuple(w.xy.x(), w.xy.y(), w.yaw));
+                                 out.push_back(worldStartTuple(w));
                                return out;
                              })
       .def(py::pickle(
@@ -560,8 +573,7 @@ thread (per process for GL backends).
             py::list lms, fb, st;
             for (const Landmark& l : p.landmarks()) lms.append(landmarkTuple(l));
             for (const CameraPose& f : p.forbidden()) fb.append(f.vector());
-            for (const WorldStart& w : p.worldStarts())
-              st.append(py::make_tuple(w.xy.x(), w.xy.y(), w.yaw));
+            for (const WorldStart& w : p.worldStarts()) st.append(worldStartTuple(w));
             const CameraIntrinsics& k = p.sensorIntrinsics();
             return py::make_tuple(
                 py::make_tuple(

@@ -46,7 +46,11 @@ def _cmd_model(args: argparse.Namespace) -> int:
         right_sole=args.right_sole,
         seed=args.seed,
         pictures=not args.no_pictures,
+        scale=args.scale,
+        up_axis=args.up_axis,
     )
+    if args.resolution is not None:
+        config.modeling["resolution"] = _resolution(args.resolution)
     if args.max_views is not None:
         config.modeling["max_views"] = args.max_views
     if args.backend is not None:
@@ -54,6 +58,8 @@ def _cmd_model(args: argparse.Namespace) -> int:
     out = args.out or f"runs/{Path(args.scene).stem}"
     # Build once up front so that bad input fails before any file is written.
     modeling.build_session(config)
+    if config.modeling.get("resolution") == "auto":
+        print(f"resolution auto: {config.auto_resolution():g} m (follows the object's size)")
     result = modeling.run_modeling(config, out, resume=args.resume, progress=not args.quiet)
     print(modeling.summary_table(result.log))
     print(f"wrote {Path(out) / 'run_log.json'} (and grids/, views/, coverage.png, montage.png)")
@@ -124,6 +130,18 @@ def _cmd_view(args: argparse.Namespace) -> int:
 
 def _stages() -> list[str]:
     return [n for n in dir(_core) if type(getattr(_core, n)).__name__ == "module"]
+
+
+def _resolution(text: str) -> float | str:
+    if text == "auto":
+        return "auto"
+    try:
+        value = float(text)
+    except ValueError:
+        value = float("nan")
+    if not (value > 0 and value < float("inf")):
+        raise CliError(f"--resolution must be 'auto' or a voxel size > 0 in m, got {text!r}")
+    return value
 
 
 def _seed(text: str) -> int:
@@ -198,13 +216,33 @@ range and default: docs/configuration.md), e.g. params.toml:
   [posture]    # PostureOptions: time_limit, max_iterations, ...
   [camera]     # StereoCamera: width, height, fov_deg, baseline, min_range, max_range, ...
   [observable] # ObservableOptions: position_spacing, heights, reach (the observable voxels)
-  [scene]      # obstacles = [{min = [x,y,z], max = [x,y,z], occludes_view = false}]""",
+  [scene]      # obstacles = [{min = [x,y,z], max = [x,y,z], occludes_view = false}]
+  scale = 0.001                # a mesh file in millimetres;  up_axis = "y"  for a y-up file""",
     )
     model.add_argument(
         "--scene",
         default="house",
         help="built-in scene (bust, figure, house, house_obstacle, sculpture, small) or a mesh "
         "file (.obj/.ply/.stl, metres, placed on the ground); default house",
+    )
+    model.add_argument(
+        "--scale",
+        type=float,
+        default=None,
+        help="a mesh file's scale factor, e.g. 0.001 for millimetres (default 1; [scene] scale)",
+    )
+    model.add_argument(
+        "--up-axis",
+        default=None,
+        choices=["z", "-z", "y", "-y", "x", "-x"],
+        help="a mesh file's up axis, turned into +z (default z; y for y-up exports; "
+        "[scene] up_axis)",
+    )
+    model.add_argument(
+        "--resolution",
+        default=None,
+        help="grid voxel size in m, or 'auto': follows the object's size (reported; default "
+        "0.1; [modeling] resolution)",
     )
     model.add_argument("--out", default=None, help="output folder (default runs/<scene>)")
     model.add_argument(

@@ -12,6 +12,8 @@ A new section is one C++ table and one entry of :data:`SECTIONS`.
 from __future__ import annotations
 
 import json
+import logging
+import math
 import os
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -36,6 +38,20 @@ SECTIONS: dict[str, type] = {
 FILE_SECTIONS = (*SECTIONS, "scene", "robot")
 
 PRESETS = Path(__file__).resolve().parent / "data" / "presets"
+
+_LOG = logging.getLogger("humanoid_nbv.config")
+
+#: Keys of a parameter file's [scene] section.
+SCENE_KEYS = ("obstacles", "scale", "up_axis")
+#: resolution = "auto": the object's largest extent spans about this many voxels ...
+AUTO_VOXELS_ACROSS = 32
+#: ... with at most this voxel size (m; the built-in scenes' default) and at most this many
+#: voxels in the region of interest (the house at 0.1 m holds 437 000).
+AUTO_MAX_RESOLUTION = 0.1
+AUTO_MAX_ROI_VOXELS = 4_000_000
+#: Fewer voxels than this across the object's largest extent: a warning (the model is a few
+#: blocks; "resolution = 'auto'" gives AUTO_VOXELS_ACROSS).
+MIN_VOXELS_ACROSS = 10
 
 
 @dataclass
@@ -62,14 +78,33 @@ class RunConfig:
     camera: dict[str, Any] = field(default_factory=dict)
     #: Extra known obstacles: dicts with min (3,), max (3,) (m), occludes_view, name.
     obstacles: list[dict[str, Any]] = field(default_factory=list)
+    #: A mesh file's scale (e.g. 0.001 for millimetres) and up axis (scene.UP_AXES); the
+    #: built-in scenes take neither.
+    scale: float = 1.0
+    up_axis: str = "z"
     pictures: bool = True
 
     def options(self, section: str) -> Any:
-        """The validated option object of one section (ValueError naming a bad field)."""
+        """The validated option object of one section (ValueError naming a bad field).
+        modeling.resolution = "auto" becomes auto_resolution() of the scene."""
         values = dict(getattr(self, section))
         if section == "modeling":
             values["seed"] = int(self.seed)
+            if values.get("resolution") == "auto":
+                values["resolution"] = self.auto_resolution()
         return SECTIONS[section].from_dict(values)
+
+    def auto_resolution(self) -> float:
+        """The resolution of ``resolution = "auto"`` for this config's scene
+        (:func:`auto_resolution` of its object bounds and the ROI margin)."""
+        margin = self.modeling.get("roi_margin", ModelingOptions().roi_margin)
+        key = (self.scene, float(self.scale), self.up_axis, float(margin))
+        cached = getattr(self, "_auto", None)
+        if cached is None or cached[0] != key:
+            lo, hi = make_scene(self.scene, (), scale=self.scale, up_axis=self.up_axis).object_bounds()
+            cached = (key, auto_resolution(lo, hi, float(margin)))
+            object.__setattr__(self, "_auto", cached)
+        return cached[1]
 
     def to_dict(self) -> dict[str, Any]:
         out: dict[str, Any] = {
@@ -81,6 +116,9 @@ class RunConfig:
             "left_sole": self.left_sole,
             "right_sole": self.right_sole,
             "seed": self.seed,
+            "scale": float(self.scale),
+            "up_axis": self.up_axis,
+            "resolution_auto": self.modeling.get("resolution") == "auto",
         }
         for section in SECTIONS:
             out[section] = self.options(section).to_dict()
@@ -161,12 +199,88 @@ def merge_parameters(
 def config_from_parameters(parameters: Mapping[str, Mapping[str, Any]], **fields: Any) -> RunConfig:
     """A RunConfig from parameter-file sections (and RunConfig fields by keyword)."""
     scene = dict(parameters.get("scene", {}))
-    unknown = set(scene) - {"obstacles"}
+    unknown = set(scene) - set(SCENE_KEYS)
     if unknown:
-        raise ValueError(f"unknown key(s) in section 'scene': {', '.join(sorted(unknown))}")
+        raise ValueError(
+            f"unknown key(s) in section 'scene': {', '.join(sorted(unknown))} "
+            f"(expected {', '.join(SCENE_KEYS)})"
+        )
     sections = {s: dict(parameters.get(s, {})) for s in SECTIONS}
     fields.setdefault("robot", dict(parameters.get("robot", {})))
+    for key in ("scale", "up_axis"):
+        if key in scene and fields.get(key) is None:
+            fields[key] = scene[key]
+    fields = {k: v for k, v in fields.items() if not (k in ("scale", "up_axis") and v is None)}
     return RunConfig(**sections, obstacles=list(scene.get("obstacles", [])), **fields)
+
+
+def _nice_down(x: float) -> float:
+    """The largest of 1, 2, 5 × 10^k that is ≤ x (x > 0)."""
+    k = math.floor(math.log10(x))
+    m = next(m for m in (5, 2, 1) if m * 10.0**k <= x * (1 + 1e-9) or m == 1)
+    return round(m * 10.0**k, 12)
+
+
+def _nice_up(x: float) -> float:
+    """The smallest of 1, 2, 5 × 10^k that is ≥ x (x > 0)."""
+    k = math.floor(math.log10(x))
+    m = next(m for m in (1, 2, 5, 10) if m * 10.0**k >= x * (1 - 1e-9) or m == 10)
+    return round(m * 10.0**k, 12)
+
+
+def auto_resolution(lo, hi, margin: float = 0.5) -> float:
+    """``resolution = "auto"``: a voxel size that follows the object's size — its largest
+    extent over AUTO_VOXELS_ACROSS, rounded down to 1, 2 or 5 × 10^k m, at most
+    AUTO_MAX_RESOLUTION (0.1 m: the built-in scenes' default), and coarse enough (rounded up)
+    that the region of interest (bounds grown by `margin`, z from 0) holds at most
+    AUTO_MAX_ROI_VOXELS voxels. `lo`, `hi`: the object's bounds (3,), m."""
+    lo = [float(v) for v in lo]
+    hi = [float(v) for v in hi]
+    extent = max(h - l for l, h in zip(lo, hi))
+    if not (math.isfinite(extent) and extent > 0):
+        raise ValueError(f"resolution 'auto' needs an object with a positive extent, got {extent}")
+    r = min(AUTO_MAX_RESOLUTION, _nice_down(extent / AUTO_VOXELS_ACROSS))
+    roi = [hi[a] - lo[a] + 2 * margin for a in range(2)] + [max(hi[2], 0.0) + margin]
+    volume = roi[0] * roi[1] * roi[2]
+    floor = (volume / AUTO_MAX_ROI_VOXELS) ** (1 / 3)
+    return max(r, _nice_up(floor)) if r < floor else r
+
+
+def scene_warnings(scene, resolution: float, mesh_file: bool) -> list[str]:
+    """What looks wrong about an object at `resolution` (m), in words: fewer than
+    MIN_VOXELS_ACROSS voxels across its largest extent; and, for a mesh file, an object lying
+    on its side in an obvious way (one horizontal extent at least twice each other extent:
+    a tall object exported y-up or x-up) or one so large that the file is likely in
+    millimetres (largest extent over 100 m)."""
+    lo, hi = scene.object_bounds()
+    size = [float(h - l) for l, h in zip(lo, hi)]
+    extent = max(size)
+    out = []
+    across = extent / resolution
+    if across < MIN_VOXELS_ACROSS:
+        suggestion = auto_resolution(lo, hi)
+        out.append(
+            f"the object spans only {across:.1f} voxels across its largest extent "
+            f"({extent:.3g} m at resolution {resolution:g} m): the model will be a few blocks "
+            f"and its coverage meaningless; use resolution = \"auto\" ({suggestion:g} m here) "
+            "in [modeling], or check the mesh's scale"
+        )
+    if mesh_file:
+        for axis, name in ((0, "x"), (1, "y")):
+            others = [size[a] for a in range(3) if a != axis]
+            if size[axis] >= 2 * max(others):
+                out.append(
+                    f"the object looks like it lies on its side: its {name} extent "
+                    f"({size[axis]:.3g} m) is more than twice its height ({size[2]:.3g} m) and "
+                    f"its other width; if the file's up axis is {name}, pass --up-axis {name} "
+                    f"(or up_axis = \"{name}\" in [scene])"
+                )
+        if extent > 100:
+            out.append(
+                f"the object is {extent:.4g} m across: if the file is in millimetres, pass "
+                "--scale 0.001 (or scale = 0.001 in [scene])"
+            )
+    return out
 
 
 # --------------------------------------------------------------------------------------------
@@ -186,16 +300,31 @@ def _obstacle(d: Mapping[str, Any]):
     )
 
 
-def make_scene(spec: str, obstacles=()):
-    """A built-in scene by name, or a Scene from a mesh file (OBJ/PLY/STL) placed on the ground,
-    with extra obstacles (dicts, see RunConfig.obstacles)."""
+def is_mesh_file(spec: str) -> bool:
+    """Whether a scene spec names a mesh file (not a built-in scene)."""
+    from .scene import builtin_scene_names
+
+    return spec not in builtin_scene_names() and (
+        any(sep in spec for sep in ("/", os.sep)) or bool(Path(spec).suffix)
+    )
+
+
+def make_scene(spec: str, obstacles=(), *, scale: float = 1.0, up_axis: str = "z"):
+    """A built-in scene by name, or a Scene from a mesh file (OBJ/PLY/STL) scaled by `scale`,
+    turned so that its `up_axis` is +z and placed on the ground, with extra obstacles (dicts,
+    see RunConfig.obstacles)."""
     from .scene import Scene, builtin_scene, builtin_scene_names, scene_from_mesh
 
     extra = [_obstacle(o) for o in obstacles]
     if spec in builtin_scene_names():
+        if float(scale) != 1.0 or up_axis != "z":
+            raise ValueError(
+                f"scale and up_axis apply to mesh files; the built-in scene '{spec}' takes "
+                f"neither (got scale {scale}, up_axis {up_axis!r})"
+            )
         base = builtin_scene(spec)
-    elif any(sep in spec for sep in ("/", os.sep)) or Path(spec).suffix:
-        base = scene_from_mesh(spec, place_on_ground=True)
+    elif is_mesh_file(spec):
+        base = scene_from_mesh(spec, place_on_ground=True, scale=float(scale), up_axis=up_axis)
     else:
         base = None
     if base is not None:
@@ -253,14 +382,26 @@ def make_camera(values: Mapping[str, Any]) -> StereoCamera:
 
 
 def build_session(config: RunConfig) -> ModelingSession:
-    """The ModelingSession of a configuration (ValueError/OSError on bad input)."""
-    scene = make_scene(config.scene, config.obstacles)
+    """The ModelingSession of a configuration (ValueError/OSError on bad input). Logs the
+    resolution that "auto" chose and the scene_warnings() (logger humanoid_nbv.config)."""
+    scene = make_scene(config.scene, config.obstacles, scale=config.scale, up_axis=config.up_axis)
     robot = make_robot(config)
+    modeling = config.options("modeling")
+    if config.modeling.get("resolution") == "auto":
+        lo, hi = scene.object_bounds()
+        _LOG.info(
+            "resolution auto: %g m (the object's largest extent %.3g m spans %.0f voxels)",
+            modeling.resolution,
+            max(float(h - l) for l, h in zip(lo, hi)),
+            max(float(h - l) for l, h in zip(lo, hi)) / modeling.resolution,
+        )
+    for warning in scene_warnings(scene, modeling.resolution, is_mesh_file(config.scene)):
+        _LOG.warning("scene %s: %s", config.scene, warning)
     return ModelingSession(
         scene,
         robot,
         config.options("camera"),
         config.options("nbv"),
         config.options("posture"),
-        config.options("modeling"),
+        modeling,
     )

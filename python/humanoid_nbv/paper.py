@@ -288,7 +288,13 @@ def criterion_study(
     # the voxel criterion's step-like f_e at N_uv = 0 after the first view (run stopped on
     # low_gain), which says nothing about the criterion.
     base = {"d_min": 0.5, "z_max": 1.3, "max_restarts": 1, "max_evaluations_per_run": 60}
-    modeling = {"max_views": max_views, "coverage_target": 0.9, "min_expected_gain": 1.0}
+    modeling = {
+        "max_views": max_views,
+        "coverage_target": 0.9,
+        "stop_at_coverage_target": True,
+        "min_expected_gain": 1.0,
+        "min_gain_fraction": 0.0,
+    }
     rows = []
     for scene in scenes:
         for seed in range(seeds):

@@ -18,18 +18,32 @@ import numpy as np
 from ._core.scene import *  # noqa: F403
 from ._core.scene import Scene, TriangleMesh
 
-__all__ = ["Scene", "TriangleMesh", "builtin_scene", "builtin_scene_names", "load_mesh",
-           "scene_from_mesh"]  # fmt: skip
+__all__ = ["UP_AXES", "Scene", "TriangleMesh", "builtin_scene", "builtin_scene_names",
+           "load_mesh", "scene_from_mesh"]  # fmt: skip
 
 from ._core.scene import builtin_scene, builtin_scene_names  # noqa: E402
 
 _FORMATS = (".obj", ".ply", ".stl")
+
+#: The file's up axis → the rotation (3, 3) that turns it into the world's +z (right-handed:
+#: a proper rotation, no mirror). "y" is the usual up axis of OBJ/glTF exports.
+_UP_ROTATIONS = {
+    "z": ((1, 0, 0), (0, 1, 0), (0, 0, 1)),
+    "-z": ((1, 0, 0), (0, -1, 0), (0, 0, -1)),  # 180° about x
+    "y": ((1, 0, 0), (0, 0, -1), (0, 1, 0)),  # +90° about x: y → z, z → −y
+    "-y": ((1, 0, 0), (0, 0, 1), (0, -1, 0)),  # −90° about x
+    "x": ((0, 0, -1), (0, 1, 0), (1, 0, 0)),  # −90° about y: x → z, z → −x
+    "-x": ((0, 0, 1), (0, 1, 0), (-1, 0, 0)),  # +90° about y
+}
+#: Accepted values of load_mesh's ``up_axis`` (and the [scene] key / --up-axis flag).
+UP_AXES = tuple(_UP_ROTATIONS)
 
 
 def load_mesh(
     path: str | os.PathLike[str],
     *,
     scale: float = 1.0,
+    up_axis: str = "z",
     place_on_ground: bool = False,
     use_trimesh: bool | None = None,
 ) -> TriangleMesh:
@@ -38,6 +52,9 @@ def load_mesh(
     Args:
         path: the mesh file.
         scale: factor applied to the coordinates (e.g. 0.001 for a file in millimetres).
+        up_axis: the file's up axis (one of :data:`UP_AXES`: "z", "y", "x", "-z", "-y",
+            "-x"), turned into the world's +z by a rotation (e.g. "y" for the y-up convention
+            of many OBJ exports).
         place_on_ground: translate the mesh so that it is centred on the origin in x, y and
             its lowest point is at z = 0 (the convention of the built-in scenes).
         use_trimesh: True to require trimesh, False to use the built-in reader, None (default)
@@ -57,6 +74,8 @@ def load_mesh(
         raise ValueError(f"unsupported mesh format '{ext}' ({p}); expected one of {_FORMATS}")
     if not (np.isfinite(scale) and scale > 0):
         raise ValueError(f"scale must be positive and finite, got {scale}")
+    if up_axis not in _UP_ROTATIONS:
+        raise ValueError(f"up_axis must be one of {', '.join(UP_AXES)}, got {up_axis!r}")
     trimesh = None
     if use_trimesh is not False:
         try:
@@ -77,6 +96,8 @@ def load_mesh(
         vertices, faces = _read_builtin(p, ext)
     if faces.size == 0:
         raise ValueError(f"{p} holds no triangles")
+    if up_axis != "z":
+        vertices = vertices @ np.array(_UP_ROTATIONS[up_axis], dtype=np.float64).T
     vertices = vertices * float(scale)
     if place_on_ground and np.isfinite(vertices).all():
         lo, hi = vertices.min(axis=0), vertices.max(axis=0)

@@ -31,6 +31,7 @@ PARAMS = {
         "render_width": 40,
         "render_height": 30,
         "ring_starts": 0,
+        "framing_starts": 0,
         "centre_starts": 0,
         "inner_ring_starts": 0,
         "max_posture_attempts": 8,

@@ -75,9 +75,14 @@ OccupancyGrid::OccupancyGrid(const Eigen::AlignedBox3d& roi, double resolution)
   originKey_ = kmin;
   dims_ = kmax - kmin;
   const std::int64_t n = std::int64_t(dims_.x()) * dims_.y() * dims_.z();
+  // The coarsest voxel size that fits scales with the cube root of the excess (a little more,
+  // for the rounding of the bounds to whole voxels).
   requireArg(n <= kMaxVoxels, "region of interest holds ", n, " voxels at ", resolution,
-             " m, more than the limit of ", kMaxVoxels,
-             ": use a coarser resolution or a smaller region");
+             " m, more than the limit of ", kMaxVoxels, ": use a resolution of at least ",
+             1.05 * resolution * std::cbrt(double(n) / double(kMaxVoxels)),
+             " m or a smaller region (the region spans ", (hi - lo).transpose(),
+             " m; if that is far larger than the object should be, check the mesh's scale: a "
+             "file in millimetres needs scale 0.001)");
   origin_ = kmin.cast<double>() * resolution;
   region_ = Eigen::AlignedBox3d(origin_, kmax.cast<double>() * resolution);
   logOdds_.assign(std::size_t(n), std::numeric_limits<float>::quiet_NaN());

@@ -54,10 +54,20 @@ const OptionTable<ModelingOptions>& ModelingOptions::table() {
               "pmin_i as a fraction of the pixels the landmark covers when picked.")
         .integer("max_views", &O::maxViews, "", R::atLeast(1), "View budget (views sensed).")
         .real("coverage_target", &O::coverageTarget, "", R::leftOpen(0, 1),
-              "Stop once this fraction of the observable surface voxels is occupied (of all "
-              "surface voxels when no observable mask is set).")
+              "Coverage target: a fraction of the observable surface voxels occupied (of all "
+              "surface voxels when no observable mask is set); evaluated (views to the target), "
+              "a stop only with stop_at_coverage_target.")
+        .flag("stop_at_coverage_target", &O::stopAtCoverageTarget,
+              "Stop once coverage_target is reached (an experiment's stop: it reads the ground "
+              "truth, which the robot does not have).")
         .real("min_expected_gain", &O::minExpectedGain, "voxels", R::atLeast(0),
-              "Stop when the best pose's expected N_uv is below this.")
+              "The robot's own stop (low_gain): the best pose's expected N_uv is below this.")
+        .real("min_gain_fraction", &O::minGainFraction, "", R::closed(0, 1),
+              "... or below this fraction of the map's occupied voxels (the next view would grow "
+              "the model by less).")
+        .flag("forbid_empty_views", &O::forbidEmptyViews,
+              "A view that revealed fewer than min_expected_gain unknown voxels makes its "
+              "desired pose a forbidden pose (eq. 12), so the search does not return to it.")
         .integer("max_posture_attempts", &O::maxPostureAttempts, "", R::atLeast(1),
                  "NBV + posture attempts per view (a failed posture makes its pose forbidden).")
         .text("backend", &O::backend,
@@ -80,6 +90,10 @@ const OptionTable<ModelingOptions>& ModelingOptions::table() {
         .integer("centre_starts", &O::centreStarts, "", R::closed(0, 64),
                  "Extra NBV starts at the object's centre, yaws evenly spread (objects the "
                  "camera can enter).")
+        .integer("framing_starts", &O::framingStarts, "", R::closed(0, 64),
+                 "Extra NBV starts at the ring baselines' candidate views (the ring that frames "
+                 "the object, two aim heights alternating, with their height and pitch), so that "
+                 "NEWUOA refines the best of them (0: none).")
         .integer("inner_ring_starts", &O::innerRingStarts, "", R::closed(0, 64),
                  "Extra NBV starts on an ellipse inside the object's footprint, looking at its "
                  "centre (objects the camera can enter: the house preset uses 8).")
@@ -300,6 +314,15 @@ ModelingSession::ModelingSession(const Scene& scene, const RobotModel& robot,
   pattern.innerRingStarts = options_.innerRingStarts;
   pattern.innerRingScale = options_.innerRingScale;
   starts_ = objectStarts(scene_.objectBounds(), camera_.maxRange, pattern);
+  for (const CameraPose& p :
+       ring2Poses(scene_, camera_, nbv_, options_.ringViews, options_.framingStarts)) {
+    WorldStart s;
+    s.xy = p.position().head<2>();
+    s.yaw = p.yaw();
+    s.z = p.position().z();
+    s.pitch = p.pitch();
+    starts_.push_back(s);
+  }
 }
 
 ModelingSession::~ModelingSession() = default;
@@ -421,6 +444,10 @@ ViewRecord ModelingSession::step(const ModelingCallback& callback) {
   t0 = Clock::now();
   const CarveStats carve = grid_.carve(cloud);
   rec.revealed = carve.revealed;
+  // A planned view that revealed (next to) nothing: its pose joins the forbidden poses (the map
+  // would predict the same gain there again; ModelingOptions::forbidEmptyViews).
+  if (options_.forbidEmptyViews && v > 0 && double(carve.revealed) < options_.minExpectedGain)
+    state_.forbidden.push_back(rec.desired);
   rec.newlyOccupied = carve.newlyOccupied;
   rec.seconds.carve = secondsSince(t0);
 
@@ -466,7 +493,7 @@ ViewRecord ModelingSession::step(const ModelingCallback& callback) {
     rec.stopReason = reason;
     rec.seconds.total = secondsSince(tView);
   };
-  if (rec.coverageObservable >= options_.coverageTarget) {
+  if (options_.stopAtCoverageTarget && rec.coverageObservable >= options_.coverageTarget) {
     rec.seconds.snapshot = secondsSince(t0);
     finish("coverage_target");
     return rec;
@@ -561,9 +588,14 @@ ViewRecord ModelingSession::step(const ModelingCallback& callback) {
     a.nbvStopReason = nbvResult.stopReason;
     rec.nbvEvaluations += nbvResult.evaluations;
 
-    if (double(nbvResult.breakdown.unknownVoxels) < options_.minExpectedGain) {
+    const double gainFloor = std::max(options_.minExpectedGain,
+                                      options_.minGainFraction * double(rec.occupiedVoxels));
+    if (double(nbvResult.breakdown.unknownVoxels) < gainFloor) {
       a.searched = true;
-      a.reason = "not attempted (expected gain below min_expected_gain)";
+      a.reason = double(nbvResult.breakdown.unknownVoxels) < options_.minExpectedGain
+                     ? "not attempted (expected gain below min_expected_gain)"
+                     : "not attempted (expected gain below min_gain_fraction of the occupied "
+                       "voxels)";
       rec.attempts.push_back(a);
       finish("low_gain");
       return rec;

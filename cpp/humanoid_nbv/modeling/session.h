@@ -7,11 +7,13 @@
 //              cast, stereo quantisation), back-projected to a point cloud;
 //   carve      space carving of the grid with that cloud;
 //   landmarks  `landmarksPerView` known voxels of this view become landmarks;
-//   (stop)     the coverage target (of the observable surface voxels) or the view budget;
+//   (stop)     the view budget (or, opt-in, the coverage target of the observable surface
+//              voxels: it reads the ground truth);
 //   snapshot   planning snapshot, its distance field (K_d, posture collisions) and the
 //              visibility counter bound to it;
 //   nbv        the multi-start NEWUOA search of f_e (eq. 13) from the current camera pose;
-//   (stop)     the expected gain N_uv of the best pose below `minExpectedGain`;
+//   (stop)     the robot's own rule, on its map only: the expected gain N_uv of the best pose
+//              below `minExpectedGain` or below `minGainFraction` × the occupied voxels;
 //   posture    the whole-body posture generator for the desired pose (the scene's obstacle boxes
 //              and the grid's non-free distance field); on failure the desired pose joins the
 //              forbidden list (eq. 12) and nbv + posture run again, at most
@@ -60,11 +62,24 @@ struct ModelingOptions {
   double landmarkMinPixelsFraction = 0.5;  ///< pmin fraction (OccupancyGrid::pickLandmarks)
   /// View budget (views sensed), ≥ 1: keeps the house run under 3 minutes on 2 cores.
   int maxViews = 120;
-  /// Stop once this fraction of the OBSERVABLE surface voxels is occupied (in (0, 1]); when no
-  /// observable mask is set, of all surface voxels.
+  /// The coverage target: a fraction of the OBSERVABLE surface voxels (in (0, 1]; when no
+  /// observable mask is set, of all surface voxels). An evaluation (the run log's views to
+  /// the target); a stop only with stopAtCoverageTarget, since it reads the ground truth.
   double coverageTarget = 0.9;
-  /// Stop when the best pose's expected N_uv (unknown voxels visible) is below this.
+  /// Stop once coverageTarget is reached: an experiment's stop (it reads the ground truth,
+  /// which a robot does not have); off by default, when the run stops on the robot's own map.
+  bool stopAtCoverageTarget = false;
+  /// The robot's own stop (its map only), "low_gain": the best pose's expected N_uv (unknown
+  /// voxels visible) is below minExpectedGain, or below minGainFraction × the map's occupied
+  /// voxels (the next view would grow the model by less than that fraction).
   double minExpectedGain = 5.0;
+  double minGainFraction = 0.005;
+  /// A view that revealed fewer than minExpectedGain unknown voxels makes its desired pose a
+  /// forbidden pose (eq. 12), as a posture failure does: the search does not go back to a pose
+  /// whose predicted N_uv the sensor does not realise (unknown voxels that the view's own
+  /// carving leaves unknown: in a shadow, at the image's edge), which it would otherwise pick
+  /// again and again from its own map.
+  bool forbidEmptyViews = true;
   int maxPostureAttempts = 8;  ///< NBV + posture attempts per view, ≥ 1
   /// Visibility backend: "gl", "osmesa", "egl", "raycast" (render/visibility_counter.h) or
   /// "auto": "gl", and "raycast" when no GL context starts.
@@ -89,6 +104,12 @@ struct ModelingOptions {
   /// and roll 0), `centreStarts` yaws evenly from 0: for objects the camera can enter. On the
   /// house the inner ring replaces them (they no longer won and only cost time).
   int centreStarts = 0;
+  /// Extra NBV starts at the baselines' candidate views (view_planner.h ring2Poses): the first
+  /// `framingStarts` poses of the ring2 sequence — `ringViews` azimuths on the ring that frames
+  /// the object, camera at z_min aimed at a quarter of its height or at z_max aimed at three
+  /// quarters, alternating — with their height and pitch, so that NEWUOA refines the best of the
+  /// views a fixed plan would take (not in the paper; §II-E allows any sampling of starts).
+  int framingStarts = 8;
   /// Extra NBV starts inside the object's footprint, for objects the camera can enter (the
   /// house preset: 8): `innerRingStarts` poses evenly in azimuth on an ellipse around the
   /// object's centre whose half-axes are `innerRingScale` × the footprint's half sides (x, y),

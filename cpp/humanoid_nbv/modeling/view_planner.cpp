@@ -99,6 +99,14 @@ std::vector<CameraPose> ringPoses(const Scene& scene, const StereoCamera& camera
   return out;
 }
 
+std::vector<CameraPose> ring2Poses(const Scene& scene, const StereoCamera& camera,
+                                   const NbvParameters& nbv, int ringViews, int count) {
+  requireArg(ringViews >= 1, "ring_views must be >= 1, got ", ringViews);
+  std::vector<CameraPose> out;
+  for (int m = 0; m < count; ++m) out.push_back(ring2Pose(scene, camera, nbv, ringViews, m));
+  return out;
+}
+
 std::int64_t newlyCoveredVoxels(const StereoSensor& sensor, const CameraPose& pose,
                                 const GridSnapshot& snapshot,
                                 const std::vector<std::uint8_t>& observable) {
@@ -139,9 +147,8 @@ std::vector<BaselineProposal> baselineProposals(const std::string& planner,
       out.push_back({p, -1});
   } else if (planner == "oracle") {
     requireArg(c.oracleCandidates >= 1, "oracle_candidates must be >= 1, got ", c.oracleCandidates);
-    std::vector<CameraPose> candidates;
-    for (int m = 0; m < std::min(2 * c.ringViews, c.oracleCandidates); ++m)
-      candidates.push_back(ring2Pose(c.scene, camera, c.nbv, c.ringViews, m));
+    std::vector<CameraPose> candidates =
+        ring2Poses(c.scene, camera, c.nbv, c.ringViews, std::min(2 * c.ringViews, c.oracleCandidates));
     const int extra = c.oracleCandidates - static_cast<int>(candidates.size());
     for (const CameraPose& p : randomPoses(c.scene, camera, c.nbv, extra, c.seed))
       candidates.push_back(p);

@@ -62,6 +62,13 @@ std::vector<CameraPose> ringPoses(const Scene& scene, const StereoCamera& camera
                                   const NbvParameters& nbv, int count, double azimuth0,
                                   double cameraZ, double aimZ);
 
+/// The first `count` poses of the ring2 sequence (`ringViews` azimuths from the object's −y
+/// side, alternating the low and high aim heights; the other height on the next round): the
+/// baselines' candidate views, which the NBV search also starts from
+/// (ModelingOptions::framingStarts).
+std::vector<CameraPose> ring2Poses(const Scene& scene, const StereoCamera& camera,
+                                   const NbvParameters& nbv, int ringViews, int count);
+
 /// The proposals of baseline `planner` ("ring", "ring2", "random", "oracle"), best first.
 /// Throws std::invalid_argument on another name.
 std::vector<BaselineProposal> baselineProposals(const std::string& planner,

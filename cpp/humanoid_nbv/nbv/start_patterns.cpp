@@ -61,7 +61,8 @@ std::vector<Vector6d> startOffsetsTo(const CameraPose& current,
   for (const WorldStart& s : starts) {
     const Eigen::Vector2d d = toYawFrame * (s.xy - current.position().head<2>());
     Vector6d offset;
-    offset << d.x(), d.y(), 0.0, -current.roll(), -current.pitch(),
+    const double dz = std::isnan(s.z) ? 0.0 : s.z - current.position().z();
+    offset << d.x(), d.y(), dz, -current.roll(), s.pitch - current.pitch(),
         wrapAngle(s.yaw - current.yaw());
     out.push_back(offset);
   }

@@ -6,17 +6,23 @@
 // (in the current pose's yaw frame) by one function, startOffsetsTo().
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <cmath>
+#include <limits>
 #include <vector>
 
 #include "humanoid_nbv/core/pose.h"
 
 namespace hnbv {
 
-/// A start in the world: camera position (x, y), m, and yaw (rad); the height is the current
-/// camera's, roll and pitch 0.
+/// A start in the world: camera position (x, y), m, and yaw (rad); the height `z` (m; NaN, the
+/// default: the current camera's) and the pitch (rad, positive looks down; default 0); roll 0.
 struct WorldStart {
   Eigen::Vector2d xy = Eigen::Vector2d::Zero();
   double yaw = 0.0;
+  double z = std::numeric_limits<double>::quiet_NaN();
+  double pitch = 0.0;
+  /// Whether the start keeps the current camera height and a level gaze (the (x, y, yaw) form).
+  bool planar() const { return std::isnan(z) && pitch == 0.0; }
 };
 
 /// The object-centred start patterns (counts ≥ 0; the lengths ≥ 0, inner_ring_scale > 0).
@@ -51,8 +57,9 @@ std::vector<WorldStart> objectStarts(const Eigen::AlignedBox3d& objectBounds, do
                                      const StartPatternOptions& options);
 
 /// Offsets of NbvParameters::startOffsets that put a start of the pattern around `current` at
-/// each world start (the position offset turned back by the current yaw, the angle offsets
-/// cancelling the current roll and pitch).
+/// each world start (the position offset turned back by the current yaw, the height offset to
+/// the start's z when it has one, the angle offsets cancelling the current roll and setting the
+/// start's pitch).
 std::vector<Vector6d> startOffsetsTo(const CameraPose& current,
                                      const std::vector<WorldStart>& starts);
 

@@ -948,7 +948,7 @@ class NbvPlanner:
     """
     The NBV planning problem of one view (nbv/planner.h): the grid snapshot, its distance field
     (K_d), the visibility counter of `backend` bound to the snapshot and the landmarks, the
-    landmarks, the forbidden poses (eq. 12), the world starts (x, y, yaw) added to the local start
+    landmarks, the forbidden poses (eq. 12), the world starts (x, y, yaw[, z, pitch]) added to the local start
     pattern, and the multi-start NEWUOA search of f_e (eq. 13). plan(current) -> NbvSearchResult;
     add_forbidden(pose) after a posture failure. Picklable: the state is the snapshot, landmarks,
     parameters, backend, intrinsics, render options, forbidden poses and starts; the counter is
@@ -964,7 +964,7 @@ class NbvPlanner:
         ...
     def __init__(self, snapshot: humanoid_nbv._core.grid.GridSnapshot, *, intrinsics: humanoid_nbv._core.core.CameraIntrinsics, landmarks: typing.Any = None, parameters: NbvParameters = ..., backend: str = 'auto', render: humanoid_nbv._core.render.RenderOptions = ..., forbidden: typing.Any = None, starts: typing.Any = None) -> None:
         """
-        snapshot: GridSnapshot; intrinsics: the SENSOR's CameraIntrinsics (rescaled by `render` for the counter); landmarks picked in render_intrinsics' pixels; backend: render.visibility_backend_names() or 'auto' (GL, else raycast); forbidden: CameraPose or (6,) each; starts: (x, y, yaw) world starts, m and rad.
+        snapshot: GridSnapshot; intrinsics: the SENSOR's CameraIntrinsics (rescaled by `render` for the counter); landmarks picked in render_intrinsics' pixels; backend: render.visibility_backend_names() or 'auto' (GL, else raycast); forbidden: CameraPose or (6,) each; starts: (x, y, yaw) or (x, y, yaw, z, pitch) world starts, m and rad (no z: the current height, pitch 0).
         """
     def __setstate__(self, arg0: tuple) -> None:
         ...

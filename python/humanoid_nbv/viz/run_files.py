@@ -94,7 +94,12 @@ class Run:
         from .. import config
 
         c = self._config()
-        return config.make_scene(c["scene"], c.get("obstacles", []))
+        return config.make_scene(
+            c["scene"],
+            c.get("obstacles", []),
+            scale=c.get("scale", 1.0),
+            up_axis=c.get("up_axis", "z"),
+        )
 
 
 def load_run(run_dir: str | os.PathLike[str] | Run) -> Run:

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "humanoid_nbv/modeling/session.h"
+#include "humanoid_nbv/modeling/view_planner.h"
 
 using namespace hnbv;
 
@@ -29,6 +30,7 @@ struct Fixture {
     options.minExpectedGain = 1.0;
     options.landmarksPerView = 5;
     options.ringStarts = 0;  // the local pattern only: a quick loop
+    options.framingStarts = 0;
     nbv.dMin = 0.5;
     nbv.maxRestarts = 1;
     nbv.maxEvaluationsPerRun = 60;
@@ -199,6 +201,71 @@ TEST(ModelingSession, InnerRingStartsLieInsideTheFootprintLookingAtTheCentre) {
   }
   fx.options.innerRingScale = 1.0;
   EXPECT_THROW(fx.make(), std::invalid_argument);
+}
+
+TEST(ModelingSession, FramingStartsAreTheBaselinesCandidateViews) {
+  Fixture fx;
+  const std::size_t base =
+      fx.make().viewParameters(fx.make().state().nextPose, 0).startOffsets.size();
+  fx.options.framingStarts = 5;
+  const ModelingSession s = fx.make();
+  const CameraPose current = s.state().nextPose;
+  const NbvParameters p = s.viewParameters(current, 0);
+  ASSERT_EQ(p.startOffsets.size(), base + 5);
+  const std::vector<CameraPose> starts = startingPoses(current, p);
+  // The ring2 sequence of the session's own (height-fitted) NBV ranges, height and pitch kept.
+  const std::vector<CameraPose> ring2 =
+      ring2Poses(fx.scene, fx.camera, s.nbvParameters(), fx.options.ringViews, 5);
+  for (int i = 0; i < 5; ++i) {
+    const CameraPose& c = starts[base + i];
+    EXPECT_LT((c.position() - ring2[i].position()).norm(), 1e-9) << i;
+    EXPECT_NEAR(c.pitch(), ring2[i].pitch(), 1e-12) << i;
+    EXPECT_NEAR(wrapAngle(c.yaw() - ring2[i].yaw()), 0.0, 1e-12) << i;
+    EXPECT_NEAR(c.roll(), 0.0, 1e-12);
+  }
+  // Alternating heights: z_min then z_max.
+  EXPECT_NEAR(starts[base].position().z(), s.nbvParameters().zMin, 1e-9);
+  EXPECT_NEAR(starts[base + 1].position().z(), s.nbvParameters().zMax, 1e-9);
+}
+
+TEST(ModelingSession, CoverageTargetStopsOnlyWhenAskedAndEmptyViewsBecomeForbidden) {
+  Fixture fx;
+  fx.options.coverageTarget = 0.01;  // reached by the first view
+  fx.options.maxViews = 2;
+  ModelingSession robotStop = fx.make();
+  const ViewRecord first = robotStop.step();
+  EXPECT_GE(first.coverageObservable, 0.01);
+  EXPECT_FALSE(robotStop.finished());  // the truth is an evaluation, not the robot's stop
+  fx.options.stopAtCoverageTarget = true;
+  ModelingSession experiment = fx.make();
+  experiment.step();
+  EXPECT_TRUE(experiment.finished());
+  EXPECT_EQ(experiment.stopReason(), "coverage_target");
+
+  // The same view again reveals nothing: its desired pose joins the forbidden poses.
+  fx.options.stopAtCoverageTarget = false;
+  fx.options.maxViews = 3;
+  ModelingSession s = fx.make();
+  const SessionState start = s.state();
+  s.step();
+  SessionState again = s.state();
+  const std::size_t forbiddenBefore = again.forbidden.size();
+  again.nextDesired = start.nextDesired;
+  again.nextPose = start.nextPose;
+  again.nextQ = start.nextQ;
+  s.restore(s.gridCopy(), again);
+  const ViewRecord repeat = s.step();
+  EXPECT_LT(repeat.revealed, fx.options.minExpectedGain);
+  ASSERT_GE(s.state().forbidden.size(), forbiddenBefore + 1);
+  EXPECT_LT((s.state().forbidden[forbiddenBefore].position() - start.nextDesired.position()).norm(),
+            1e-12);
+  fx.options.forbidEmptyViews = false;
+  ModelingSession off = fx.make();
+  off.step();
+  off.restore(off.gridCopy(), again);
+  off.step();
+  for (const CameraPose& f : off.state().forbidden)
+    EXPECT_GT((f.position() - start.nextDesired.position()).norm(), 1e-9);
 }
 
 TEST(ViewSeed, DependsOnEveryInput) {
