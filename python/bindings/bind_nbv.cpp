@@ -538,7 +538,8 @@ thread (per process for GL backends).
            "snapshot: GridSnapshot; intrinsics: the SENSOR's CameraIntrinsics (rescaled by "
            "`render` for the counter); landmarks picked in render_intrinsics' pixels; backend: "
            "render.visibility_backend_names() or 'auto' (GL, else raycast); forbidden: "
-           "CameraPose or (6,) each; starts: (x, y, yaw) or (x, y, yaw, z, pitch) world starts, m and rad (no z: the current height, pitch 0).")
+           "CameraPose or (6,) each; starts: (x, y, yaw) or (x, y, yaw, z, pitch) world starts, m "
+           "and rad (no z: the current height, pitch 0).")
       .def_static(
           "from_view",
           [](OccupancyGrid& grid, const PointCloud& cloud, const CameraPose& pose,

@@ -102,7 +102,9 @@ class RunConfig:
         key = (self.scene, float(self.scale), self.up_axis, float(margin))
         cached = getattr(self, "_auto", None)
         if cached is None or cached[0] != key:
-            lo, hi = make_scene(self.scene, (), scale=self.scale, up_axis=self.up_axis).object_bounds()
+            lo, hi = make_scene(
+                self.scene, (), scale=self.scale, up_axis=self.up_axis
+            ).object_bounds()
             cached = (key, auto_resolution(lo, hi, float(margin)))
             object.__setattr__(self, "_auto", cached)
         return cached[1]
@@ -237,7 +239,7 @@ def auto_resolution(lo, hi, margin: float = 0.5) -> float:
     AUTO_MAX_ROI_VOXELS voxels. `lo`, `hi`: the object's bounds (3,), m."""
     lo = [float(v) for v in lo]
     hi = [float(v) for v in hi]
-    extent = max(h - l for l, h in zip(lo, hi))
+    extent = max(h - a for a, h in zip(lo, hi))
     if not (math.isfinite(extent) and extent > 0):
         raise ValueError(f"resolution 'auto' needs an object with a positive extent, got {extent}")
     r = min(AUTO_MAX_RESOLUTION, _nice_down(extent / AUTO_VOXELS_ACROSS))
@@ -254,7 +256,7 @@ def scene_warnings(scene, resolution: float, mesh_file: bool) -> list[str]:
     a tall object exported y-up or x-up) or one so large that the file is likely in
     millimetres (largest extent over 100 m)."""
     lo, hi = scene.object_bounds()
-    size = [float(h - l) for l, h in zip(lo, hi)]
+    size = [float(h - a) for a, h in zip(lo, hi)]
     extent = max(size)
     out = []
     across = extent / resolution
@@ -263,7 +265,7 @@ def scene_warnings(scene, resolution: float, mesh_file: bool) -> list[str]:
         out.append(
             f"the object spans only {across:.1f} voxels across its largest extent "
             f"({extent:.3g} m at resolution {resolution:g} m): the model will be a few blocks "
-            f"and its coverage meaningless; use resolution = \"auto\" ({suggestion:g} m here) "
+            f'and its coverage meaningless; use resolution = "auto" ({suggestion:g} m here) '
             "in [modeling], or check the mesh's scale"
         )
     if mesh_file:
@@ -274,7 +276,7 @@ def scene_warnings(scene, resolution: float, mesh_file: bool) -> list[str]:
                     f"the object looks like it lies on its side: its {name} extent "
                     f"({size[axis]:.3g} m) is more than twice its height ({size[2]:.3g} m) and "
                     f"its other width; if the file's up axis is {name}, pass --up-axis {name} "
-                    f"(or up_axis = \"{name}\" in [scene])"
+                    f'(or up_axis = "{name}" in [scene])'
                 )
         if extent > 100:
             out.append(
@@ -393,8 +395,8 @@ def build_session(config: RunConfig) -> ModelingSession:
         _LOG.info(
             "resolution auto: %g m (the object's largest extent %.3g m spans %.0f voxels)",
             modeling.resolution,
-            max(float(h - l) for l, h in zip(lo, hi)),
-            max(float(h - l) for l, h in zip(lo, hi)) / modeling.resolution,
+            max(float(h - a) for a, h in zip(lo, hi)),
+            max(float(h - a) for a, h in zip(lo, hi)) / modeling.resolution,
         )
     for warning in scene_warnings(scene, modeling.resolution, is_mesh_file(config.scene)):
         _LOG.warning("scene %s: %s", config.scene, warning)

@@ -458,8 +458,8 @@ ViewRecord ModelingSession::step(const ModelingCallback& callback) {
     a.nbvStopReason = nbvResult.stopReason;
     rec.nbvEvaluations += nbvResult.evaluations;
 
-    const double gainFloor = std::max(options_.minExpectedGain,
-                                      options_.minGainFraction * double(rec.occupiedVoxels));
+    const double gainFloor =
+        std::max(options_.minExpectedGain, options_.minGainFraction * double(rec.occupiedVoxels));
     if (double(nbvResult.breakdown.unknownVoxels) < gainFloor) {
       a.searched = true;
       a.reason = double(nbvResult.breakdown.unknownVoxels) < options_.minExpectedGain

@@ -128,10 +128,13 @@ struct ModelingOptions {
   bool fitCameraHeightToRobot = true;
   /// Carving of thin objects (OccupancyGrid::setShadowDepth, setFrustumCheck): the shadow
   /// depth behind measured points, m (0 = off, default; 1 m keeps every observable surface voxel
-  /// of the thin "figure" recoverable together with the frustum test), and the frustum test.
-  /// Off by default: on the house each costs 7 views to 90 % (BENCHMARKS.md "Space carving").
+  /// of the thin "figure" recoverable together with the frustum test), and the frustum test
+  /// (on by default since issue 13: without it the NBV's figure run loses 8 % of its observable
+  /// voxels and stops on low_gain). Both keep unknown what a view saw only in part; on the house
+  /// those voxels (behind walls seen through windows, at the images' edges) draw the search, so
+  /// the house preset turns the frustum test off (BENCHMARKS.md "Planning quality").
   double shadowDepth = 0.0;
-  bool frustumCheck = false;
+  bool frustumCheck = true;
   /// Planner of the next view (modeling/view_planner.h): "nbv" (the paper's NEWUOA search of
   /// f_e, default), or a baseline in the same loop: "ring", "ring2", "random", "oracle".
   std::string planner = "nbv";

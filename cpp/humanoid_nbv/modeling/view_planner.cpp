@@ -147,8 +147,8 @@ std::vector<BaselineProposal> baselineProposals(const std::string& planner,
       out.push_back({p, -1});
   } else if (planner == "oracle") {
     requireArg(c.oracleCandidates >= 1, "oracle_candidates must be >= 1, got ", c.oracleCandidates);
-    std::vector<CameraPose> candidates =
-        ring2Poses(c.scene, camera, c.nbv, c.ringViews, std::min(2 * c.ringViews, c.oracleCandidates));
+    std::vector<CameraPose> candidates = ring2Poses(c.scene, camera, c.nbv, c.ringViews,
+                                                    std::min(2 * c.ringViews, c.oracleCandidates));
     const int extra = c.oracleCandidates - static_cast<int>(candidates.size());
     for (const CameraPose& p : randomPoses(c.scene, camera, c.nbv, extra, c.seed))
       candidates.push_back(p);

@@ -56,13 +56,18 @@ struct NbvParameters {
   // N_uv is a count (hundreds to thousands of voxels on the house at 0.1 m), the constraint
   // terms are squared normalised violations of order 1: the penalty weights are set so that a
   // violation of one normalising scale costs as much as 1000 unknown voxels; K_l ≤ 1 while
-  // lv ≤ 0, so losing every landmark costs up to λl = 1000 voxels (on the house after one view
-  // at 0.1 m, a good next view sees about 2000-3000 unknown voxels).
+  // lv ≤ 0, so losing every landmark costs up to λl = 100 voxels. At 1000 (until issue 13) the
+  // term kept the first views of a compact object on the side already seen: a whole statue
+  // shows only 500-800 unknown voxels at 0.1 m, so a view of its far side, which sees none of
+  // the landmarks, lost to a small step beside the current pose (bust, view 0: the ring's best
+  // candidate N_uv 571, f_e +429; the pick N_uv 99, f_e −100). At 100 the term still decides
+  // between views of similar gain (on the house a good view sees 2000-3000 unknown voxels).
+  // The paper's figures (presets/figures.toml) keep 1000.
   double lambdaZ = 1000.0;  ///< λz: weight of K_Cz (height range, eq. 1)
   double lambdaX = 1000.0;  ///< λx: weight of K_Θx (roll range, eq. 3)
   double lambdaY = 1000.0;  ///< λy: weight of K_Θy (pitch range, eq. 4)
   double lambdaD = 1000.0;  ///< λd: weight of K_d (minimum distance, eq. 2)
-  double lambdaL = 1000.0;  ///< λl: weight of K_l (landmarks, eq. 10-11)
+  double lambdaL = 100.0;   ///< λl: weight of K_l (landmarks, eq. 10-11)
   double lambdaF = 1000.0;  ///< λf: weight of K_f (forbidden poses, eq. 12)
   double lambdaN = 1.0;     ///< λn: weight of N_uv (or of the unknown pixels)
   /// λp: smoothing, not in the paper (0 gives eq. 13 exactly): f_e also subtracts λp × the

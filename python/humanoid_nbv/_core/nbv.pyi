@@ -294,7 +294,7 @@ class NbvParameters:
     @property
     def lambda_l(self) -> float:
         """
-        λl: weight of K_l (landmarks, eq. 10-11). Range: ≥ 0. Default: 1e+03.
+        λl: weight of K_l (landmarks, eq. 10-11). Range: ≥ 0. Default: 1e+02.
         """
     @lambda_l.setter
     def lambda_l(self, arg1: typing.Any) -> None:
