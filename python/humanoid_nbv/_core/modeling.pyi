@@ -17,7 +17,7 @@ class ModelingOptions:
     """
     Settings of the modeling loop (paper §III-B): grid, landmarks, stop rules, visibility render and the extra NBV starts around and inside the object.
     
-    ModelingOptions(**fields): every field by keyword (validated); fields: resolution, roi_margin, landmarks_per_view, landmark_min_pixels_fraction, max_views, coverage_target, min_expected_gain, max_posture_attempts, backend, render_width, render_height, render_far_plane, ring_starts, ring_radius, centre_starts, inner_ring_starts, inner_ring_scale, fit_camera_height_to_robot, shadow_depth, frustum_check, planner, ring_views, oracle_candidates, coarse_render_factor, refine_candidates, workers, seed, initial_pose. to_dict()/from_dict(), to_toml()/from_toml() and pickling round-trip every field; see docs/configuration.md (section [modeling]).
+    ModelingOptions(**fields): every field by keyword (validated); fields: resolution, roi_margin, landmarks_per_view, landmark_min_pixels_fraction, max_views, coverage_target, stop_at_coverage_target, min_expected_gain, min_gain_fraction, forbid_empty_views, max_posture_attempts, backend, render_width, render_height, render_far_plane, ring_starts, ring_radius, centre_starts, framing_starts, inner_ring_starts, inner_ring_scale, fit_camera_height_to_robot, shadow_depth, frustum_check, planner, ring_views, oracle_candidates, coarse_render_factor, refine_candidates, workers, seed, initial_pose. to_dict()/from_dict(), to_toml()/from_toml() and pickling round-trip every field; see docs/configuration.md (section [modeling]).
     """
     __hash__: typing.ClassVar[None] = None
     section: typing.ClassVar[str] = 'modeling'
@@ -99,7 +99,7 @@ class ModelingOptions:
     @property
     def coverage_target(self) -> float:
         """
-        Stop once this fraction of the observable surface voxels is occupied (of all surface voxels when no observable mask is set). Range: in (0, 1]. Default: 0.9.
+        Coverage target: a fraction of the observable surface voxels occupied (of all surface voxels when no observable mask is set); evaluated (views to the target), a stop only with stop_at_coverage_target. Range: in (0, 1]. Default: 0.9.
         """
     @coverage_target.setter
     def coverage_target(self, arg1: typing.Any) -> None:
@@ -113,9 +113,25 @@ class ModelingOptions:
     def fit_camera_height_to_robot(self, arg1: typing.Any) -> None:
         ...
     @property
+    def forbid_empty_views(self) -> bool:
+        """
+        A view that revealed fewer than min_expected_gain unknown voxels makes its desired pose a forbidden pose (eq. 12), so the search does not return to it. Default: True.
+        """
+    @forbid_empty_views.setter
+    def forbid_empty_views(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def framing_starts(self) -> int:
+        """
+        Extra NBV starts at the ring baselines' candidate views (the ring that frames the object, two aim heights alternating, with their height and pitch), so that NEWUOA refines the best of them (0: none). Range: in [0, 64]. Default: 8.
+        """
+    @framing_starts.setter
+    def framing_starts(self, arg1: typing.Any) -> None:
+        ...
+    @property
     def frustum_check(self) -> bool:
         """
-        Carving gives no free update to voxels partly outside the view's pixel rays. Default: False.
+        Carving gives no free update to voxels partly outside the view's pixel rays. Default: True.
         """
     @frustum_check.setter
     def frustum_check(self, arg1: typing.Any) -> None:
@@ -179,10 +195,18 @@ class ModelingOptions:
     @property
     def min_expected_gain(self) -> float:
         """
-        Stop when the best pose's expected N_uv is below this. Unit: voxels. Range: ≥ 0. Default: 5.0.
+        The robot's own stop (low_gain): the best pose's expected N_uv is below this. Unit: voxels. Range: ≥ 0. Default: 5.0.
         """
     @min_expected_gain.setter
     def min_expected_gain(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def min_gain_fraction(self) -> float:
+        """
+        ... or below this fraction of the map's occupied voxels (the next view would grow the model by less). Range: in [0, 1]. Default: 0.005.
+        """
+    @min_gain_fraction.setter
+    def min_gain_fraction(self, arg1: typing.Any) -> None:
         ...
     @property
     def oracle_candidates(self) -> int:
@@ -287,6 +311,14 @@ class ModelingOptions:
         """
     @shadow_depth.setter
     def shadow_depth(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def stop_at_coverage_target(self) -> bool:
+        """
+        Stop once coverage_target is reached (an experiment's stop: it reads the ground truth, which the robot does not have). Default: False.
+        """
+    @stop_at_coverage_target.setter
+    def stop_at_coverage_target(self, arg1: typing.Any) -> None:
         ...
     @property
     def workers(self) -> int:
