@@ -360,7 +360,7 @@ ViewRecord ModelingSession::step(const ModelingCallback& callback) {
   }
 
   state_.nextView = v + 1;
-  auto finish = [&](const char* reason) {
+  auto finish = [&](StopReason reason) {
     state_.finished = true;
     state_.stopReason = reason;
     rec.stopReason = reason;
@@ -368,12 +368,12 @@ ViewRecord ModelingSession::step(const ModelingCallback& callback) {
   };
   if (options_.stopAtCoverageTarget && rec.coverageObservable >= options_.coverageTarget) {
     rec.seconds.snapshot = secondsSince(t0);
-    finish("coverage_target");
+    finish(StopReason::CoverageTarget);
     return rec;
   }
   if (v + 1 >= options_.maxViews) {
     rec.seconds.snapshot = secondsSince(t0);
-    finish("max_views");
+    finish(StopReason::MaxViews);
     return rec;
   }
 
@@ -384,7 +384,7 @@ ViewRecord ModelingSession::step(const ModelingCallback& callback) {
     const PostureResult pr = posture_->solve(a.desired);
     const double postureSeconds = secondsSince(tp);
     rec.seconds.posture += postureSeconds;
-    a.success = pr.success;
+    a.status = pr.success ? PostureStatus::Reached : PostureStatus::Failed;
     a.reason = pr.reason;
     a.postureIterations = pr.iterations;
     a.postureSeconds = postureSeconds;
@@ -430,7 +430,7 @@ ViewRecord ModelingSession::step(const ModelingCallback& callback) {
         return rec;
       }
     }
-    finish("posture_failed");
+    finish(StopReason::PostureFailed);
     return rec;
   }
 
@@ -485,13 +485,13 @@ ViewRecord ModelingSession::step(const ModelingCallback& callback) {
     const double gainFloor =
         std::max(options_.minExpectedGain, options_.minGainFraction * double(rec.occupiedVoxels));
     if (double(nbvResult.breakdown.unknownVoxels) < gainFloor) {
-      a.searched = true;
+      a.status = PostureStatus::NotAttempted;  // searched, but no posture tried
       a.reason = double(nbvResult.breakdown.unknownVoxels) < options_.minExpectedGain
                      ? "not attempted (expected gain below min_expected_gain)"
                      : "not attempted (expected gain below min_gain_fraction of the occupied "
                        "voxels)";
       rec.attempts.push_back(a);
-      finish("low_gain");
+      finish(StopReason::LowGain);
       return rec;
     }
     if (attemptPosture(a, attempt)) {
@@ -503,7 +503,7 @@ ViewRecord ModelingSession::step(const ModelingCallback& callback) {
     planner.addForbidden(nbvResult.best);
     if (coarse) coarse->addForbidden(nbvResult.best);
   }
-  finish("posture_failed");
+  finish(StopReason::PostureFailed);
   return rec;
 }
 
