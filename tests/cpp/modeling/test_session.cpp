@@ -240,7 +240,7 @@ TEST(ModelingSession, CoverageTargetStopsOnlyWhenAskedAndEmptyViewsBecomeForbidd
   ModelingSession experiment = fx.make();
   experiment.step();
   EXPECT_TRUE(experiment.finished());
-  EXPECT_EQ(experiment.stopReason(), "coverage_target");
+  EXPECT_EQ(experiment.stopReason(), StopReason::CoverageTarget);
 
   // The same view again reveals nothing: its desired pose joins the forbidden poses.
   fx.options.stopAtCoverageTarget = false;
