@@ -214,7 +214,9 @@ def test_report_renders_voxels_and_slider_offline(small_run, tmp_path) -> None:
     blueish = (blue > red + 30) & (blue >= green)
     greenish = (green > red + 30) & (green > blue + 10)
     assert blueish.sum() > 1000, blueish.sum()
-    assert greenish.sum() > 300, greenish.sum()
+    # Few: since issue 13 the NBV leaves little of the small scene unknown after 3 views (the
+    # last view of this run shows 120 green pixels; none when unknown faces do not render).
+    assert greenish.sum() > 50, greenish.sum()
 
 
 def test_view_command_writes_report(small_run, tmp_path, capsys) -> None:
