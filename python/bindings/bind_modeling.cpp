@@ -7,6 +7,11 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <initializer_list>
+#include <string>
+#include <utility>
+#include <vector>
+
 #include "humanoid_nbv/modeling/session.h"
 #include "humanoid_nbv/modeling/view_planner.h"
 #include "numpy_convert.h"
@@ -28,6 +33,22 @@ std::vector<std::uint8_t> maskFrom(const py::object& mask) {
   auto a = py::array_t<std::uint8_t, py::array::c_style | py::array::forcecast>::ensure(mask);
   requireArg(static_cast<bool>(a), "observable mask must be an array of 0/1");
   return std::vector<std::uint8_t>(a.data(), a.data() + a.size());
+}
+
+/// A records.h enum: its values, str() = the run log's text (set as the type's __str__: a
+/// .def would only add an overload behind pybind11's own __str__, which accepts every value),
+/// parse(text) and names() (the texts in order) from the C++ functions.
+template <class E>
+void bindRecordEnum(py::module_ m, const char* name, const char* doc,
+                    std::initializer_list<std::pair<const char*, E>> values,
+                    E (*parse)(const std::string&), std::vector<std::string> (*names)()) {
+  py::enum_<E> e(m, name, doc);
+  for (const auto& [label, value] : values) e.value(label, value);
+  e.def_static("parse", parse, py::arg("text"),
+               "The value of a run log's text; ValueError for another text.");
+  e.def_static("names", names, "The run log's texts, in order.");
+  e.attr("__str__") = py::cpp_function([](E v) { return std::string(toString(v)); },
+                                       py::name("__str__"), py::is_method(e));
 }
 
 }  // namespace
@@ -55,34 +76,22 @@ void bind_modeling(py::module_ m) {
         "Seed of one draw: SplitMix64 mix of the session seed, the view index and the stage "
         "(0 sensor noise, 1 landmarks, 2 NBV random sampling).");
 
-  // str() of the enums is the run log's text: set as the type's __str__ (a .def would only
-  // add an overload behind pybind11's own __str__, which accepts every value).
-  py::enum_<StopReason> stopReason(m, "StopReason",
-                                   "Why the modeling loop stopped (modeling/records.h); str() is "
-                                   "the run log's text ('' for NONE).");
-  stopReason.value("NONE", StopReason::None)
-      .value("COVERAGE_TARGET", StopReason::CoverageTarget)
-      .value("MAX_VIEWS", StopReason::MaxViews)
-      .value("LOW_GAIN", StopReason::LowGain)
-      .value("POSTURE_FAILED", StopReason::PostureFailed)
-      .def_static("parse", &parseStopReason, py::arg("text"),
-                  "The value of a run log's text ('' → NONE); ValueError for another text.")
-      .def_static("names", &stopReasonNames, "The run log's texts, in order (NONE excluded).");
-  stopReason.attr("__str__") =
-      py::cpp_function([](StopReason r) { return std::string(toString(r)); }, py::name("__str__"),
-                       py::is_method(stopReason));
-  py::enum_<PostureStatus> postureStatus(m, "PostureStatus",
-                                         "What became of one attempt's posture "
-                                         "(modeling/records.h); str() is the run log's text.");
-  postureStatus.value("REACHED", PostureStatus::Reached)
-      .value("FAILED", PostureStatus::Failed)
-      .value("NOT_ATTEMPTED", PostureStatus::NotAttempted)
-      .def_static("parse", &parsePostureStatus, py::arg("text"),
-                  "The value of a run log's text; ValueError for another text.")
-      .def_static("names", &postureStatusNames, "The run log's texts, in order.");
-  postureStatus.attr("__str__") =
-      py::cpp_function([](PostureStatus s) { return std::string(toString(s)); },
-                       py::name("__str__"), py::is_method(postureStatus));
+  bindRecordEnum<StopReason>(m, "StopReason",
+                             "Why the modeling loop stopped (modeling/records.h); str() is the "
+                             "run log's text ('' for NONE), parse() its inverse.",
+                             {{"NONE", StopReason::None},
+                              {"COVERAGE_TARGET", StopReason::CoverageTarget},
+                              {"MAX_VIEWS", StopReason::MaxViews},
+                              {"LOW_GAIN", StopReason::LowGain},
+                              {"POSTURE_FAILED", StopReason::PostureFailed}},
+                             &parseStopReason, &stopReasonNames);
+  bindRecordEnum<PostureStatus>(m, "PostureStatus",
+                                "What became of one attempt's posture (modeling/records.h); "
+                                "str() is the run log's text, parse() its inverse.",
+                                {{"REACHED", PostureStatus::Reached},
+                                 {"FAILED", PostureStatus::Failed},
+                                 {"NOT_ATTEMPTED", PostureStatus::NotAttempted}},
+                                &parsePostureStatus, &postureStatusNames);
 
   py::class_<PostureAttempt>(m, "PostureAttempt", "One NBV search + posture attempt.")
       .def(py::init<>())

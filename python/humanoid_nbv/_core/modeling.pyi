@@ -298,7 +298,7 @@ class ModelingOptions:
         ...
 class StopReason:
     """
-    Why the modeling loop stopped (modeling/records.h); str() is the run log's text ('' for NONE).
+    Why the modeling loop stopped (modeling/records.h); str() is the run log's text ('' for NONE), parse() its inverse.
     
     Members:
     
@@ -321,12 +321,12 @@ class StopReason:
     @staticmethod
     def names() -> list[str]:
         """
-        The run log's texts, in order (NONE excluded).
+        The run log's texts, in order.
         """
     @staticmethod
     def parse(text: str) -> StopReason:
         """
-        The value of a run log's text ('' → NONE); ValueError for another text.
+        The value of a run log's text; ValueError for another text.
         """
     def __eq__(self, other: typing.Any) -> bool:
         ...
@@ -356,7 +356,7 @@ class StopReason:
         ...
 class PostureStatus:
     """
-    What became of one attempt's posture (modeling/records.h); str() is the run log's text.
+    What became of one attempt's posture (modeling/records.h); str() is the run log's text, parse() its inverse.
     
     Members:
     
