@@ -30,7 +30,7 @@ OUT = Path(__file__).resolve().parent / "results" / "posture_generator.json"
 def run(gen: posture.PostureGenerator, model, postures, meshes=None) -> dict:
     """Solve every target; a success is verified by check_posture (and by `meshes`, a
     posture_targets.MeshChecker, when given: the robot's own meshes and contact hull)."""
-    wall, cpu, iters, ok, reasons, mesh_rejected = [], [], [], 0, {}, 0
+    wall, cpu, iters, ok, reasons, mesh_rejected, mesh_failures = [], [], [], 0, {}, 0, {}
     opts = gen.options
     for q in postures:
         target = model.camera_pose(q)
@@ -47,9 +47,18 @@ def run(gen: posture.PostureGenerator, model, postures, meshes=None) -> dict:
             self_collision_margin=opts.self_collision_margin,
         )
         verified = bool(r.success and check.ok)
-        if verified and meshes is not None and meshes.check(r.q):
-            verified = False
-            mesh_rejected += 1
+        if verified and meshes is not None:
+            found = meshes.check(r.q)
+            if found:
+                verified = False
+                mesh_rejected += 1
+                for failure in found:
+                    kind = failure.split(" ")[0] + " " + failure.split(" ")[1]
+                    mesh_failures[kind] = mesh_failures.get(kind, 0) + 1
+        if r.success and not check.ok:
+            reasons["success rejected by check_posture"] = (
+                reasons.get("success rejected by check_posture", 0) + 1
+            )
         ok += verified
         reasons[r.reason] = reasons.get(r.reason, 0) + 1
 
@@ -71,6 +80,7 @@ def run(gen: posture.PostureGenerator, model, postures, meshes=None) -> dict:
         "iterations_p95": float(np.percentile(iters, 95)),
         "reasons": reasons,
         "successes_rejected_by_the_mesh_check": mesh_rejected,
+        "mesh_check_failures": mesh_failures,
     }
 
 

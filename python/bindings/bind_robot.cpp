@@ -88,6 +88,11 @@ reference (half-sitting) joint values (rad or m).)doc")
       .def_readwrite("sole_width", &RobotFrames::soleWidth, "m, along the sole's y")
       .def_readwrite("capsules", &RobotFrames::capsules)
       .def_readwrite("excluded_pairs", &RobotFrames::excludedPairs)
+      .def_readwrite("max_capsules_per_mesh", &RobotFrames::maxCapsulesPerMesh,
+                     "mesh capsules: at most this many per collision mesh (1: one fit_capsule)")
+      .def_readwrite("capsule_tolerance", &RobotFrames::capsuleTolerance,
+                     "m: a mesh is split while a capsule reaches more than this beyond its "
+                     "piece")
       .def_readwrite("self_collision_samples", &RobotFrames::selfCollisionSamples,
                      "random configurations for the never/always-in-contact pair test (0: off)")
       .def_readwrite("package_directories", &RobotFrames::packageDirectories,
@@ -137,6 +142,25 @@ reference (half-sitting) joint values (rad or m).)doc")
       py::arg("capsule"), py::arg("points"),
       "Largest distance (m) by which a point lies outside the capsule (<= 0: all enclosed).");
   m.def("capsule_volume", &capsuleVolume, py::arg("capsule"), "m³");
+  m.def(
+      "fit_capsules",
+      [points](const ArrayLike& v, const std::vector<std::vector<int>>& faces, int maxPieces,
+               double tolerance) { return fitCapsules(points(v), faces, maxPieces, tolerance); },
+      py::arg("vertices"), py::arg("faces"), py::arg("max_pieces") = 8, py::arg("tolerance") = 0.01,
+      "Capsules whose union encloses the surface (vertices (N, 3), faces: index lists) and "
+      "the solid it bounds, split while a capsule reaches more than `tolerance` (m) beyond "
+      "its piece, at most max_pieces (capsule_fit.h).");
+  m.def(
+      "capsule_set_excess",
+      [points](const std::vector<Capsule>& c, const ArrayLike& p) {
+        return capsuleSetExcess(c, points(p));
+      },
+      py::arg("capsules"), py::arg("points"),
+      "Largest distance (m) by which a point lies outside every capsule (<= 0: each point is "
+      "in one).");
+  m.def(
+      "mesh_faces", [](const std::string& path) { return meshSurface(path).faces; },
+      py::arg("path"), "Faces of a mesh file, index lists into mesh_vertices(path) (same errors).");
   m.def(
       "mesh_vertices",
       [](const std::string& path) {

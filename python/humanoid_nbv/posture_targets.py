@@ -6,7 +6,9 @@ random upper-body joints; the legs (the joints between the base and each sole fr
 are solved by damped Newton. A posture is kept only if :func:`check_posture` accepts it (joint
 limits, support polygon with margin, self-collision with margin, ground), so every target is
 reachable. The checker uses only the model's forward kinematics and capsules and numpy
-geometry: it is independent of the Ipopt problem.
+geometry: it is independent of the Ipopt problem, and of the self-collision pair selection it
+verifies (it checks every pair of bodies but those joined by a joint, always in contact or
+disabled by the robot's SRDF / file: the pairs the selection found never in contact included).
 """
 
 from __future__ import annotations
@@ -45,6 +47,55 @@ def _segment_distance(p0, p1, q0, q1) -> float:
             elif t > 1.0:
                 t, s = 1.0, min(max((b - c) / a, 0.0), 1.0)
     return float(np.linalg.norm((p0 + s * d1) - (q0 + t * d2)))
+
+
+def _segment_distances(p0, p1, q0, q1) -> np.ndarray:
+    """Distances (K,) between segments [p0, p1] and [q0, q1] (each (K, 3)), the closed form
+    of :func:`_segment_distance` vectorised (the same clamping order)."""
+    d1, d2, r = p1 - p0, q1 - q0, p0 - q0
+    a = np.einsum("ij,ij->i", d1, d1)
+    e = np.einsum("ij,ij->i", d2, d2)
+    f = np.einsum("ij,ij->i", d2, r)
+    c = np.einsum("ij,ij->i", d1, r)
+    b = np.einsum("ij,ij->i", d1, d2)
+    eps = 1e-14
+    with np.errstate(divide="ignore", invalid="ignore"):
+        denom = a * e - b * b
+        s = np.where(denom > eps * a * e, np.clip((b * f - c * e) / denom, 0.0, 1.0), 0.0)
+        t = (b * s + f) / e
+        low, high = t < 0.0, t > 1.0
+        s = np.where(low, np.clip(-c / a, 0.0, 1.0), s)
+        s = np.where(high, np.clip((b - c) / a, 0.0, 1.0), s)
+        t = np.clip(t, 0.0, 1.0)
+        # Degenerate segments (points).
+        pa, pe = a <= eps, e <= eps
+        s = np.where(pa, 0.0, np.where(pe, np.clip(-c / a, 0.0, 1.0), s))
+        t = np.where(pe, 0.0, np.where(pa, np.clip(f / e, 0.0, 1.0), t))
+        s = np.where(pa & pe, 0.0, s)
+        t = np.where(pa & pe, 0.0, t)
+    return np.linalg.norm((p0 + s[:, None] * d1) - (q0 + t[:, None] * d2), axis=1)
+
+
+def checked_capsule_pairs(model) -> np.ndarray:
+    """Capsule index pairs (K, 2) that check_posture tests: every pair of capsules on two
+    bodies that the model's report does not call adjacent, always in contact or disabled —
+    the pairs its selection checks *and* those it drops as never in contact over its random
+    samples, so that the check does not depend on that selection."""
+    caps = model.capsules
+    ids: dict[tuple, int] = {}
+    body = np.array(
+        [ids.setdefault(tuple(model.frame_support(c.link_index)), len(ids)) for c in caps],
+        dtype=int,
+    )
+    allowed = np.zeros((len(ids), len(ids)), dtype=bool)
+    for r in model.self_collision_report:
+        if r.reason in ("checked", "never"):
+            a = ids.get(tuple(model.frame_support(model.frame_index(r.link_a))))
+            b = ids.get(tuple(model.frame_support(model.frame_index(r.link_b))))
+            if a is not None and b is not None:
+                allowed[a, b] = allowed[b, a] = True
+    mask = np.triu(allowed[body][:, body], 1)
+    return np.argwhere(mask).astype(int).reshape(-1, 2)
 
 
 def _hull_inside_distance(points: np.ndarray, p: np.ndarray) -> float:
@@ -102,8 +153,11 @@ def check_posture(
     support_margin: float = 0.02,
     self_collision_margin: float = 0.01,
     tolerance: float = 1e-6,
+    pairs=None,
 ) -> PostureCheck:
-    """Check q (nq,) from the model's forward kinematics and capsules alone."""
+    """Check q (nq,) from the model's forward kinematics and capsules alone. Self-collision
+    over `pairs` (K, 2) capsule indices, by default :func:`checked_capsule_pairs` (not the
+    model's own selection)."""
     q = np.asarray(q, dtype=float)
     c = PostureCheck()
     if target is not None:
@@ -135,10 +189,13 @@ def check_posture(
         c.failures.append(f"CoM {c.support:.3g} m short of the support margin")
     segments = model.capsule_segments(q)
     caps = model.capsules
+    radii = np.array([cap.radius for cap in caps])
+    pairs = checked_capsule_pairs(model) if pairs is None else np.asarray(pairs).reshape(-1, 2)
     worst = -math.inf
-    for i, j in model.self_collision_pairs:
-        d = _segment_distance(segments[i, 0], segments[i, 1], segments[j, 0], segments[j, 1])
-        worst = max(worst, caps[i].radius + caps[j].radius + self_collision_margin - d)
+    if len(pairs):
+        i, j = pairs[:, 0], pairs[:, 1]
+        d = _segment_distances(segments[i, 0], segments[i, 1], segments[j, 0], segments[j, 1])
+        worst = float(np.max(radii[i] + radii[j] + self_collision_margin - d))
     c.self_collision = worst
     if worst > tolerance:
         c.failures.append(f"self-collision by {worst:.3g} m")

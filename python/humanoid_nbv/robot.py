@@ -14,6 +14,8 @@ A robot file says what neither the URDF nor the SRDF says (docs/robot_and_postur
     sole_size = [0.2, 0.13]  # m (x, y); omitted: from the feet's collision geometry
     package_dirs = ["../share"]  # optional, for package:// names (relative to the file)
     self_collision_samples = 10000  # MoveIt-style never/always-in-contact test
+    capsules_per_mesh = 16  # at most (1: one capsule a mesh); split while a capsule reaches
+    capsule_tolerance = 0.01  # m or more beyond its piece of the mesh
     disable_collisions = [["a", "b"]]  # optional, besides the SRDF's
     [robot.joints]  # optional: reference values overriding the SRDF's
     head_2_joint = 0.3
@@ -70,6 +72,8 @@ ROBOT_FILE_KEYS = (
     "sole_size",
     "package_dirs",
     "self_collision_samples",
+    "capsules_per_mesh",
+    "capsule_tolerance",
     "disable_collisions",
     "joints",
     "capsules",
@@ -236,6 +240,14 @@ def load_robot(path: str | os.PathLike, table: Mapping[str, Any] | None = None) 
     if samples < 0:
         fail("self_collision_samples", f"must be >= 0, got {samples}")
     frames.self_collision_samples = samples
+    pieces = get("capsules_per_mesh", int, frames.max_capsules_per_mesh)
+    if pieces < 1:
+        fail("capsules_per_mesh", f"must be >= 1, got {pieces}")
+    frames.max_capsules_per_mesh = pieces
+    tol = get("capsule_tolerance", (int, float), frames.capsule_tolerance)
+    if not (math.isfinite(tol) and tol > 0.0):
+        fail("capsule_tolerance", f"must be > 0 m, got {tol}")
+    frames.capsule_tolerance = float(tol)
 
     pairs: list[tuple[str, str]] = []
     reference: dict[str, float] = {}

@@ -25,6 +25,34 @@ Capsule fitCapsule(const std::vector<Eigen::Vector3d>& points);
 /// fitCapsule; kept for comparisons). Same errors.
 Capsule boundingBoxCapsule(const std::vector<Eigen::Vector3d>& points);
 
+/// Several capsules whose union encloses a polygonal surface (every point of every face, and
+/// so, for a closed mesh, the solid it bounds), for shapes one capsule fits badly (boxes,
+/// plates, wide castings). `faces` index `vertices` (any number of indices ≥ 1 each; vertices
+/// no face uses count as points). Greedy binary splitting: each piece (the faces clipped to a
+/// convex cell) gets the least-volume capsule of its points along its principal and the mesh
+/// frame's axes (fitCapsule's construction); its protrusion is how far that capsule reaches
+/// beyond the whole surface's extent along ± those six axes (a square column's capsule
+/// reaches (√2 − 1)/2 of its side beyond each face; reaching past a cut into the rest of the
+/// mesh does not count). The piece that protrudes most is cut — by one
+/// plane normal to one of its principal axes at 1/6 … 5/6 of its extent, or by two through its
+/// middle normal to two of them (a square column halved once protrudes more, quartered less) —
+/// where the worst child protrusion is least (then the volume); faces crossing the plane are
+/// clipped (Sutherland–Hodgman) and the crossing points go to both sides, so each side's points
+/// span the surface and the solid in its half-space. It stops when no piece protrudes more than
+/// `tolerance` (m), no cut lowers a protrusion, or there are `maxPieces` pieces. (Volume is
+/// no criterion here: splitting a square column across into four has the same volume excess,
+/// the capsules' excess is scale-invariant, while the protrusion halves.) Deterministic.
+/// Throws std::invalid_argument for no finite vertex, a face index out of range,
+/// maxPieces < 1 or tolerance ≤ 0. `link` is left empty.
+std::vector<Capsule> fitCapsules(const std::vector<Eigen::Vector3d>& vertices,
+                                 const std::vector<std::vector<int>>& faces, int maxPieces,
+                                 double tolerance);
+
+/// Largest distance (m) by which a point lies outside every capsule of a set (≤ 0: each point
+/// lies in at least one). Throws std::invalid_argument for an empty set.
+double capsuleSetExcess(const std::vector<Capsule>& capsules,
+                        const std::vector<Eigen::Vector3d>& points);
+
 /// Largest distance (m) by which a point lies outside the capsule (≤ 0: all enclosed).
 double capsuleExcess(const Capsule& capsule, const std::vector<Eigen::Vector3d>& points);
 

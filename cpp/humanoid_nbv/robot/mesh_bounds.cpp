@@ -25,14 +25,25 @@ bool exists(const std::string& path) { return std::ifstream(path).good(); }
 /// Vertices of `node` and its children with the accumulated node transform (Collada's scene
 /// graph, unit and up axis live there).
 void collect(const aiScene& scene, const aiNode& node, const aiMatrix4x4& parent,
-             std::vector<Eigen::Vector3d>& out) {
+             MeshSurface& out) {
   const aiMatrix4x4 t = parent * node.mTransformation;
   for (unsigned i = 0; i < node.mNumMeshes; ++i) {
     const aiMesh& mesh = *scene.mMeshes[node.mMeshes[i]];
+    std::vector<int> index(mesh.mNumVertices, -1);  // mesh vertex → out.vertices, -1: dropped
     for (unsigned v = 0; v < mesh.mNumVertices; ++v) {
       const aiVector3D p = t * mesh.mVertices[v];
       const Eigen::Vector3d e(p.x, p.y, p.z);
-      if (e.allFinite()) out.push_back(e);
+      if (!e.allFinite()) continue;
+      index[v] = static_cast<int>(out.vertices.size());
+      out.vertices.push_back(e);
+    }
+    for (unsigned f = 0; f < mesh.mNumFaces; ++f) {
+      std::vector<int> face;
+      for (unsigned k = 0; k < mesh.mFaces[f].mNumIndices; ++k) {
+        const unsigned v = mesh.mFaces[f].mIndices[k];
+        if (v < mesh.mNumVertices && index[v] >= 0) face.push_back(index[v]);
+      }
+      if (!face.empty()) out.faces.push_back(std::move(face));
     }
   }
   for (unsigned c = 0; c < node.mNumChildren; ++c) collect(scene, *node.mChildren[c], t, out);
@@ -41,6 +52,10 @@ void collect(const aiScene& scene, const aiNode& node, const aiMatrix4x4& parent
 }  // namespace
 
 std::vector<Eigen::Vector3d> meshVertices(const std::string& path) {
+  return meshSurface(path).vertices;
+}
+
+MeshSurface meshSurface(const std::string& path) {
   if (!std::ifstream(path, std::ios::binary))
     throw std::runtime_error(concat("cannot read collision mesh '", path, "'"));
   // One importer per call: Assimp importers are independent (thread-safe across instances).
@@ -48,13 +63,13 @@ std::vector<Eigen::Vector3d> meshVertices(const std::string& path) {
   // Keep Collada's authored axes: Assimp would turn a Z_UP file into Y_UP, but URDF tools (RViz,
   // Pinocchio/hpp-fcl) take the vertices as written, in the link frame. <unit> is applied.
   importer.SetPropertyBool(AI_CONFIG_IMPORT_COLLADA_IGNORE_UP_DIRECTION, true);
-  // Only positions are needed: no normals, no triangulation; duplicate vertices merged.
+  // Positions and faces only: no normals, no triangulation; duplicate vertices merged.
   const aiScene* scene = importer.ReadFile(path, aiProcess_JoinIdenticalVertices);
   requireArg(scene != nullptr && scene->mRootNode != nullptr, "collision mesh '", path,
              "' cannot be read: ", importer.GetErrorString());
-  std::vector<Eigen::Vector3d> out;
+  MeshSurface out;
   collect(*scene, *scene->mRootNode, aiMatrix4x4(), out);
-  requireArg(!out.empty(), "collision mesh '", path, "' holds no finite vertex");
+  requireArg(!out.vertices.empty(), "collision mesh '", path, "' holds no finite vertex");
   return out;
 }
 

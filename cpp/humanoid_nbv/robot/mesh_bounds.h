@@ -17,6 +17,15 @@ namespace hnbv {
 /// no finite vertex.
 std::vector<Eigen::Vector3d> meshVertices(const std::string& path);
 
+/// A mesh file's surface: the vertices of meshVertices(path) (same frame, order and errors)
+/// and its faces, as indices into them (Assimp's faces: triangles, polygons, lines or points;
+/// faces through a dropped non-finite vertex keep their other vertices).
+struct MeshSurface {
+  std::vector<Eigen::Vector3d> vertices;
+  std::vector<std::vector<int>> faces;
+};
+MeshSurface meshSurface(const std::string& path);
+
 /// Axis-aligned bounds of meshVertices(path) (same errors).
 Eigen::AlignedBox3d meshVertexBounds(const std::string& path);
 

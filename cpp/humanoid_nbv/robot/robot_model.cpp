@@ -63,8 +63,10 @@ Eigen::Isometry3d toIsometry(const urdf::Pose& pose) {
 bool collisionPoints(const urdf::Collision& collision, const std::string& linkName,
                      const std::string& sourceName, const std::string& baseDirectory,
                      const std::vector<std::string>& packageDirectories,
-                     std::vector<Eigen::Vector3d>& points, std::string& missing) {
+                     std::vector<Eigen::Vector3d>& points, std::vector<std::vector<int>>& faces,
+                     std::string& missing) {
   points.clear();
+  faces.clear();
   if (!collision.geometry) return false;
   const Eigen::Isometry3d t = toIsometry(collision.origin);
   switch (collision.geometry->type) {
@@ -99,15 +101,16 @@ bool collisionPoints(const urdf::Collision& collision, const std::string& linkNa
         missing = mesh.filename;
         return false;
       }
-      std::vector<Eigen::Vector3d> vertices;
+      MeshSurface surface;
       try {
-        vertices = meshVertices(path);
+        surface = meshSurface(path);
       } catch (const std::exception& e) {
         throw std::invalid_argument(concat(sourceName, ": link '", linkName, "': ", e.what()));
       }
       const Eigen::Vector3d scale(mesh.scale.x, mesh.scale.y, mesh.scale.z);
-      points.reserve(vertices.size());
-      for (const Eigen::Vector3d& v : vertices) points.push_back(t * v.cwiseProduct(scale));
+      points.reserve(surface.vertices.size());
+      for (const Eigen::Vector3d& v : surface.vertices) points.push_back(t * v.cwiseProduct(scale));
+      faces = std::move(surface.faces);
       break;
     }
     default:
@@ -116,9 +119,15 @@ bool collisionPoints(const urdf::Collision& collision, const std::string& linkNa
   return !points.empty();
 }
 
-/// The capsule standing for one collision element: exact for a cylinder and a sphere, around
-/// a box's longest edge, the tight fit (fitCapsule) of a mesh's vertices.
-Capsule capsuleFor(const urdf::Collision& collision, const std::vector<Eigen::Vector3d>& points) {
+/// The capsules standing for one collision element: exact for a cylinder and a sphere, around
+/// a box's longest edge; for a mesh the tight fit of its vertices (fitCapsule) or, with
+/// frames.maxCapsulesPerMesh > 1, the pieces of fitCapsules (their union encloses the mesh).
+std::vector<Capsule> capsulesFor(const urdf::Collision& collision,
+                                 const std::vector<Eigen::Vector3d>& points,
+                                 const std::vector<std::vector<int>>& faces,
+                                 const RobotFrames& frames) {
+  if (collision.geometry->type == urdf::Geometry::MESH && frames.maxCapsulesPerMesh > 1)
+    return fitCapsules(points, faces, frames.maxCapsulesPerMesh, frames.capsuleTolerance);
   const Eigen::Isometry3d t = toIsometry(collision.origin);
   Capsule c;
   switch (collision.geometry->type) {
@@ -146,7 +155,7 @@ Capsule capsuleFor(const urdf::Collision& collision, const std::vector<Eigen::Ve
     default:
       c = fitCapsule(points);
   }
-  return c;
+  return {c};
 }
 
 Eigen::Matrix3d axisRotation(const Eigen::Vector3d& axis, double angle) {
@@ -224,6 +233,10 @@ RobotModel RobotModel::fromUrdfString(const std::string& xml, const RobotFrames&
              parserMessages.empty() ? "the parser rejected it" : parserMessages);
   requireArg(urdf->getRoot() != nullptr, sourceName, " has no root link");
 
+  requireArg(frames.maxCapsulesPerMesh >= 1, sourceName, ": maxCapsulesPerMesh must be >= 1, got ",
+             frames.maxCapsulesPerMesh);
+  requireArg(frames.capsuleTolerance > 0.0 && std::isfinite(frames.capsuleTolerance), sourceName,
+             ": capsuleTolerance must be > 0 m, got ", frames.capsuleTolerance);
   RobotModel m;
   m.name_ = urdf->getName();
   m.frames_ = frames;
@@ -300,18 +313,20 @@ RobotModel RobotModel::fromUrdfString(const std::string& xml, const RobotFrames&
     for (const auto& collision : elements) {
       if (!collision) continue;
       std::vector<Eigen::Vector3d> points;
+      std::vector<std::vector<int>> faces;
       std::string missing;
       const bool have = collisionPoints(*collision, link->name, sourceName, baseDirectory,
-                                        frames.packageDirectories, points, missing);
+                                        frames.packageDirectories, points, faces, missing);
       requireArg(have || missing.empty() || !frames.capsules.empty(), sourceName, ": link '",
                  link->name, "': collision mesh '", missing,
                  "' not found (set ROS_PACKAGE_PATH or the robot file's package_dirs for "
                  "package:// names, or give the capsules explicitly)");
       if (!have) continue;
       if (frames.capsules.empty()) {
-        Capsule c = capsuleFor(*collision, points);
-        c.link = link->name;
-        m.capsules_.push_back(c);
+        for (Capsule& c : capsulesFor(*collision, points, faces, frames)) {
+          c.link = link->name;
+          m.capsules_.push_back(c);
+        }
       }
       geometry[link->name].push_back(std::move(points));
     }
@@ -591,6 +606,42 @@ void RobotModel::choosePairs(const std::string& sourceName) {
       pairReport_.push_back(r);
     }
   }
+  // Contact between two bodies' capsules in one state (world segments `seg`), after a test
+  // of their bounding boxes.
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> seg(capsules_.size());
+  std::map<int, Eigen::AlignedBox3d> boxes;
+  auto prepare = [&](const RobotState& s) {
+    for (int c = 0; c < static_cast<int>(capsules_.size()); ++c) seg[c] = capsuleSegment(s, c);
+    for (const auto& [b, caps] : capsulesOf) {
+      Eigen::AlignedBox3d box;
+      for (int c : caps) {
+        const Eigen::Vector3d r = Eigen::Vector3d::Constant(capsules_[c].radius);
+        box.extend(seg[c].first - r).extend(seg[c].first + r);
+        box.extend(seg[c].second - r).extend(seg[c].second + r);
+      }
+      boxes[b] = box;
+    }
+  };
+  auto inContact = [&](int a, int b) {
+    if (!boxes[a].intersects(boxes[b])) return false;
+    for (int ca : capsulesOf[a])
+      for (int cb : capsulesOf[b])
+        if (segmentDistance(seg[ca].first, seg[ca].second, seg[cb].first, seg[cb].second) <
+            capsules_[ca].radius + capsules_[cb].radius)
+          return true;
+    return false;
+  };
+  // MoveIt's "default": in contact in the reference posture, which the robot's description
+  // holds collision-free — the capsules, which enclose the meshes, are too coarse there.
+  prepare(state(reference_));
+  std::vector<Candidate> rest;
+  for (const Candidate& c : candidates) {
+    if (inContact(c.a, c.b))
+      pairReport_[c.report].reason = "default";
+    else
+      rest.push_back(c);
+  }
+  candidates = std::move(rest);
   // Random configurations: joints uniform in their limits (continuous ones in [-π, π]), the
   // base fixed (self-collision does not depend on it). Fixed seed: deterministic.
   const int samples = frames_.selfCollisionSamples;
@@ -605,21 +656,8 @@ void RobotModel::choosePairs(const std::string& sourceName) {
         q[i] = std::uniform_real_distribution<double>(lo, hi)(rng);
       }
       computeState(q, s);
-      for (Candidate& c : candidates) {
-        bool contact = false;
-        for (int ca : capsulesOf[c.a]) {
-          for (int cb : capsulesOf[c.b]) {
-            const auto [a0, a1] = capsuleSegment(s, ca);
-            const auto [b0, b1] = capsuleSegment(s, cb);
-            if (segmentDistance(a0, a1, b0, b1) < capsules_[ca].radius + capsules_[cb].radius) {
-              contact = true;
-              break;
-            }
-          }
-          if (contact) break;
-        }
-        c.contacts += contact;
-      }
+      prepare(s);
+      for (Candidate& c : candidates) c.contacts += inContact(c.a, c.b);
     }
     for (Candidate& c : candidates) {
       CollisionPairReason& r = pairReport_[c.report];

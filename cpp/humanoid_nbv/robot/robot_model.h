@@ -60,6 +60,11 @@ struct RobotFrames {
   /// fitCapsule in capsule_fit.h). Explicit capsules must enclose the collision geometry of
   /// their link where its files can be read (checked at load, to 1e-6 m).
   std::vector<Capsule> capsules;
+  /// Mesh capsules: at most this many per collision mesh (fitCapsules in capsule_fit.h: the
+  /// mesh is split while a capsule reaches more than capsuleTolerance (m) beyond its piece's
+  /// extent; the union encloses the mesh); 1 gives one fitCapsule per mesh.
+  int maxCapsulesPerMesh = 16;
+  double capsuleTolerance = 0.01;
   /// Link pairs never checked for self-collision (an SRDF's disable_collisions), besides the
   /// automatic exclusions (see RobotModel::selfCollisionReport).
   std::vector<std::pair<std::string, std::string>> excludedPairs;
@@ -82,8 +87,10 @@ struct RobotFrames {
 struct CollisionPairReason {
   std::string linkA, linkB;  ///< the bodies' links (the link carrying the movable joint)
   /// "checked", "adjacent" (joined by one joint, geometry-less bodies between them skipped),
-  /// "disabled" (excludedPairs / SRDF), "never" (no contact in any sample), "always" (contact
-  /// in every sample).
+  /// "disabled" (excludedPairs / SRDF), "default" (capsules in contact in the reference
+  /// posture, MoveIt's "Default": the description holds that posture collision-free, so the
+  /// enclosing capsules are too coarse there), "never" (no contact in any sample), "always"
+  /// (contact in every sample).
   std::string reason;
   double contactFraction = 0.0;  ///< fraction of the random samples with contact (-1: not run)
 };

@@ -250,5 +250,78 @@ TEST(CapsuleFit, EnclosesAndIsTight) {
   EXPECT_THROW(fitCapsule({Eigen::Vector3d(NAN, 0, 0)}), std::invalid_argument);
 }
 
+// A closed box mesh (12 triangles): the capsule set's union encloses points on every face and
+// inside the solid; a plate one capsule fits badly is split and reaches far less beyond the
+// box than the single capsule; a long round bar stays one capsule; bad input is refused.
+std::vector<Eigen::Vector3d> boxVertices(const Eigen::Vector3d& half) {
+  std::vector<Eigen::Vector3d> v;
+  for (int k = 0; k < 8; ++k)
+    v.emplace_back(k & 1 ? half.x() : -half.x(), k & 2 ? half.y() : -half.y(),
+                   k & 4 ? half.z() : -half.z());
+  return v;
+}
+const std::vector<std::vector<int>> kBoxFaces = {{0, 1, 3}, {0, 3, 2}, {4, 6, 7}, {4, 7, 5},
+                                                 {0, 4, 5}, {0, 5, 1}, {2, 3, 7}, {2, 7, 6},
+                                                 {0, 2, 6}, {0, 6, 4}, {1, 5, 7}, {1, 7, 3}};
+
+double reachBeyondBox(const std::vector<Capsule>& caps, const Eigen::Vector3d& half) {
+  double worst = 0.0;
+  for (const Capsule& c : caps)
+    for (int k = 0; k < 3; ++k)
+      worst = std::max({worst, std::max(std::abs(c.a[k]), std::abs(c.b[k])) + c.radius - half[k]});
+  return worst;
+}
+
+TEST(CapsuleFit, SetEnclosesTheSolidAndFitsTighter) {
+  const Eigen::Vector3d half(0.15, 0.15, 0.01);  // a 0.3 × 0.3 × 0.02 m plate
+  const std::vector<Eigen::Vector3d> v = boxVertices(half);
+  const std::vector<Capsule> one = fitCapsules(v, kBoxFaces, 1, 0.01);
+  ASSERT_EQ(one.size(), 1u);
+  const std::vector<Capsule> set = fitCapsules(v, kBoxFaces, 16, 0.01);
+  EXPECT_GT(set.size(), 4u);
+  EXPECT_LE(set.size(), 16u);
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> u(-1.0, 1.0), w(0.0, 1.0);
+  std::vector<Eigen::Vector3d> inside, onFaces;
+  for (int i = 0; i < 4000; ++i)
+    inside.push_back(half.cwiseProduct(Eigen::Vector3d(u(rng), u(rng), u(rng))));
+  for (const auto& f : kBoxFaces)
+    for (int i = 0; i < 200; ++i) {
+      double a = w(rng), b = w(rng);
+      if (a + b > 1) a = 1 - a, b = 1 - b;
+      onFaces.push_back(v[f[0]] + a * (v[f[1]] - v[f[0]]) + b * (v[f[2]] - v[f[0]]));
+    }
+  EXPECT_LE(capsuleSetExcess(set, v), 1e-9);
+  EXPECT_LE(capsuleSetExcess(set, onFaces), 1e-9);
+  EXPECT_LE(capsuleSetExcess(set, inside), 1e-9);
+  EXPECT_LT(reachBeyondBox(set, half), 0.5 * reachBeyondBox(one, half));
+  // Same result twice (deterministic).
+  const std::vector<Capsule> again = fitCapsules(v, kBoxFaces, 16, 0.01);
+  ASSERT_EQ(again.size(), set.size());
+  for (std::size_t i = 0; i < set.size(); ++i) EXPECT_EQ(again[i].a, set[i].a);
+
+  // A round bar (a 32-gon prism, radius 0.03, length 0.6): already within tolerance.
+  std::vector<Eigen::Vector3d> bar;
+  std::vector<std::vector<int>> barFaces;
+  for (int i = 0; i < 32; ++i)
+    for (double z : {0.0, 0.6})
+      bar.emplace_back(0.03 * std::cos(i * kPi / 16), 0.03 * std::sin(i * kPi / 16), z);
+  for (int i = 0; i < 32; ++i) {
+    const int j = (i + 1) % 32;
+    barFaces.push_back({2 * i, 2 * j, 2 * j + 1, 2 * i + 1});
+  }
+  EXPECT_EQ(fitCapsules(bar, barFaces, 16, 0.01).size(), 1u);
+  // Vertices no face uses still count.
+  std::vector<Eigen::Vector3d> extra = v;
+  extra.emplace_back(0.0, 0.0, 0.5);
+  EXPECT_LE(capsuleSetExcess(fitCapsules(extra, kBoxFaces, 16, 0.01), extra), 1e-9);
+
+  EXPECT_THROW(fitCapsules({}, {}, 4, 0.01), std::invalid_argument);
+  EXPECT_THROW(fitCapsules(v, {{0, 1, 8}}, 4, 0.01), std::invalid_argument);
+  EXPECT_THROW(fitCapsules(v, kBoxFaces, 0, 0.01), std::invalid_argument);
+  EXPECT_THROW(fitCapsules(v, kBoxFaces, 4, 0.0), std::invalid_argument);
+  EXPECT_THROW(capsuleSetExcess({}, v), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace hnbv
