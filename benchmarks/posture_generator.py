@@ -4,6 +4,8 @@ to fail on out-of-reach targets.
     PYTHONPATH=build/dev/python .venv/bin/python benchmarks/posture_generator.py
     .venv/bin/python benchmarks/posture_generator.py --robot python/humanoid_nbv/data/talos.toml \
         --count 100      # any robot file: verified also against its meshes (MeshChecker)
+    .venv/bin/python benchmarks/posture_generator.py --robot python/humanoid_nbv/data/talos.toml \
+        --check-run runs/talos_house   # every view's posture of a modeling run, checked
 
 Targets: the head-camera poses of 200 random standing postures (humanoid_nbv.posture_targets,
 seed 2009, the same as tests/python/test_posture.py). A success counts only if the independent
@@ -89,7 +91,13 @@ def main() -> None:
     parser.add_argument("--count", type=int, default=200)
     parser.add_argument("--seed", type=int, default=2009)
     parser.add_argument("--robot", default=None, help="robot file (.toml); default HRP-2-like")
+    parser.add_argument(
+        "--check-run", default=None, help="a modeling run's folder: check every view's posture"
+    )
     args = parser.parse_args()
+    if args.check_run:
+        check_run(Path(args.robot) if args.robot else None, Path(args.check_run))
+        return
     if args.robot:
         run_robot_file(Path(args.robot), args.count, args.seed)
         return
@@ -134,37 +142,94 @@ def main() -> None:
     print(json.dumps(results, indent=2))
 
 
-def run_robot_file(path: Path, count: int, seed: int) -> None:
-    """The same protocol on any robot file; verified against its meshes too. Writes
-    benchmarks/results/posture_generator_<name>.json."""
+def mesh_checker(path: Path, model):
+    """The MeshChecker of a robot file (its URDF and SRDF resolved as load_robot does)."""
     import tomllib
 
-    t0 = time.perf_counter()
-    model = robot.load_robot(path)
-    load_seconds = time.perf_counter() - t0
     table = robot.robot_table(tomllib.loads(path.read_text()))
     shares = [str(d) for d in robot.installed_share_dirs()]
 
     def resolve(key):
         return robot.resolve_mesh_filename(table[key], str(path.parent), shares) or None
 
+    return pt.MeshChecker(model, resolve("urdf"), resolve("srdf") if "srdf" in table else None)
+
+
+def check_run(path: Path | None, folder: Path) -> None:
+    """Every view's posture q of a modeling run (run_log.json) checked by check_posture (the
+    capsules, every non-structural pair, the run's margins) and, for a robot file, by
+    MeshChecker (the real meshes and feet). Writes <folder>/posture_check.json."""
+    log = json.loads((folder / "run_log.json").read_text())
+    model = robot.load_robot(path) if path else robot.RobotModel.hrp2_default()
+    meshes = mesh_checker(path, model) if path and path.suffix == ".toml" else None
+    opts = log["config"]["posture"]
+    views = []
+    for v in log["views"]:
+        q = np.asarray(v["q"], dtype=float)
+        check = pt.check_posture(
+            model,
+            q,
+            target=hn.CameraPose(v["achieved"]["position"], v["achieved"]["angles"]),
+            support_margin=opts["support_margin"],
+            self_collision_margin=opts["self_collision_margin"],
+        )
+        views.append(
+            {
+                "index": v["index"],
+                "check_posture": check.failures,
+                "mesh_check": meshes.check(q) if meshes else None,
+            }
+        )
+    rejected = [v for v in views if v["check_posture"] or v["mesh_check"]]
+    result = {
+        "run": str(folder),
+        "robot_file": str(path) if path else None,
+        "views": len(views),
+        "rejected": len(rejected),
+        "stop_reason": log["result"]["stop_reason"],
+        "coverage_observable": log["result"].get("coverage_observable"),
+        "posture_failures": log["result"].get("posture_failures"),
+        "per_view": views,
+    }
+    (folder / "posture_check.json").write_text(json.dumps(result, indent=2) + "\n")
+    print(json.dumps({k: v for k, v in result.items() if k != "per_view"}, indent=2))
+    for v in rejected:
+        print("rejected:", v)
+
+
+def run_robot_file(path: Path, count: int, seed: int) -> None:
+    """The same protocol on any robot file; verified against its meshes too. Writes
+    benchmarks/results/posture_generator_<name>.json."""
+    t0 = time.perf_counter()
+    model = robot.load_robot(path)
+    load_seconds = time.perf_counter() - t0
     results = {
         "robot_file": str(path),
         "machine": f"{platform.machine()} {os.cpu_count()} cores",
         "load_average_at_start": os.getloadavg()[0],
         "load_seconds": load_seconds,
         "model": repr(model),
+        "pair_reasons": {
+            r: sum(p.reason == r for p in model.self_collision_report)
+            for r in sorted({p.reason for p in model.self_collision_report})
+        },
+        "default_pairs": [
+            [p.link_a, p.link_b] for p in model.self_collision_report if p.reason == "default"
+        ],
+        "capsule_pairs_checked_by_check_posture": len(pt.checked_capsule_pairs(model)),
     }
+    t0 = time.perf_counter()
     try:
-        postures = pt.sample_standing_postures(model, count, seed=seed, max_tries=2_000)
+        postures = pt.sample_standing_postures(model, count, seed=seed, max_tries=20_000)
     except RuntimeError as error:  # no standing posture passes the capsule check
         results["sampling"] = str(error)
         postures = []
+    results["sampling_seconds"] = time.perf_counter() - t0
     if postures:
-        meshes = pt.MeshChecker(
-            model, resolve("urdf"), resolve("srdf") if "srdf" in table else None
-        )
+        meshes = mesh_checker(path, model)
+        results["half_sitting_mesh_check"] = meshes.check(model.half_sitting())
         gen = posture.PostureGenerator(model)
+        gen.solve(model.camera_pose(model.half_sitting()))  # warm-up
         results["limited_memory"] = run(gen, model, postures, meshes)
     results["load_average_at_end"] = os.getloadavg()[0]
     out = OUT.with_name(f"posture_generator_{path.stem}.json")

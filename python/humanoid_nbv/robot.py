@@ -14,7 +14,7 @@ A robot file says what neither the URDF nor the SRDF says (docs/robot_and_postur
     sole_size = [0.2, 0.13]  # m (x, y); omitted: from the feet's collision geometry
     package_dirs = ["../share"]  # optional, for package:// names (relative to the file)
     self_collision_samples = 10000  # MoveIt-style never/always-in-contact test
-    capsules_per_mesh = 16  # at most (1: one capsule a mesh); split while a capsule reaches
+    capsules_per_mesh = 8  # at most (1: one capsule a mesh); split while a capsule reaches
     capsule_tolerance = 0.01  # m or more beyond its piece of the mesh
     disable_collisions = [["a", "b"]]  # optional, besides the SRDF's
     [robot.joints]  # optional: reference values overriding the SRDF's

@@ -29,6 +29,7 @@ def _example_robot_data() -> Path | None:
 
 
 ERD = _example_robot_data()
+DATA = Path(robot.default_urdf_path()).parent
 needs_erd = pytest.mark.skipif(
     ERD is None, reason="PyPI `example-robot-data` is not installed (test extra)"
 )
@@ -186,3 +187,67 @@ def test_mesh_capsules_enclose_and_are_tight(name: str) -> None:
             count += 1
     assert count > 10
     assert fit_volume < 0.6 * box_volume, (fit_volume, box_volume)
+
+
+@needs_erd
+@pytest.mark.parametrize("name", ["talos", "romeo"])
+def test_capsule_sets_enclose_every_face_and_fit_the_half_sitting(name: str) -> None:
+    """Several capsules per mesh (robot.fit_capsules): each link's capsules enclose every
+    vertex and points sampled on every face of its mesh; at the SRDF half-sitting, where the
+    real meshes do not touch, the robot file's capsules leave the thighs nearly apart (one
+    capsule per mesh overlapped them by > 10 cm), and the pairs still in contact there are
+    reported as MoveIt's "default" pairs, few and between the legs only."""
+    import xml.etree.ElementTree as ET
+
+    from humanoid_nbv import posture_targets as pt
+
+    model = robot.load_robot(DATA / f"{name}.toml")
+    urdf_path = ERD / ROBOTS[name][0]
+    rng = np.random.default_rng(5)
+    meshes = 0
+    for link in ET.parse(urdf_path).getroot().iter("link"):
+        caps = [c for c in model.capsules if c.link == link.get("name")]
+        for col in link.iter("collision"):
+            mesh = col.find("geometry/mesh")
+            if mesh is None:
+                continue
+            path = robot.resolve_mesh_filename(mesh.get("filename"), str(urdf_path.parent))
+            scale = np.array([float(s) for s in (mesh.get("scale") or "1 1 1").split()])
+            v = robot.mesh_vertices(path) * scale
+            origin = col.find("origin")
+            xyz = np.array([float(s) for s in (origin.get("xyz", "0 0 0")).split()])
+            rpy = np.array([float(s) for s in (origin.get("rpy", "0 0 0")).split()])
+            v = v @ hn.rotation_from_euler(rpy).T + xyz
+            faces = [f for f in robot.mesh_faces(path) if len(f) >= 3]
+            pick = rng.choice(len(faces), size=min(len(faces), 300), replace=False)
+            w = rng.dirichlet(np.ones(3), size=len(pick))
+            on_faces = np.array([w[k] @ v[faces[f][:3]] for k, f in enumerate(pick)])
+            assert robot.capsule_set_excess(caps, v) <= 1e-9, link.get("name")
+            assert robot.capsule_set_excess(caps, on_faces) <= 1e-9, link.get("name")
+            meshes += 1
+    assert meshes > 10
+    assert len(model.capsules) > meshes  # some meshes were split
+
+    q = model.half_sitting()
+    seg, caps = model.capsule_segments(q), model.capsules
+    radii = np.array([c.radius for c in caps])
+    pairs = pt.checked_capsule_pairs(model)
+    clearance = pt._segment_distances(
+        seg[pairs[:, 0], 0], seg[pairs[:, 0], 1], seg[pairs[:, 1], 0], seg[pairs[:, 1], 1]
+    ) - (radii[pairs[:, 0]] + radii[pairs[:, 1]])
+    assert clearance.min() >= 0.0  # every pair the check tests is apart at half-sitting
+    default = [r for r in model.self_collision_report if r.reason == "default"]
+    assert len(default) <= 6, default
+    legs = ("leg", "_hip", "_knee", "_ankle", "thigh", "tibia", "foot", "ankle")
+    for r in default:
+        assert any(k in r.link_a.lower() for k in legs), r
+        assert any(k in r.link_b.lower() for k in legs), r
+    if name == "talos":
+        thighs = [(i, j) for i, c in enumerate(caps) for j, d in enumerate(caps)
+                  if c.link == "leg_left_3_link" and d.link == "leg_right_3_link"]
+        worst = min(
+            pt._segment_distance(seg[i, 0], seg[i, 1], seg[j, 0], seg[j, 1])
+            - radii[i] - radii[j]
+            for i, j in thighs
+        )
+        assert worst > -0.03  # one capsule per mesh: −0.153 m

@@ -22,6 +22,17 @@ namespace hnbv {
 
 namespace {
 
+/// Whether `point` (world, m) lies within the camera's field of view (half the smaller of the
+/// two angles about the optical axis) and range from `pose`.
+bool seesPoint(const StereoCamera& camera, const CameraPose& pose, const Eigen::Vector3d& point) {
+  const Eigen::Vector3d d = point - pose.position();
+  if (d.norm() < 1e-9 || d.norm() > camera.maxRange) return false;
+  const double half =
+      0.5 * std::min(camera.intrinsics.horizontalFovDeg(), camera.intrinsics.verticalFovDeg()) *
+      kPi / 180.0;
+  return std::acos(std::clamp(d.normalized().dot(pose.viewDirection()), -1.0, 1.0)) <= half;
+}
+
 using Clock = SteadyClock;
 
 std::uint64_t splitMix(std::uint64_t x) {
@@ -291,6 +302,23 @@ ModelingSession::ModelingSession(const Scene& scene, const RobotModel& robot,
   } else {
     state_.nextQ = defaultInitialPosture(scene_, robot_, camera_, nbv_);
     state_.nextDesired = robot_.cameraPose(state_.nextQ);
+    // A robot whose camera does not see the object from there (a head mounted looking down,
+    // a camera above the object): the same place, looking at the object's centre (pitch
+    // within the NBV range, height within [z_min, z_max]), if the robot reaches it.
+    const Eigen::Vector3d centre = scene_.objectBounds().center();
+    if (!seesPoint(camera_, state_.nextDesired, centre)) {
+      Eigen::Vector3d c = state_.nextDesired.position();
+      c.z() = std::clamp(c.z(), nbv_.zMin, nbv_.zMax);
+      const Eigen::Vector3d d = centre - c;
+      const double pitch =
+          std::clamp(std::atan2(-d.z(), d.head<2>().norm()), nbv_.pitchMin, nbv_.pitchMax);
+      const CameraPose aimed(c, Eigen::Vector3d(0.0, pitch, std::atan2(d.y(), d.x())));
+      const PostureResult res = posture_->solve(aimed);
+      if (res.success) {
+        state_.nextQ = res.q;
+        state_.nextDesired = aimed;
+      }
+    }
   }
   state_.nextPose = robot_.cameraPose(state_.nextQ).wrapped();
   StartPatternOptions pattern;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 
 #include "humanoid_nbv/core/check.h"
 #include "humanoid_nbv/robot/geometry.h"
@@ -85,6 +86,9 @@ const OptionTable<PostureOptions>& PostureOptions::table() {
               "Collision rows enter the problem only for items closer than this.")
         .integer("max_active_set_passes", &O::maxActiveSetPasses, "", R::atLeast(1),
                  "Passes of the active-set loop.")
+        .integer("active_pairs_per_link_pair", &O::activePairsPerLinkPair, "", R::atLeast(0),
+                 "At most this many capsule pairs (the closest) of one pair of links in the "
+                 "active set; 0: no limit.")
         .check([](const O& o) {
           requireArg(o.maxFootSeparation >= o.minFootSeparation, "posture.max_foot_separation (",
                      o.maxFootSeparation, ") must be ≥ posture.min_foot_separation (",
@@ -178,13 +182,31 @@ PostureProblem::PostureProblem(const RobotModel& model, const PostureOptions& op
     const auto [a, b] = model.capsuleSegment(st, smp.capsule);
     return Eigen::Vector3d(a + smp.t * (b - a));
   };
-  for (const auto& [i, j] : model.selfCollisionPairs()) {
-    if (active([&](const RobotState& st) {
-          const auto [a0, a1] = model.capsuleSegment(st, i);
-          const auto [b0, b1] = model.capsuleSegment(st, j);
-          return segmentDistance(a0, a1, b0, b1) - caps[i].radius - caps[j].radius;
-        }))
-      pairs_.emplace_back(i, j);
+  if (states.empty()) {
+    pairs_ = model.selfCollisionPairs();
+  } else {
+    // Pairs within reach, at most activePairsPerLinkPair per pair of links (their closest):
+    // a link with several capsules then adds a few rows, not all its near pieces.
+    std::map<std::pair<int, int>, std::vector<std::pair<double, std::pair<int, int>>>> near;
+    for (const auto& [i, j] : model.selfCollisionPairs()) {
+      double clearance = std::numeric_limits<double>::infinity();
+      for (const RobotState& st : states) {
+        const auto [a0, a1] = model.capsuleSegment(st, i);
+        const auto [b0, b1] = model.capsuleSegment(st, j);
+        clearance =
+            std::min(clearance, segmentDistance(a0, a1, b0, b1) - caps[i].radius - caps[j].radius);
+      }
+      if (clearance < options_.activeSetDistance)
+        near[{caps[i].linkIndex, caps[j].linkIndex}].push_back({clearance, {i, j}});
+    }
+    const std::size_t keep = options_.activePairsPerLinkPair > 0
+                                 ? static_cast<std::size_t>(options_.activePairsPerLinkPair)
+                                 : std::numeric_limits<std::size_t>::max();
+    for (auto& [links, list] : near) {
+      std::sort(list.begin(), list.end());
+      for (std::size_t k = 0; k < list.size() && k < keep; ++k) pairs_.push_back(list[k].second);
+    }
+    std::sort(pairs_.begin(), pairs_.end());
   }
   for (int c = 0; c < static_cast<int>(caps.size()); ++c) {
     const bool sole = onSoleBody(model, caps[c].linkIndex);

@@ -82,6 +82,10 @@ struct PostureOptions {
   /// repeated with it, up to maxActiveSetPasses times. Keeps Ipopt's KKT system small.
   double activeSetDistance = 0.10;
   int maxActiveSetPasses = 4;
+  /// Of one pair of links (a link may carry several capsules, one per piece of its mesh), at
+  /// most this many capsule pairs enter the active set: the closest ones; a violated one left
+  /// out joins in the next pass. 0: no limit.
+  int activePairsPerLinkPair = 2;
 
   /// The field table (core/options.h); defaults are the member initialisers above.
   static const OptionTable<PostureOptions>& table();

@@ -63,7 +63,7 @@ struct RobotFrames {
   /// Mesh capsules: at most this many per collision mesh (fitCapsules in capsule_fit.h: the
   /// mesh is split while a capsule reaches more than capsuleTolerance (m) beyond its piece's
   /// extent; the union encloses the mesh); 1 gives one fitCapsule per mesh.
-  int maxCapsulesPerMesh = 16;
+  int maxCapsulesPerMesh = 8;
   double capsuleTolerance = 0.01;
   /// Link pairs never checked for self-collision (an SRDF's disable_collisions), besides the
   /// automatic exclusions (see RobotModel::selfCollisionReport).
