@@ -573,10 +573,10 @@ std::map<std::string, double> PostureGenerator::residuals(const CameraPose& targ
   }
   const auto& caps = m.capsules();
   double self = 0.0;
+  const auto seg = m.capsuleSegments(s);
   for (const auto& [i, j] : m.selfCollisionPairs()) {
-    const auto [a0, a1] = m.capsuleSegment(s, i);
-    const auto [b0, b1] = m.capsuleSegment(s, j);
-    const double dist = segmentDistance(a0, a1, b0, b1);
+    if (m.clearanceLowerBound(seg, i, j) > options_.selfCollisionMargin) continue;
+    const double dist = segmentDistance(seg[i].first, seg[i].second, seg[j].first, seg[j].second);
     self = std::max(self, caps[i].radius + caps[j].radius + options_.selfCollisionMargin - dist);
   }
   r["self_collision"] = self;

@@ -188,13 +188,15 @@ PostureProblem::PostureProblem(const RobotModel& model, const PostureOptions& op
     // Pairs within reach, at most activePairsPerLinkPair per pair of links (their closest):
     // a link with several capsules then adds a few rows, not all its near pieces.
     std::map<std::pair<int, int>, std::vector<std::pair<double, std::pair<int, int>>>> near;
+    std::vector<std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>>> segs;
+    for (const RobotState& st : states) segs.push_back(model.capsuleSegments(st));
     for (const auto& [i, j] : model.selfCollisionPairs()) {
       double clearance = std::numeric_limits<double>::infinity();
-      for (const RobotState& st : states) {
-        const auto [a0, a1] = model.capsuleSegment(st, i);
-        const auto [b0, b1] = model.capsuleSegment(st, j);
-        clearance =
-            std::min(clearance, segmentDistance(a0, a1, b0, b1) - caps[i].radius - caps[j].radius);
+      for (const auto& seg : segs) {
+        if (model.clearanceLowerBound(seg, i, j) >= options_.activeSetDistance) continue;
+        clearance = std::min(
+            clearance, segmentDistance(seg[i].first, seg[i].second, seg[j].first, seg[j].second) -
+                           caps[i].radius - caps[j].radius);
       }
       if (clearance < options_.activeSetDistance)
         near[{caps[i].linkIndex, caps[j].linkIndex}].push_back({clearance, {i, j}});

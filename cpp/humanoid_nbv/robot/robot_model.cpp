@@ -850,6 +850,22 @@ std::pair<Eigen::Vector3d, Eigen::Vector3d> RobotModel::capsuleSegment(const Rob
   return {t * c.a, t * c.b};
 }
 
+std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> RobotModel::capsuleSegments(
+    const RobotState& s) const {
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> out;
+  out.reserve(capsules_.size());
+  for (int c = 0; c < static_cast<int>(capsules_.size()); ++c) out.push_back(capsuleSegment(s, c));
+  return out;
+}
+
+double RobotModel::clearanceLowerBound(
+    const std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>>& seg, int i, int j) const {
+  const Eigen::Vector3d mi = 0.5 * (seg[i].first + seg[i].second);
+  const Eigen::Vector3d mj = 0.5 * (seg[j].first + seg[j].second);
+  return (mi - mj).norm() - 0.5 * (seg[i].second - seg[i].first).norm() -
+         0.5 * (seg[j].second - seg[j].first).norm() - capsules_[i].radius - capsules_[j].radius;
+}
+
 std::vector<Eigen::Vector3d> RobotModel::soleCorners(const RobotState& s, double inset) const {
   std::vector<Eigen::Vector3d> out;
   const double hx = 0.5 * frames_.soleLength - inset, hy = 0.5 * frames_.soleWidth - inset;

@@ -196,6 +196,13 @@ class RobotModel {
   /// Capsule endpoints in the world frame for one state.
   std::pair<Eigen::Vector3d, Eigen::Vector3d> capsuleSegment(const RobotState& state,
                                                              int capsule) const;
+  /// Every capsule's world segment for one state (capsule order).
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> capsuleSegments(
+      const RobotState& state) const;
+  /// A lower bound (m) on the clearance (distance − radii) of capsules i and j given their
+  /// world segments: from the spheres around the segments' midpoints; cheap broad phase.
+  double clearanceLowerBound(const std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>>& seg,
+                             int i, int j) const;
 
   /// Sole rectangle corners (world, m) for one state: 4 for the left sole then 4 for the right,
   /// each inset by `inset` (m) on every side.
