@@ -37,7 +37,9 @@
 #include "humanoid_nbv/core/use_guard.h"
 #include "humanoid_nbv/grid/ground_truth.h"
 #include "humanoid_nbv/grid/landmark.h"
+#include "humanoid_nbv/grid/observable_surface.h"
 #include "humanoid_nbv/grid/occupancy_grid.h"
+#include "humanoid_nbv/nbv/parallel_starts.h"
 #include "humanoid_nbv/nbv/parameters.h"
 #include "humanoid_nbv/nbv/search.h"
 #include "humanoid_nbv/nbv/start_patterns.h"
@@ -57,7 +59,7 @@ struct ModelingOptions {
   double resolution = 0.1;  ///< grid voxel size, m
   double roiMargin = 0.5;   ///< ROI = object bounds grown by this on every side (z from 0), m
   int landmarksPerView = 10;
-  double landmarkMinPixelsFraction = 0.5;  ///< pmin fraction (OccupancyGrid::pickLandmarks)
+  double landmarkMinPixelsFraction = 0.5;  ///< pmin fraction (LandmarkRequest)
   /// View budget (views sensed), ≥ 1: keeps the house run under 3 minutes on 2 cores.
   int maxViews = 120;
   /// Stop once this fraction of the OBSERVABLE surface voxels is occupied (in (0, 1]); when no
@@ -114,6 +116,12 @@ struct ModelingOptions {
   std::string planner = "nbv";
   int ringViews = 8;          ///< views per ring of "ring"/"ring2" (and the oracle's ring2 poses)
   int oracleCandidates = 32;  ///< candidate views the oracle scores per view (ring2 + random)
+  /// Worker processes of each NBV search (issue 20): its starts are spread over them, each with
+  /// its own GL context, and the result is the same for every count. 0 = one per core (the
+  /// default); 1 = no pool, the search runs in this process. The pool is the Python package's
+  /// (humanoid_nbv.pool.PlanningPool, attached by run_modeling through setStartExecutor): a
+  /// session used from C++ alone runs its searches in its own process whatever this says.
+  int workers = 0;
   std::uint64_t seed = 1;
   /// First camera pose. Empty: the default of defaultInitialPose().
   std::optional<CameraPose> initialPose;
@@ -205,40 +213,6 @@ struct ModelingEvent {
 };
 using ModelingCallback = std::function<void(const ModelingEvent&)>;
 
-/// Observable surface voxels (see computeObservableSurface).
-struct ObservableOptions {
-  double positionSpacing = 1.0;  ///< m, xy lattice of camera positions
-  int heights = 3;               ///< camera heights, evenly over [zMin, zMax] of the NBV
-  double reach = 10.0;  ///< m, positions within the ROI grown by this in x, y (≤ maxRange)
-  /// Target points per voxel: its centre, then the centres of its 8 octants (9 in all).
-  int pointsPerVoxel = 9;
-  static const OptionTable<ObservableOptions>& table();
-  void validate() const;
-};
-
-/// Definition (exact): a surface voxel of `truth` is OBSERVABLE when, for at least one camera
-/// position c of the lattice below, the sensor ray from c to one of the voxel's target points
-/// (its centre or the centre of one of its octants) has its first hit in the scene (object,
-/// occluding obstacles, ground; RayCaster) inside that voxel, with
-///   - c on the xy lattice of spacing `positionSpacing` (aligned on the ROI's centre) over the
-///     ROI grown by `reach`, at `heights` heights spread evenly over [zMin, zMax];
-///   - c in free space: its distance to the nearest voxel intersected by the object (the
-///     truth's intersected mask; outside the ROI an upper bound) and to every occluding or
-///     non-occluding obstacle box at least d_min, and not inside the object's closed surface
-///     (ground truth exterior, or outside the ROI);
-///   - the hit's depth along the ray within [minRange, maxRange] of the stereo camera;
-///   - the ray's elevation (positive down) within [pitchMin − vfov/2, pitchMax + vfov/2]: some
-///     camera pitch in the NBV range puts it inside the image (the yaw is free, the roll 0).
-/// It is the set of voxels that a camera satisfying the NBV's constraints (eq. 1-4) could mark
-/// occupied; the robot's reachability is not checked. Returns a C-order mask over the truth's
-/// lattice (nx·ny·nz, 0/1). Cost: one ray per (position, unresolved voxel, target point);
-/// voxels resolved by an earlier position are not cast again.
-std::vector<std::uint8_t> computeObservableSurface(const Scene& scene,
-                                                   const SurfaceGroundTruth& truth,
-                                                   const StereoCamera& camera,
-                                                   const NbvParameters& nbv,
-                                                   const ObservableOptions& options = {});
-
 /// Thread model: one thread at a time. step(), run(), restore(), restoreFromFile() and
 /// setObservableMask() hold its UseGuard exclusively (a second thread calling any of them, or
 /// saveGrid() / gridCopy(), meanwhile gets std::logic_error); its callback may use the session
@@ -311,6 +285,11 @@ class ModelingSession {
   /// Why backend "auto" did not use GL, and what it used instead ("" when it did, or for any
   /// other backend): the GL→ray-cast fallback is explicit, never silent.
   const std::string& backendFallback() const { return backendFallback_; }
+  /// Where the starts of each NBV search run (nbv/parallel_starts.h; e.g. the Python worker
+  /// pool of ModelingOptions.workers): null (the default) runs them in this process. The
+  /// result is the same either way.
+  void setStartExecutor(std::shared_ptr<StartExecutor> executor);
+  const std::shared_ptr<StartExecutor>& startExecutor() const { return executor_; }
 
  private:
   Scene scene_;
@@ -328,7 +307,8 @@ class ModelingSession {
   std::string backendUsed_;
   std::vector<WorldStart> starts_;  ///< the object-centred start pattern (nbv/start_patterns.h)
   std::string backendFallback_;
-  UseGuard use_{"ModelingSession"};  // step / restore exclusive; saveGrid / gridCopy shared
+  std::shared_ptr<StartExecutor> executor_;  ///< null: the NBV starts run in this process
+  UseGuard use_{"ModelingSession"};          // step / restore exclusive; saveGrid / gridCopy shared
 };
 
 }  // namespace hnbv
