@@ -214,6 +214,12 @@ Jacobian convention). Frames are links, named or by index.)doc")
           },
           py::arg("frame"), "Parent frame index (-1 for the root); ValueError out of range.")
       .def(
+          "body_frame",
+          [](const RobotModel& m, const FrameRef& f) { return m.bodyFrame(frameOf(m, f)); },
+          py::arg("frame"),
+          "Frame index of the rigid body a frame belongs to (nearest link at or above it with a "
+          "movable parent joint, or the root).")
+      .def(
           "frame_support",
           [](const RobotModel& r, const FrameRef& frame) {
             return r.frameSupport(frameOf(r, frame));

@@ -82,18 +82,12 @@ def checked_capsule_pairs(model) -> np.ndarray:
     the pairs its selection checks *and* those it drops as never in contact over its random
     samples, so that the check does not depend on that selection."""
     caps = model.capsules
-    ids: dict[tuple, int] = {}
-    body = np.array(
-        [ids.setdefault(tuple(model.frame_support(c.link_index)), len(ids)) for c in caps],
-        dtype=int,
-    )
-    allowed = np.zeros((len(ids), len(ids)), dtype=bool)
+    body = np.array([model.body_frame(c.link_index) for c in caps], dtype=int)
+    allowed = np.zeros((len(model.link_names),) * 2, dtype=bool)
     for r in model.self_collision_report:
         if r.reason in ("checked", "never"):
-            a = ids.get(tuple(model.frame_support(model.frame_index(r.link_a))))
-            b = ids.get(tuple(model.frame_support(model.frame_index(r.link_b))))
-            if a is not None and b is not None:
-                allowed[a, b] = allowed[b, a] = True
+            a, b = model.frame_index(r.link_a), model.frame_index(r.link_b)
+            allowed[a, b] = allowed[b, a] = True
     mask = np.triu(allowed[body][:, body], 1)
     return np.argwhere(mask).astype(int).reshape(-1, 2)
 

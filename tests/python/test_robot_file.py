@@ -185,3 +185,32 @@ def test_mesh_checker_uses_the_real_meshes_and_soles() -> None:
     for joint in ("leg_left_3_joint", "leg_right_3_joint"):
         leaning[model.joint_index(joint)] -= 0.6
     assert any("outside the feet" in f for f in checker.check(leaning))
+
+
+def test_first_view_sees_the_object_when_the_camera_is_mounted_looking_down(tmp_path) -> None:
+    """The HRP-2-like robot with its neck pitched fully down (0.785 rad) would see only the
+    floor from the default first posture; the session starts from a posture looking at the
+    object's centre instead (issue 12, item 5)."""
+    from humanoid_nbv import config as hconfig
+    from humanoid_nbv import modeling
+
+    path = _write(tmp_path, GOOD + "[robot.joints]\nneck_pitch = 0.785398\n")
+    cfg = modeling.RunConfig(scene="small", seed=3, pictures=False, robot_urdf=str(path))
+    session = hconfig.build_session(cfg)
+    model = robot.load_robot(path)
+    scene = hconfig.make_scene(cfg.scene, cfg.obstacles)
+    camera = cfg.options("camera")
+    lo, hi = np.asarray(scene.object_bounds()[0]), np.asarray(scene.object_bounds()[1])
+    centre = 0.5 * (lo + hi)
+    half = 0.5 * np.radians(
+        min(camera.intrinsics.horizontal_fov_deg(), camera.intrinsics.vertical_fov_deg())
+    )
+
+    def angle(q) -> float:
+        pose = model.camera_pose(np.asarray(q))
+        d = centre - np.asarray(pose.position)
+        return float(np.arccos(np.clip(d @ pose.view_direction() / np.linalg.norm(d), -1, 1)))
+
+    default = session.default_initial_posture(scene, model, camera, cfg.options("nbv"))
+    assert angle(default) > half  # the default posture looks past the object
+    assert angle(session.state.next_q) <= half + 1e-6

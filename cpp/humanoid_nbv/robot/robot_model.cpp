@@ -563,10 +563,7 @@ void RobotModel::choosePairs(const std::string& sourceName) {
   (void)sourceName;
   // Rigid bodies: a link belongs to the nearest link at or above it that carries a movable
   // joint (or the root).
-  auto body = [&](int link) {
-    while (links_[link].joint < 0 && links_[link].parent >= 0) link = links_[link].parent;
-    return link;
-  };
+  auto body = [&](int link) { return bodyFrame(link); };
   std::map<int, std::vector<int>> capsulesOf;  // body → capsule indices
   for (int c = 0; c < static_cast<int>(capsules_.size()); ++c)
     capsulesOf[body(capsules_[c].linkIndex)].push_back(c);
@@ -682,6 +679,13 @@ int RobotModel::jointIndex(const std::string& joint) const {
                  ? concat(" (it is a mimic joint of '", mimics_.at(joint).master, "')")
                  : std::string());
   return 6 + static_cast<int>(it - jointNames_.begin());
+}
+
+int RobotModel::bodyFrame(int frame) const {
+  requireArg(frame >= 0 && frame < static_cast<int>(links_.size()), "frame index ", frame,
+             " out of range");
+  while (links_[frame].joint < 0 && links_[frame].parent >= 0) frame = links_[frame].parent;
+  return frame;
 }
 
 bool RobotModel::hasFrame(const std::string& frame) const { return linkIndex_.count(frame) > 0; }

@@ -157,6 +157,10 @@ class RobotModel {
   int rightSoleFrame() const { return rightSoleFrame_; }
   /// Parent frame index (-1 for the root).
   int parentFrame(int frame) const { return links_[frame].parent; }
+  /// The rigid body a frame belongs to: the nearest link at or above it whose parent joint is
+  /// movable, or the root (the link named in selfCollisionReport). Throws std::invalid_argument
+  /// for an index out of range.
+  int bodyFrame(int frame) const;
 
   /// Half-sitting reference posture (nq,), base at x = y = 0, yaw 0, soles on z = 0.
   const Eigen::VectorXd& halfSitting() const { return reference_; }

@@ -151,7 +151,9 @@ TEST(MeshBounds, UrdfMeshCapsuleEnclosesTheScaledMesh) {
     std::ofstream urdf(dir / "urdf/robot.urdf");
     urdf << urdfWithMesh("package://pkg/meshes/box.stl", "2 1 1");
   }
-  RobotModel model = RobotModel::fromUrdfFile((dir / "urdf/robot.urdf").string());
+  RobotFrames one;
+  one.maxCapsulesPerMesh = 1;  // one fitCapsule per mesh
+  RobotModel model = RobotModel::fromUrdfFile((dir / "urdf/robot.urdf").string(), one);
   ASSERT_EQ(model.capsules().size(), 1u);
   const Capsule& c = model.capsules()[0];
   for (const auto& corner : kCorners) {
@@ -165,13 +167,21 @@ TEST(MeshBounds, UrdfMeshCapsuleEnclosesTheScaledMesh) {
   EXPECT_NEAR(c.a.y(), 0.02, 1e-6);
   EXPECT_NEAR(c.radius, std::hypot(0.1, 0.04), 1e-6);
   EXPECT_NEAR(std::abs(c.b.z() - c.a.z()), 0.4, 1e-4);  // the corners lie on the radius
+  // By default the mesh gets several capsules; together they enclose it.
+  const RobotModel split = RobotModel::fromUrdfFile((dir / "urdf/robot.urdf").string());
+  EXPECT_GT(split.capsules().size(), 1u);
+  EXPECT_LE(split.capsules().size(), 8u);
+  for (const auto& corner : kCorners) {
+    const Eigen::Vector3d p(2 * corner[0], corner[1], corner[2] + 0.1);
+    EXPECT_LE(capsuleSetExcess(split.capsules(), {p}), 1e-9) << p.transpose();
+  }
 
   // Relative filenames resolve against the URDF's folder.
   {
     std::ofstream urdf(dir / "relative.urdf");
     urdf << urdfWithMesh("meshes/box.stl", "1 1 1");
   }
-  EXPECT_EQ(RobotModel::fromUrdfFile((dir / "relative.urdf").string()).capsules().size(), 1u);
+  EXPECT_EQ(RobotModel::fromUrdfFile((dir / "relative.urdf").string(), one).capsules().size(), 1u);
 
   // A missing mesh names the link and the file; explicit capsules make the file unnecessary.
   {
@@ -300,12 +310,13 @@ TEST(CapsuleFit, SetEnclosesTheSolidAndFitsTighter) {
   ASSERT_EQ(again.size(), set.size());
   for (std::size_t i = 0; i < set.size(); ++i) EXPECT_EQ(again[i].a, set[i].a);
 
-  // A round bar (a 32-gon prism, radius 0.03, length 0.6): already within tolerance.
+  // A thin round bar (a 32-gon prism, radius 0.005, length 0.6): its capsule reaches one
+  // radius past each flat end, within the tolerance: one piece.
   std::vector<Eigen::Vector3d> bar;
   std::vector<std::vector<int>> barFaces;
   for (int i = 0; i < 32; ++i)
     for (double z : {0.0, 0.6})
-      bar.emplace_back(0.03 * std::cos(i * kPi / 16), 0.03 * std::sin(i * kPi / 16), z);
+      bar.emplace_back(0.005 * std::cos(i * kPi / 16), 0.005 * std::sin(i * kPi / 16), z);
   for (int i = 0; i < 32; ++i) {
     const int j = (i + 1) % 32;
     barFaces.push_back({2 * i, 2 * j, 2 * j + 1, 2 * i + 1});
