@@ -241,11 +241,14 @@ def test_capsule_sets_enclose_every_face_and_fit_the_half_sitting(name: str) -> 
     default = [r for r in model.self_collision_report if r.reason == "default"]
     assert len(default) <= 10, default  # of ~570 body pairs
     if name == "talos":
-        thighs = [(i, j) for i, c in enumerate(caps) for j, d in enumerate(caps)
-                  if c.link == "leg_left_3_link" and d.link == "leg_right_3_link"]
+        thighs = [
+            (i, j)
+            for i, c in enumerate(caps)
+            for j, d in enumerate(caps)
+            if c.link == "leg_left_3_link" and d.link == "leg_right_3_link"
+        ]
         worst = min(
-            pt._segment_distance(seg[i, 0], seg[i, 1], seg[j, 0], seg[j, 1])
-            - radii[i] - radii[j]
+            pt._segment_distance(seg[i, 0], seg[i, 1], seg[j, 0], seg[j, 1]) - radii[i] - radii[j]
             for i, j in thighs
         )
         assert worst > -0.03  # one capsule per mesh: −0.153 m

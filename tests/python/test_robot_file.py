@@ -203,7 +203,7 @@ def test_first_view_sees_the_object_when_the_camera_is_mounted_looking_down(tmp_
     lo, hi = np.asarray(scene.object_bounds()[0]), np.asarray(scene.object_bounds()[1])
     centre = 0.5 * (lo + hi)
     half = 0.5 * np.radians(
-        min(camera.intrinsics.horizontal_fov_deg(), camera.intrinsics.vertical_fov_deg())
+        min(camera.intrinsics.horizontal_fov_deg, camera.intrinsics.vertical_fov_deg)
     )
 
     def angle(q) -> float:

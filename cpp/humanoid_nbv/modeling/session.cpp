@@ -20,15 +20,23 @@ namespace hnbv {
 
 namespace {
 
-/// Whether `point` (world, m) lies within the camera's field of view (half the smaller of the
-/// two angles about the optical axis) and range from `pose`.
-bool seesPoint(const StereoCamera& camera, const CameraPose& pose, const Eigen::Vector3d& point) {
-  const Eigen::Vector3d d = point - pose.position();
-  if (d.norm() < 1e-9 || d.norm() > camera.maxRange) return false;
-  const double half =
-      0.5 * std::min(camera.intrinsics.horizontalFovDeg(), camera.intrinsics.verticalFovDeg()) *
-      kPi / 180.0;
-  return std::acos(std::clamp(d.normalized().dot(pose.viewDirection()), -1.0, 1.0)) <= half;
+/// Whether the camera's optical axis from `pose` meets the box within the camera's range
+/// (slab test): the centre of the image sees the object.
+bool axisMeetsBox(const StereoCamera& camera, const CameraPose& pose,
+                  const Eigen::AlignedBox3d& box) {
+  const Eigen::Vector3d o = pose.position(), v = pose.viewDirection();
+  double t0 = 0.0, t1 = camera.maxRange;
+  for (int k = 0; k < 3; ++k) {
+    if (std::abs(v[k]) < 1e-12) {
+      if (o[k] < box.min()[k] || o[k] > box.max()[k]) return false;
+      continue;
+    }
+    double a = (box.min()[k] - o[k]) / v[k], b = (box.max()[k] - o[k]) / v[k];
+    if (a > b) std::swap(a, b);
+    t0 = std::max(t0, a);
+    t1 = std::min(t1, b);
+  }
+  return t0 <= t1;
 }
 
 using Clock = SteadyClock;
@@ -181,11 +189,11 @@ ModelingSession::ModelingSession(const Scene& scene, const RobotModel& robot,
   } else {
     state_.nextQ = defaultInitialPosture(scene_, robot_, camera_, nbv_);
     state_.nextDesired = robot_.cameraPose(state_.nextQ);
-    // A robot whose camera does not see the object from there (a head mounted looking down,
-    // a camera above the object): the same place, looking at the object's centre (pitch
-    // within the NBV range, height within [z_min, z_max]), if the robot reaches it.
+    // A robot whose camera's optical axis misses the object from there (a head mounted looking
+    // down, a camera above a small object): the same place, looking at the object's centre
+    // (pitch within the NBV range, height within [z_min, z_max]), if the robot reaches it.
     const Eigen::Vector3d centre = scene_.objectBounds().center();
-    if (!seesPoint(camera_, state_.nextDesired, centre)) {
+    if (!axisMeetsBox(camera_, state_.nextDesired, scene_.objectBounds())) {
       Eigen::Vector3d c = state_.nextDesired.position();
       c.z() = std::clamp(c.z(), nbv_.zMin, nbv_.zMax);
       const Eigen::Vector3d d = centre - c;

@@ -230,9 +230,9 @@ class ModelingSession {
   /// standing on the object's front side (−y), facing +y, its camera on the object's centre
   /// line x at distance max(2·d_min, min(0.6·maxRange, fit)) from the object's −y face, with
   /// `fit` the distance at which the object's width fills the horizontal field of view. Returns
-  /// the posture q; the camera pose is robot.cameraPose(q). A session whose camera would not
-  /// see the object's centre from it (outside half the smaller field of view, or beyond the
-  /// range) starts instead from the posture generator's solution for the same camera position
+  /// the posture q; the camera pose is robot.cameraPose(q). A session whose camera's optical
+  /// axis would miss the object's bounding box from it (or meet it beyond the stereo range)
+  /// starts instead from the posture generator's solution for the same camera position
   /// (height clamped to [z_min, z_max]) looking at the centre (pitch clamped to the NBV range),
   /// when the robot reaches it.
   static Eigen::VectorXd defaultInitialPosture(const Scene& scene, const RobotModel& robot,

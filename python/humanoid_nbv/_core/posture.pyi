@@ -15,7 +15,7 @@ class PostureOptions:
     """
     Settings of the whole-body posture generator (Ipopt): tolerances, stance limits, margins and solver budget.
     
-    PostureOptions(**fields): every field by keyword (validated); fields: position_tolerance, orientation_tolerance, support_margin, min_foot_separation, max_foot_separation, max_foot_stride, max_foot_yaw, self_collision_margin, environment_margin, max_base_tilt, tilt_weight, max_iterations, time_limit, solver_tolerance, hessian, constraint_tolerance, active_set_distance, max_active_set_passes. to_dict()/from_dict(), to_toml()/from_toml() and pickling round-trip every field; see docs/configuration.md (section [posture]).
+    PostureOptions(**fields): every field by keyword (validated); fields: position_tolerance, orientation_tolerance, support_margin, min_foot_separation, max_foot_separation, max_foot_stride, max_foot_yaw, self_collision_margin, environment_margin, max_base_tilt, tilt_weight, max_iterations, time_limit, solver_tolerance, hessian, constraint_tolerance, active_set_distance, max_active_set_passes, active_pairs_per_link_pair. to_dict()/from_dict(), to_toml()/from_toml() and pickling round-trip every field; see docs/configuration.md (section [posture]).
     """
     class Hessian:
         """
@@ -109,6 +109,14 @@ class PostureOptions:
         """
         Raises ValueError naming the first bad field.
         """
+    @property
+    def active_pairs_per_link_pair(self) -> int:
+        """
+        At most this many capsule pairs (the closest) of one pair of links in the active set; 0: no limit. Range: ≥ 0. Default: 2.
+        """
+    @active_pairs_per_link_pair.setter
+    def active_pairs_per_link_pair(self, arg1: typing.Any) -> None:
+        ...
     @property
     def active_set_distance(self) -> float:
         """

@@ -12,7 +12,7 @@ import humanoid_nbv._core.core
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['Capsule', 'CollisionPairReason', 'Mimic', 'RobotFrames', 'RobotModel', 'bounding_box_capsule', 'capsule_excess', 'capsule_volume', 'fit_capsule', 'mesh_vertices', 'resolve_mesh_filename']
+__all__: list[str] = ['Capsule', 'CollisionPairReason', 'Mimic', 'RobotFrames', 'RobotModel', 'bounding_box_capsule', 'capsule_excess', 'capsule_set_excess', 'capsule_volume', 'fit_capsule', 'fit_capsules', 'mesh_faces', 'mesh_vertices', 'resolve_mesh_filename']
 class Capsule:
     """
     Points within `radius` (m) of segment [a, b] (link frame, m).
@@ -77,6 +77,22 @@ class RobotFrames:
         """
     @camera_convention.setter
     def camera_convention(self, arg0: str) -> None:
+        ...
+    @property
+    def capsule_tolerance(self) -> float:
+        """
+        m: a mesh is split while a capsule reaches more than this beyond its piece
+        """
+    @capsule_tolerance.setter
+    def capsule_tolerance(self, arg0: float) -> None:
+        ...
+    @property
+    def max_capsules_per_mesh(self) -> int:
+        """
+        mesh capsules: at most this many per collision mesh (1: one fit_capsule)
+        """
+    @max_capsules_per_mesh.setter
+    def max_capsules_per_mesh(self, arg0: int) -> None:
         ...
     @property
     def package_directories(self) -> list[str]:
@@ -175,6 +191,10 @@ class RobotModel:
         """
     def __repr__(self) -> str:
         ...
+    def body_frame(self, frame: int | str) -> int:
+        """
+        Frame index of the rigid body a frame belongs to (nearest link at or above it with a movable parent joint, or the root).
+        """
     def camera_pose(self, q: numpy.typing.ArrayLike) -> humanoid_nbv._core.core.CameraPose:
         """
         Achieved CameraPose of the camera frame at q.
@@ -297,6 +317,10 @@ def capsule_excess(capsule: Capsule, points: numpy.typing.ArrayLike) -> float:
     """
     Largest distance (m) by which a point lies outside the capsule (<= 0: all enclosed).
     """
+def capsule_set_excess(capsules: list[Capsule], points: numpy.typing.ArrayLike) -> float:
+    """
+    Largest distance (m) by which a point lies outside every capsule (<= 0: each point is in one).
+    """
 def capsule_volume(capsule: Capsule) -> float:
     """
     m³
@@ -304,6 +328,14 @@ def capsule_volume(capsule: Capsule) -> float:
 def fit_capsule(points: numpy.typing.ArrayLike) -> Capsule:
     """
     Tight capsule enclosing points (N, 3), m: least volume along the principal axes (capsule_fit.h). `link` is left empty.
+    """
+def fit_capsules(vertices: numpy.typing.ArrayLike, faces: list[list[int]], max_pieces: int = 8, tolerance: float = 0.01) -> list[Capsule]:
+    """
+    Capsules whose union encloses the surface (vertices (N, 3), faces: index lists) and the solid it bounds, split while a capsule reaches more than `tolerance` (m) beyond its piece, at most max_pieces (capsule_fit.h).
+    """
+def mesh_faces(path: str) -> list[list[int]]:
+    """
+    Faces of a mesh file, index lists into mesh_vertices(path) (same errors).
     """
 def mesh_vertices(path: str) -> numpy.typing.NDArray[numpy.float64]:
     """

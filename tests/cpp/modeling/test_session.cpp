@@ -56,12 +56,17 @@ TEST(ModelingSession, LoopInvariantsOnTheSmallScene) {
   Fixture fx;
   ModelingSession s = fx.make();
   const CameraPose first = s.state().nextPose;
-  // The default first pose: in front (-y) of the object, looking along +y, at the half-sitting
-  // camera height.
+  // The default first pose: in front (-y) of the object, looking along +y. The half-sitting
+  // camera's axis (1.39 m, level) passes over the small object (1.03 m high), so the session
+  // looks at the object's centre from the same place, its height clamped to the fitted z_max.
   EXPECT_LT(first.position().y(), fx.scene.objectBounds().min().y());
-  EXPECT_NEAR(wrapAngle(first.yaw() - M_PI / 2), 0.0, 1e-9);
-  EXPECT_NEAR(first.position().z(), fx.robot.cameraPose(fx.robot.halfSitting()).position().z(),
-              1e-9);
+  EXPECT_NEAR(wrapAngle(first.yaw() - M_PI / 2), 0.0, 2e-3);  // within the 0.1° tolerance
+  EXPECT_LE(first.position().z(), fx.robot.cameraPose(fx.robot.halfSitting()).position().z());
+  const Eigen::Vector3d toCentre =
+      (fx.scene.objectBounds().center() - first.position()).normalized();
+  const double halfFov =
+      0.5 * fx.camera.intrinsics.verticalFovDeg() * M_PI / 180.0;  // the smaller one
+  EXPECT_LT(std::acos(toCentre.dot(first.viewDirection())), halfFov + 1e-3);
 
   std::vector<ViewRecord> records = s.run();
   ASSERT_FALSE(records.empty());
