@@ -207,7 +207,9 @@ ModelingSession::ModelingSession(const Scene& scene, const RobotModel& robot,
       const double pitch =
           std::clamp(std::atan2(-d.z(), d.head<2>().norm()), nbv_.pitchMin, nbv_.pitchMax);
       const CameraPose aimed(c, Eigen::Vector3d(0.0, pitch, std::atan2(d.y(), d.x())));
-      const PostureResult res = posture_->solve(aimed);
+      // In free space, as the default posture is placed: the first view does not depend on
+      // obstacles the robot has not seen.
+      const PostureResult res = PostureGenerator(robot_, posture).solve(aimed);
       if (res.success) {
         state_.nextQ = res.q;
         state_.nextDesired = aimed;

@@ -240,7 +240,8 @@ class ModelingSession {
   /// axis would miss the object's bounding box from it (or meet it beyond the stereo range)
   /// starts instead from the posture generator's solution for the same camera position
   /// (height clamped to [z_min, z_max]) looking at the centre (pitch clamped to the NBV range),
-  /// when the robot reaches it.
+  /// when the robot reaches it in free space (as the default posture, obstacles are not
+  /// considered for the first view).
   static Eigen::VectorXd defaultInitialPosture(const Scene& scene, const RobotModel& robot,
                                                const StereoCamera& camera,
                                                const NbvParameters& nbv);

@@ -85,7 +85,7 @@ struct PostureOptions {
   /// Of one pair of links (a link may carry several capsules, one per piece of its mesh), at
   /// most this many capsule pairs enter the active set: the closest ones; a violated one left
   /// out joins in the next pass. 0: no limit.
-  int activePairsPerLinkPair = 2;
+  int activePairsPerLinkPair = 1;
 
   /// The field table (core/options.h); defaults are the member initialisers above.
   static const OptionTable<PostureOptions>& table();
