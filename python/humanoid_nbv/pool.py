@@ -103,6 +103,7 @@ class _Worker:
         parent_sock, child_sock = socket.socketpair()
         package_root = str(Path(__file__).resolve().parent.parent)
         env = dict(os.environ)
+        env.setdefault("LP_NUM_THREADS", "0")  # the package's worker: llvmpipe on its own thread
         env["PYTHONPATH"] = os.pathsep.join(
             [package_root] + [p for p in env.get("PYTHONPATH", "").split(os.pathsep) if p]
         )

@@ -4,6 +4,7 @@
 #include <atomic>
 #include <cctype>
 #include <cstdlib>
+#include <cstring>
 #include <mutex>
 #include <stdexcept>
 
@@ -30,17 +31,13 @@ std::string lower(std::string s) {
   return s;
 }
 
-/// HNBV_GL_DISABLE="osmesa,egl" makes the listed backends fail to start, as on a machine
-/// without them (used by the tests of the "no GL" error path).
-bool disabledByEnv(GLBackend backend) {
-  const char* env = std::getenv("HNBV_GL_DISABLE");
-  if (!env) return false;
-  return lower(env).find(toString(backend)) != std::string::npos;
-}
+std::mutex gDisabledMutex;
+std::string gDisabled[2];  // why each backend is switched off ("" = usable), by GLBackend
 
-/// llvmpipe's rasteriser threads cost more than they give at 160×120 and steal the core that a
-/// second worker process would use: one thread per context unless the user chose otherwise.
-void defaultLlvmpipeThreads() { setenv("LP_NUM_THREADS", "0", /*overwrite=*/0); }
+std::string disabledReason(GLBackend backend) {
+  std::lock_guard<std::mutex> lock(gDisabledMutex);
+  return gDisabled[static_cast<int>(backend)];
+}
 
 template <typename Loader>
 void loadFunctions(GLFunctions& gl, Loader load, const char* loaderName) {
@@ -102,8 +99,9 @@ std::string eglError() {
   return concat(eglErrorName(e), " (0x", std::hex, e, ")");
 }
 
-/// Surfaceless Mesa platform first (llvmpipe or Mesa's GPU drivers), then the EGL devices
-/// (EGL_EXT_platform_device: NVIDIA's driver), then the default display.
+/// A hardware EGL device first (EGL_EXT_platform_device: NVIDIA's driver, Mesa's DRM devices),
+/// then the surfaceless Mesa platform (llvmpipe or Mesa's GPU drivers), then Mesa's software
+/// device, then the default display.
 EGLDisplay acquireEglDisplay(std::string& why) {
   std::lock_guard<std::mutex> lock(gEglMutex);
   if (gEglDisplay != EGL_NO_DISPLAY) {
@@ -128,21 +126,33 @@ EGLDisplay acquireEglDisplay(std::string& why) {
     gEglPlatform = name;
     return true;
   };
+  auto queryDeviceString = reinterpret_cast<PFNEGLQUERYDEVICESTRINGEXTPROC>(
+      eglGetProcAddress("eglQueryDeviceStringEXT"));
   bool ok = false;
   if (getPlatformDisplay) {
-    ok = tryDisplay(getPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr),
-                    "EGL_PLATFORM_SURFACELESS_MESA");
-    if (!ok && queryDevices) {
-      EGLDeviceEXT devices[16];
-      EGLint n = 0;
-      if (queryDevices(16, devices, &n)) {
-        for (EGLint i = 0; i < n && !ok; ++i)
-          ok = tryDisplay(getPlatformDisplay(EGL_PLATFORM_DEVICE_EXT, devices[i], nullptr),
-                          concat("EGL_PLATFORM_DEVICE_EXT device ", i));
-      } else {
-        why += concat("eglQueryDevicesEXT failed (", eglError(), "); ");
-      }
-    }
+    EGLDeviceEXT devices[16];
+    EGLint n = 0;
+    const bool listed = queryDevices && queryDevices(16, devices, &n);
+    if (queryDevices && !listed) why += concat("eglQueryDevicesEXT failed (", eglError(), "); ");
+    // A GPU first (issue 20): the EGL devices that are not Mesa's software renderer
+    // (EGL_MESA_device_software: llvmpipe), in the driver's order; then the surfaceless Mesa
+    // platform (llvmpipe or Mesa's GPU drivers), then any device.
+    auto software = [&](EGLDeviceEXT d) {
+      const char* ext = queryDeviceString ? queryDeviceString(d, EGL_EXTENSIONS) : nullptr;
+      return ext != nullptr && std::strstr(ext, "EGL_MESA_device_software") != nullptr;
+    };
+    for (EGLint i = 0; listed && i < n && !ok; ++i)
+      if (!software(devices[i]))
+        ok = tryDisplay(getPlatformDisplay(EGL_PLATFORM_DEVICE_EXT, devices[i], nullptr),
+                        concat("EGL_PLATFORM_DEVICE_EXT device ", i));
+    if (!ok)
+      ok = tryDisplay(
+          getPlatformDisplay(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr),
+          "EGL_PLATFORM_SURFACELESS_MESA");
+    for (EGLint i = 0; listed && i < n && !ok; ++i)
+      if (software(devices[i]))
+        ok = tryDisplay(getPlatformDisplay(EGL_PLATFORM_DEVICE_EXT, devices[i], nullptr),
+                        concat("EGL_PLATFORM_DEVICE_EXT device ", i, " (software)"));
   } else {
     why += "eglGetPlatformDisplayEXT unavailable; ";
   }
@@ -181,6 +191,18 @@ bool isGLBackendCompiled(GLBackend backend) {
   return false;
 }
 
+void disableGLBackend(GLBackend backend, const std::string& why) {
+  std::lock_guard<std::mutex> lock(gDisabledMutex);
+  gDisabled[static_cast<int>(backend)] = why.empty() ? "switched off (disableGLBackend)" : why;
+}
+
+void enableGLBackend(GLBackend backend) {
+  std::lock_guard<std::mutex> lock(gDisabledMutex);
+  gDisabled[static_cast<int>(backend)].clear();
+}
+
+std::string glBackendDisabledReason(GLBackend backend) { return disabledReason(backend); }
+
 GLBackend defaultGLBackend() {
   const char* env = std::getenv("HNBV_GL");
   if (env && *env) {
@@ -192,11 +214,11 @@ GLBackend defaultGLBackend() {
     }
   }
   // Probe once per process (a 1×1 OSMesa context costs about a millisecond); only a success is
-  // remembered, and only while HNBV_GL_DISABLE does not exclude it.
+  // remembered, and only while disableGLBackend has not switched it off.
   static std::mutex mutex;
   static int cached = -1;
   std::lock_guard<std::mutex> lock(mutex);
-  if (cached >= 0 && !disabledByEnv(static_cast<GLBackend>(cached)))
+  if (cached >= 0 && disabledReason(static_cast<GLBackend>(cached)).empty())
     return static_cast<GLBackend>(cached);
   std::string why;
   for (GLBackend b : {GLBackend::OSMesa, GLBackend::EGL}) {
@@ -261,9 +283,8 @@ GLContext::GLContext(GLBackend backend, int width, int height)
         concat(name,
                " backend not compiled in (its development package was not found when "
                "humanoid_nbv was built)"));
-  if (disabledByEnv(backend))
-    throw std::runtime_error(concat(name, " disabled by the environment variable HNBV_GL_DISABLE"));
-  defaultLlvmpipeThreads();
+  if (const std::string why = disabledReason(backend); !why.empty())
+    throw std::runtime_error(concat(name, " disabled: ", why));
   pixels_.assign(static_cast<std::size_t>(width) * height, 0u);
 
   if (backend == GLBackend::OSMesa) {
