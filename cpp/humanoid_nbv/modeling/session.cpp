@@ -198,21 +198,28 @@ ModelingSession::ModelingSession(const Scene& scene, const RobotModel& robot,
     state_.nextDesired = robot_.cameraPose(state_.nextQ);
     // A robot whose camera's optical axis misses the object from there (a head mounted looking
     // down, a camera above a small object): the same place, looking at the object's centre
-    // (pitch within the NBV range, height within [z_min, z_max]), if the robot reaches it.
-    const Eigen::Vector3d centre = scene_.objectBounds().center();
-    if (!axisMeetsBox(camera_, state_.nextDesired, scene_.objectBounds())) {
-      Eigen::Vector3d c = state_.nextDesired.position();
+    // (pitch within the NBV range, height within [z_min, z_max]). And a reference posture that
+    // breaks the generator's own constraints (TALOS's SRDF half-sitting tilts its soles by
+    // 0.1°; its capsules are within the self-collision margin): the generator's posture for
+    // that camera pose. Solved in free space, as the default posture is placed: the first view
+    // does not depend on obstacles the robot has not seen; kept only if the robot reaches it.
+    const PostureGenerator freeSpace(robot_, posture);
+    CameraPose goal = state_.nextDesired;
+    const bool aim = !axisMeetsBox(camera_, goal, scene_.objectBounds());
+    if (aim) {
+      const Eigen::Vector3d centre = scene_.objectBounds().center();
+      Eigen::Vector3d c = goal.position();
       c.z() = std::clamp(c.z(), nbv_.zMin, nbv_.zMax);
       const Eigen::Vector3d d = centre - c;
       const double pitch =
           std::clamp(std::atan2(-d.z(), d.head<2>().norm()), nbv_.pitchMin, nbv_.pitchMax);
-      const CameraPose aimed(c, Eigen::Vector3d(0.0, pitch, std::atan2(d.y(), d.x())));
-      // In free space, as the default posture is placed: the first view does not depend on
-      // obstacles the robot has not seen.
-      const PostureResult res = PostureGenerator(robot_, posture).solve(aimed);
+      goal = CameraPose(c, Eigen::Vector3d(0.0, pitch, std::atan2(d.y(), d.x())));
+    }
+    if (aim || !freeSpace.feasible(freeSpace.residuals(goal, state_.nextQ))) {
+      const PostureResult res = freeSpace.solve(goal);
       if (res.success) {
         state_.nextQ = res.q;
-        state_.nextDesired = aimed;
+        state_.nextDesired = goal;
       }
     }
   }

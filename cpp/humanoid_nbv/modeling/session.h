@@ -244,7 +244,9 @@ class ModelingSession {
   /// starts instead from the posture generator's solution for the same camera position
   /// (height clamped to [z_min, z_max]) looking at the centre (pitch clamped to the NBV range),
   /// when the robot reaches it in free space (as the default posture, obstacles are not
-  /// considered for the first view).
+  /// considered for the first view); a default posture that breaks the generator's own
+  /// constraints (residuals: soles not flat, capsules within the margin) is likewise replaced
+  /// by the generator's posture for its camera pose.
   static Eigen::VectorXd defaultInitialPosture(const Scene& scene, const RobotModel& robot,
                                                const StereoCamera& camera,
                                                const NbvParameters& nbv);
