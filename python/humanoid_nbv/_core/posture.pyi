@@ -112,7 +112,7 @@ class PostureOptions:
     @property
     def active_pairs_per_link_pair(self) -> int:
         """
-        At most this many capsule pairs (the closest) of one pair of links in the active set; 0: no limit. Range: ≥ 0. Default: 2.
+        At most this many capsule pairs (the closest) of one pair of links in the active set; 0: no limit. Range: ≥ 0. Default: 1.
         """
     @active_pairs_per_link_pair.setter
     def active_pairs_per_link_pair(self, arg1: typing.Any) -> None:
