@@ -228,6 +228,7 @@ def run_robot_file(path: Path, count: int, seed: int) -> None:
     if postures:
         meshes = mesh_checker(path, model)
         results["half_sitting_mesh_check"] = meshes.check(model.half_sitting())
+        results["mesh_pairs_overlapping_at_half_sitting"] = meshes.default_pairs
         gen = posture.PostureGenerator(model)
         gen.solve(model.camera_pose(model.half_sitting()))  # warm-up
         results["limited_memory"] = run(gen, model, postures, meshes)

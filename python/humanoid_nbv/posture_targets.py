@@ -363,8 +363,8 @@ class MeshChecker:
 
     Self-collision: hpp-fcl's exact mesh–mesh test on every pair of collision meshes except
     those of bodies joined by one joint, the SRDF's pairs marked Adjacent, Always or Default
-    (MoveIt's structural pairs; its Never pairs are checked), and bodies two joints apart whose
-    meshes overlap in the reference posture. Support:
+    (MoveIt's structural pairs; its Never pairs are checked), and pairs whose meshes overlap in
+    the robot's reference posture (MoveIt's Default rule on the real meshes). Support:
     the CoM (Pinocchio's) inside the convex hull of the feet's collision-mesh vertices within
     `contact_height` (m) of the ground. q is ours (RobotModel, mimic joints folded in)."""
 
@@ -413,15 +413,17 @@ class MeshChecker:
                     continue
                 self.geom.addCollisionPair(pin.CollisionPair(i, j))
         self.gdata = pin.GeometryData(self.geom)
-        # Bodies two joints apart whose meshes already overlap in the robot's own reference
-        # posture (covers over a short link, e.g. TALOS's shank and foot) are structural.
+        # Mesh pairs that already overlap in the robot's own reference posture are structural
+        # (MoveIt's "Default": covers over a short link, e.g. TALOS's shank and foot; Romeo's
+        # finger meshes inside its wrist's), listed in self.default_pairs.
         qp = self.configuration(model.half_sitting())
         pin.computeCollisions(self.ref, self.data, self.geom, self.gdata, qp, False)
         keep = []
+        self.default_pairs: list[tuple[str, str]] = []
         for k, pair in enumerate(self.geom.collisionPairs):
-            a, b = objs[pair.first].parentJoint, objs[pair.second].parentJoint
-            two_apart = parents[parents[a]] == b or parents[parents[b]] == a
-            if not (two_apart and self.gdata.collisionResults[k].isCollision()):
+            if self.gdata.collisionResults[k].isCollision():
+                self.default_pairs.append((objs[pair.first].name, objs[pair.second].name))
+            else:
                 keep.append(pair)
         self.geom.removeAllCollisionPairs()
         for pair in keep:

@@ -214,3 +214,22 @@ def test_first_view_sees_the_object_when_the_camera_is_mounted_looking_down(tmp_
     default = session.default_initial_posture(scene, model, camera, cfg.options("nbv"))
     assert angle(default) > half  # the default posture looks past the object
     assert angle(session.state.next_q) <= half + 1e-6
+
+
+@needs_erd
+def test_mesh_checker_treats_overlaps_at_the_reference_posture_as_structural() -> None:
+    """Romeo's left wrist mesh and a finger mesh overlap at its own half-sitting: MoveIt's
+    Default rule (pairs in contact in the reference posture are structural) keeps the check
+    from rejecting every posture; the pair is listed."""
+    pytest.importorskip("pinocchio", reason="pinocchio (PyPI `pin`) is not installed")
+    from humanoid_nbv import posture_targets as pt
+
+    model = robot.load_robot(DATA / "romeo.toml")
+    checker = pt.MeshChecker(
+        model,
+        str(ERD / "romeo_description/urdf/romeo.urdf"),
+        str(ERD / "romeo_description/srdf/romeo.srdf"),
+    )
+    assert checker.check(model.half_sitting()) == []
+    assert ("l_wrist_0", "LFinger33Link_0") in checker.default_pairs
+    assert len(checker.default_pairs) <= 5
