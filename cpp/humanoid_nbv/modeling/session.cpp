@@ -21,6 +21,25 @@ namespace hnbv {
 
 namespace {
 
+/// Whether the camera's optical axis from `pose` meets the box within the camera's range
+/// (slab test): the centre of the image sees the object.
+bool axisMeetsBox(const StereoCamera& camera, const CameraPose& pose,
+                  const Eigen::AlignedBox3d& box) {
+  const Eigen::Vector3d o = pose.position(), v = pose.viewDirection();
+  double t0 = 0.0, t1 = camera.maxRange;
+  for (int k = 0; k < 3; ++k) {
+    if (std::abs(v[k]) < 1e-12) {
+      if (o[k] < box.min()[k] || o[k] > box.max()[k]) return false;
+      continue;
+    }
+    double a = (box.min()[k] - o[k]) / v[k], b = (box.max()[k] - o[k]) / v[k];
+    if (a > b) std::swap(a, b);
+    t0 = std::max(t0, a);
+    t1 = std::min(t1, b);
+  }
+  return t0 <= t1;
+}
+
 using Clock = SteadyClock;
 
 std::uint64_t splitMix(std::uint64_t x) {
@@ -191,6 +210,32 @@ ModelingSession::ModelingSession(const Scene& scene, const RobotModel& robot,
   } else {
     state_.nextQ = defaultInitialPosture(scene_, robot_, camera_, nbv_);
     state_.nextDesired = robot_.cameraPose(state_.nextQ);
+    // A robot whose camera's optical axis misses the object from there (a head mounted looking
+    // down, a camera above a small object): the same place, looking at the object's centre
+    // (pitch within the NBV range, height within [z_min, z_max]). And a reference posture that
+    // breaks the generator's own constraints (TALOS's SRDF half-sitting tilts its soles by
+    // 0.1°; its capsules are within the self-collision margin): the generator's posture for
+    // that camera pose. Solved in free space, as the default posture is placed: the first view
+    // does not depend on obstacles the robot has not seen; kept only if the robot reaches it.
+    const PostureGenerator freeSpace(robot_, posture);
+    CameraPose goal = state_.nextDesired;
+    const bool aim = !axisMeetsBox(camera_, goal, scene_.objectBounds());
+    if (aim) {
+      const Eigen::Vector3d centre = scene_.objectBounds().center();
+      Eigen::Vector3d c = goal.position();
+      c.z() = std::clamp(c.z(), nbv_.zMin, nbv_.zMax);
+      const Eigen::Vector3d d = centre - c;
+      const double pitch =
+          std::clamp(std::atan2(-d.z(), d.head<2>().norm()), nbv_.pitchMin, nbv_.pitchMax);
+      goal = CameraPose(c, Eigen::Vector3d(0.0, pitch, std::atan2(d.y(), d.x())));
+    }
+    if (aim || !freeSpace.feasible(freeSpace.residuals(goal, state_.nextQ))) {
+      const PostureResult res = freeSpace.solve(goal);
+      if (res.success) {
+        state_.nextQ = res.q;
+        state_.nextDesired = goal;
+      }
+    }
   }
   state_.nextPose = robot_.cameraPose(state_.nextQ).wrapped();
   StartPatternOptions pattern;
