@@ -357,6 +357,25 @@ def sample_standing_postures(
     return out
 
 
+def _geometry_points(geometry) -> np.ndarray:
+    """Points (N, 3) in the geometry's frame spanning an hpp-fcl collision geometry: a mesh's
+    vertices; a box's corners; a cylinder's (z axis) rim circles every 5°; a sphere's axis
+    extremes and its equator every 5°."""
+    if hasattr(geometry, "vertices"):
+        return np.asarray(geometry.vertices())
+    if hasattr(geometry, "halfSide"):
+        h = np.asarray(geometry.halfSide)
+        return np.array([[sx, sy, sz] for sx in (-1, 1) for sy in (-1, 1) for sz in (-1, 1)]) * h
+    a = np.radians(np.arange(0, 360, 5.0))
+    r = float(geometry.radius)
+    if hasattr(geometry, "halfLength"):
+        h = float(geometry.halfLength)
+        ring = np.stack([r * np.cos(a), r * np.sin(a), np.zeros_like(a)], axis=1)
+        return np.vstack([ring + [0, 0, -h], ring + [0, 0, h]])
+    ring = np.stack([r * np.cos(a), r * np.sin(a), np.zeros_like(a)], axis=1)
+    return np.vstack([ring, [[0, 0, -r], [0, 0, r]]])
+
+
 class MeshChecker:
     """Independent check of a posture against the robot's own collision meshes and true sole
     polygon, through Pinocchio and hpp-fcl (PyPI `pin`, the test extra) — not the capsules.
@@ -475,7 +494,7 @@ class MeshChecker:
         pin.updateGeometryPlacements(self.ref, self.data, self.geom, self.gdata)
         pts = []
         for k in self.foot_geoms:
-            v = np.asarray(objs[k].geometry.vertices())
+            v = _geometry_points(objs[k].geometry)
             m = self.gdata.oMg[k]
             pts.append(v @ m.rotation.T + m.translation)
         pts = np.vstack(pts)
