@@ -60,6 +60,11 @@ struct RobotFrames {
   /// fitCapsule in capsule_fit.h). Explicit capsules must enclose the collision geometry of
   /// their link where its files can be read (checked at load, to 1e-6 m).
   std::vector<Capsule> capsules;
+  /// Mesh capsules: at most this many per collision mesh (fitCapsules in capsule_fit.h: the
+  /// mesh is split while a capsule reaches more than capsuleTolerance (m) beyond its piece's
+  /// extent; the union encloses the mesh); 1 gives one fitCapsule per mesh.
+  int maxCapsulesPerMesh = 8;
+  double capsuleTolerance = 0.01;
   /// Link pairs never checked for self-collision (an SRDF's disable_collisions), besides the
   /// automatic exclusions (see RobotModel::selfCollisionReport).
   std::vector<std::pair<std::string, std::string>> excludedPairs;
@@ -82,8 +87,10 @@ struct RobotFrames {
 struct CollisionPairReason {
   std::string linkA, linkB;  ///< the bodies' links (the link carrying the movable joint)
   /// "checked", "adjacent" (joined by one joint, geometry-less bodies between them skipped),
-  /// "disabled" (excludedPairs / SRDF), "never" (no contact in any sample), "always" (contact
-  /// in every sample).
+  /// "disabled" (excludedPairs / SRDF), "default" (capsules in contact in the reference
+  /// posture, MoveIt's "Default": the description holds that posture collision-free, so the
+  /// enclosing capsules are too coarse there), "never" (no contact in any sample), "always"
+  /// (contact in every sample).
   std::string reason;
   double contactFraction = 0.0;  ///< fraction of the random samples with contact (-1: not run)
 };
@@ -150,6 +157,10 @@ class RobotModel {
   int rightSoleFrame() const { return rightSoleFrame_; }
   /// Parent frame index (-1 for the root).
   int parentFrame(int frame) const { return links_[frame].parent; }
+  /// The rigid body a frame belongs to: the nearest link at or above it whose parent joint is
+  /// movable, or the root (the link named in selfCollisionReport). Throws std::invalid_argument
+  /// for an index out of range.
+  int bodyFrame(int frame) const;
 
   /// Half-sitting reference posture (nq,), base at x = y = 0, yaw 0, soles on z = 0.
   const Eigen::VectorXd& halfSitting() const { return reference_; }
@@ -189,6 +200,13 @@ class RobotModel {
   /// Capsule endpoints in the world frame for one state.
   std::pair<Eigen::Vector3d, Eigen::Vector3d> capsuleSegment(const RobotState& state,
                                                              int capsule) const;
+  /// Every capsule's world segment for one state (capsule order).
+  std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> capsuleSegments(
+      const RobotState& state) const;
+  /// A lower bound (m) on the clearance (distance − radii) of capsules i and j given their
+  /// world segments: from the spheres around the segments' midpoints; cheap broad phase.
+  double clearanceLowerBound(const std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>>& seg,
+                             int i, int j) const;
 
   /// Sole rectangle corners (world, m) for one state: 4 for the left sole then 4 for the right,
   /// each inset by `inset` (m) on every side.
