@@ -45,9 +45,9 @@ def main(argv: list[str]) -> int:
     conn = Connection(fd)
     import numpy as np
 
+    from humanoid_nbv._pool_process import format_exception
     from humanoid_nbv.core import CameraPose
     from humanoid_nbv.nbv import NbvPlanner, compute_landscape, run_start
-    from humanoid_nbv.pool import format_exception
 
     conn.send(("ready",))
     planner = None

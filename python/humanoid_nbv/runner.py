@@ -25,7 +25,6 @@ same configuration; pictures missing from the interrupted run are drawn again.
 from __future__ import annotations
 
 import hashlib
-import io
 import json
 import logging
 import os
@@ -36,13 +35,12 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
 
-import numpy as np
-
-from ._core.grid import ObservableOptions, compute_observable_surface
-from ._core.modeling import ModelingSession, PostureStatus, SessionState
-from ._durable import write_bytes_durably, write_text_durably
+from ._core.modeling import ModelingSession, SessionState
+from ._durable import write_text_durably
+from ._run_pictures import missing_pictures, picture_pool, picture_worker_died
 from .checkpoint import CheckpointError, CheckpointWriter, read_checkpoint, scene_digest
 from .config import RunConfig, build_session
+from .observable_cache import observable_mask
 from .records import (
     OBSERVABLE_DEFINITION,
     SCHEMA,
@@ -54,81 +52,6 @@ from .records import (
 )
 
 _log = logging.getLogger(__name__)
-
-
-def _observable_options(values: Mapping[str, Any]) -> ObservableOptions:
-    return ObservableOptions.from_dict(dict(values))
-
-
-def _cache_dir() -> Path:
-    base = os.environ.get("HNBV_CACHE_DIR") or os.path.join(
-        os.environ.get("XDG_CACHE_HOME") or os.path.expanduser("~/.cache"), "humanoid_nbv"
-    )
-    return Path(base) / "observable"
-
-
-def observable_mask(session: ModelingSession, values: Mapping[str, Any]) -> tuple[np.ndarray, bool]:
-    """The session's observable mask (nx, ny, nz) uint8, from the cache when there (and whether
-    it was). The cache key hashes the scene (mesh and obstacles), the lattice, the camera and
-    the NBV constraints that enter the definition."""
-    scene, truth, camera, nbv = (
-        session.scene,
-        session.ground_truth,
-        session.camera,
-        session.nbv_parameters,
-    )
-    h = hashlib.sha256()
-    # The scene (mesh, obstacles) and the lattice: the checkpoints' scene key.
-    h.update(
-        scene_digest(
-            scene, session.grid_origin, session.grid_resolution, session.grid_dims
-        ).encode()
-    )
-    k = camera.intrinsics
-    h.update(
-        repr(
-            (
-                (k.width, k.height, k.fx, k.fy, k.cx, k.cy),
-                camera.min_range,
-                camera.max_range,
-                nbv.z_min,
-                nbv.z_max,
-                nbv.pitch_min,
-                nbv.pitch_max,
-                nbv.d_min,
-                sorted(values.items()),
-                1,  # definition version
-            )
-        ).encode()
-    )
-    path = _cache_dir() / f"{h.hexdigest()[:24]}.npy"
-    if path.is_file():
-        try:
-            mask = np.load(path, allow_pickle=False)
-            if (
-                mask.shape == tuple(int(x) for x in session.grid_dims)
-                and np.isin(mask, (0, 1)).all()
-            ):
-                return mask.astype(np.uint8), True
-        except (OSError, ValueError):
-            pass  # unreadable or damaged: computed again and rewritten
-    mask = compute_observable_surface(
-        scene,
-        truth,
-        camera,
-        z_range=(nbv.z_min, nbv.z_max),
-        pitch_range=(nbv.pitch_min, nbv.pitch_max),
-        d_min=nbv.d_min,
-        options=_observable_options(values),
-    )
-    try:
-        path.parent.mkdir(parents=True, exist_ok=True)
-        buffer = io.BytesIO()
-        np.save(buffer, mask)
-        write_bytes_durably(path, buffer.getvalue())
-    except OSError:
-        pass  # a read-only or full cache only costs the recomputation next time
-    return mask, False
 
 
 def config_digest(full: Mapping[str, Any]) -> str:
@@ -144,70 +67,6 @@ def _write_json(path: Path, data: Any) -> None:
     """JSON written durably (humanoid_nbv._durable, core/durable_file): OSError naming the
     file on failure, the previous file intact."""
     write_text_durably(path, json.dumps(data, indent=1) + "\n")
-
-
-def _picture_pool():
-    """The picture worker: one process on the other core, which dies with this one (W2)."""
-    import concurrent.futures
-    import multiprocessing
-
-    from ._process import die_with_parent
-
-    return concurrent.futures.ProcessPoolExecutor(
-        max_workers=1,
-        mp_context=multiprocessing.get_context("spawn"),
-        initializer=die_with_parent,
-        initargs=(os.getpid(),),
-    )
-
-
-def _picture_worker_died(error: BaseException) -> RuntimeError:
-    return RuntimeError(
-        f"the picture worker died ({type(error).__name__}: {error}); the views so far are "
-        "checkpointed: humanoid-nbv model --resume continues and redraws the missing pictures"
-    )
-
-
-def _missing_pictures(session: ModelingSession, log: Mapping[str, Any], out: Path) -> list:
-    """(picture data, path) of every logged view whose picture is missing (a run killed, or
-    whose picture worker died, before drawing it: W3), rebuilt from the view's grid file and
-    its log entry."""
-    from types import SimpleNamespace
-
-    from .core import CameraPose
-    from .grid import OccupancyGrid
-    from .viz.run_plots import view_picture_data
-
-    lo = np.asarray(session.grid_origin, dtype=float)
-    hi = lo + np.asarray(session.grid_dims, dtype=float) * float(session.grid_resolution)
-    todo = []
-    for v in log["views"]:
-        path = out / v["files"]["picture"]
-        if path.is_file():
-            continue
-        g = OccupancyGrid.load(str(out / v["files"]["grid"]), lo, hi)
-        attempts = [
-            SimpleNamespace(
-                desired=CameraPose(a["desired"]["position"], a["desired"]["angles"]),
-                status=PostureStatus.parse(a["posture_status"]),
-                success=a["posture_success"],
-                reason=a["posture_reason"],
-            )
-            for a in v["posture_attempts"]
-        ]
-        record = SimpleNamespace(
-            index=v["index"],
-            q=np.asarray(v["q"], dtype=float),
-            attempts=attempts,
-            revealed=v["revealed"],
-            coverage_observable=v["coverage_observable"],
-            coverage_all=v["coverage_all"],
-        )
-        view_session = SimpleNamespace(
-            snapshot=g.snapshot, robot=session.robot, camera=session.camera
-        )
-        todo.append((view_picture_data(view_session, record), str(path)))
-    return todo
 
 
 @dataclass
@@ -404,13 +263,13 @@ def run_modeling(
 
         # Pictures are drawn in one worker process, on the other core, while the loop goes on;
         # those missing from an interrupted run are drawn again first.
-        pictures = _picture_pool()
+        pictures = picture_pool()
         try:
-            for data, path in _missing_pictures(session, log, out):
+            for data, path in missing_pictures(session, log, out):
                 pending.append(pictures.submit(render_view_picture, data, path))
         except BrokenProcessPool as e:
             pictures.shutdown(cancel_futures=True)
-            raise _picture_worker_died(e) from None
+            raise picture_worker_died(e) from None
     try:
         while not session.finished:
             record = session.step(callback)
@@ -429,7 +288,7 @@ def run_modeling(
                 try:
                     pending.append(pictures.submit(render_view_picture, data, path))
                 except BrokenProcessPool as e:
-                    raise _picture_worker_died(e) from None
+                    raise picture_worker_died(e) from None
             timing["pictures"] = time.perf_counter() - t_pic
             log["views"].append(view)
             log["timings"]["views"].append(timing)
@@ -469,7 +328,7 @@ def run_modeling(
                 for f in pending:
                     f.result()
             except BrokenProcessPool as e:
-                raise _picture_worker_died(e) from None
+                raise picture_worker_died(e) from None
             finally:
                 pictures.shutdown(cancel_futures=True)
 

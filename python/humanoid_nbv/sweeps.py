@@ -153,7 +153,7 @@ def sweep_schedule(
     cores // workers runs at once. Without modeling.workers in `options`, whole runs fill the
     cores first (1 worker each, no pool) and the cores left over when fewer runs than cores
     remain go to the runs' pools: 1 run on 2 cores → 1 process with 2 workers."""
-    from .pool import available_cores, resolve_workers
+    from ._pool_process import available_cores, resolve_workers
 
     cores = available_cores() if cores is None else max(1, int(cores))
     modeling = dict((options or {}).get("modeling") or {})

@@ -200,6 +200,7 @@ def test_capsule_sets_enclose_every_face_and_fit_the_half_sitting(name: str) -> 
     upper arm–forearm; Romeo: fingers)."""
     import xml.etree.ElementTree as ET
 
+    from humanoid_nbv import posture_check
     from humanoid_nbv import posture_targets as pt
 
     model = robot.load_robot(DATA / f"{name}.toml")
@@ -234,7 +235,7 @@ def test_capsule_sets_enclose_every_face_and_fit_the_half_sitting(name: str) -> 
     seg, caps = model.capsule_segments(q), model.capsules
     radii = np.array([c.radius for c in caps])
     pairs = pt.checked_capsule_pairs(model)
-    clearance = pt._segment_distances(
+    clearance = posture_check._segment_distances(
         seg[pairs[:, 0], 0], seg[pairs[:, 0], 1], seg[pairs[:, 1], 0], seg[pairs[:, 1], 1]
     ) - (radii[pairs[:, 0]] + radii[pairs[:, 1]])
     assert clearance.min() >= 0.0  # every pair the check tests is apart at half-sitting
@@ -248,7 +249,9 @@ def test_capsule_sets_enclose_every_face_and_fit_the_half_sitting(name: str) -> 
             if c.link == "leg_left_3_link" and d.link == "leg_right_3_link"
         ]
         worst = min(
-            pt._segment_distance(seg[i, 0], seg[i, 1], seg[j, 0], seg[j, 1]) - radii[i] - radii[j]
+            posture_check._segment_distance(seg[i, 0], seg[i, 1], seg[j, 0], seg[j, 1])
+            - radii[i]
+            - radii[j]
             for i, j in thighs
         )
         assert worst > -0.03  # one capsule per mesh: −0.153 m

@@ -9,7 +9,7 @@ import logging
 
 import numpy as np
 import pytest
-from humanoid_nbv import cli, config, grid, scene
+from humanoid_nbv import cli, config, grid, scene, scene_sizing
 
 # A statue-like box 0.4 m wide (x), 1.6 m tall, 0.3 m deep, written as a y-up file in mm.
 WIDTH, HEIGHT, DEPTH = 0.4, 1.6, 0.3
@@ -80,7 +80,7 @@ def test_resolution_auto_follows_the_object() -> None:
     assert config.auto_resolution([-4, -3, 0], [4, 3, 6]) == 0.1  # capped: the house's default
     # A large region: coarse enough for AUTO_MAX_ROI_VOXELS.
     r = config.auto_resolution([-20, -20, 0], [20, 20, 0.5])
-    assert (41 / r) * (41 / r) * (1 / r) <= config.AUTO_MAX_ROI_VOXELS
+    assert (41 / r) * (41 / r) * (1 / r) <= scene_sizing.AUTO_MAX_ROI_VOXELS
     with pytest.raises(ValueError, match="positive extent"):
         config.auto_resolution([0, 0, 0], [0, 0, 0])
 
