@@ -1,14 +1,12 @@
-"""Reachable camera targets for the posture generator, and a posture checker in pure numpy.
+"""Reachable camera targets for the posture generator.
 
 The targets are the head-camera poses of random standing postures: both soles flat on z = 0
 (placed at random within the generator's foot bounds), the base at a random height and tilt,
 random upper-body joints; the legs (the joints between the base and each sole frame, any biped)
 are solved by damped Newton. A posture is kept only if :func:`check_posture` accepts it (joint
 limits, support polygon with margin, self-collision with margin, ground), so every target is
-reachable. The checker uses only the model's forward kinematics and capsules and numpy
-geometry: it is independent of the Ipopt problem, and of the self-collision pair selection it
-verifies (it checks every pair of bodies but those joined by a joint, always in contact or
-disabled by the robot's SRDF / file: the pairs the selection found never in contact included).
+reachable. The checks themselves (:func:`check_posture` on the capsules, :class:`MeshChecker`
+on the real meshes) live in :mod:`humanoid_nbv.posture_check` and are re-exported here.
 """
 
 from __future__ import annotations
