@@ -152,7 +152,12 @@ def mesh_checker(path: Path, model):
     def resolve(key):
         return robot.resolve_mesh_filename(table[key], str(path.parent), shares) or None
 
-    return pt.MeshChecker(model, resolve("urdf"), resolve("srdf") if "srdf" in table else None)
+    return pt.MeshChecker(
+        model,
+        resolve("urdf"),
+        resolve("srdf") if "srdf" in table else None,
+        sole_size=table.get("sole_size"),  # the description's own sole, when it states one
+    )
 
 
 def check_run(path: Path | None, folder: Path) -> None:

@@ -12,6 +12,7 @@ the robot's SRDF / file: the pairs the selection found never in contact included
 from __future__ import annotations
 
 import math
+import weakref
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -83,6 +84,75 @@ def checked_capsule_pairs(model) -> np.ndarray:
             allowed[a, b] = allowed[b, a] = True
     mask = np.triu(allowed[body][:, body], 1)
     return np.argwhere(mask).astype(int).reshape(-1, 2)
+
+
+@dataclass(frozen=True)
+class _ModelData:
+    """What check_posture derives from a model's structure alone, computed once per model
+    (RobotModel is immutable): the checked capsule pairs (K, 2), the capsule radii (N,) and
+    which capsules the ground check covers (N,) bool (those not on a sole's rigid body)."""
+
+    pairs: np.ndarray
+    radii: np.ndarray
+    above_ground: np.ndarray
+
+
+_MODEL_DATA: weakref.WeakKeyDictionary = weakref.WeakKeyDictionary()
+
+
+def _model_data(model) -> _ModelData:
+    data = _MODEL_DATA.get(model)
+    if data is None:
+        caps = model.capsules
+        sole_support = {
+            tuple(sorted(_support(model, model.left_sole_frame))),
+            tuple(sorted(_support(model, model.right_sole_frame))),
+        }
+        supports: dict[int, bool] = {}
+        for cap in caps:
+            if cap.link_index not in supports:
+                key = tuple(sorted(_support(model, cap.link_index)))
+                supports[cap.link_index] = key not in sole_support
+        data = _ModelData(
+            pairs=checked_capsule_pairs(model),
+            radii=np.array([cap.radius for cap in caps]),
+            above_ground=np.array([supports[cap.link_index] for cap in caps], dtype=bool),
+        )
+        _MODEL_DATA[model] = data
+    return data
+
+
+def _worst_pair_excess(segments, radii, pairs, margin: float, exact_count: int = 256) -> float:
+    """max over `pairs` (K, 2) of radii_i + radii_j + margin − distance(segment_i, segment_j),
+    exactly, computing the segment distances only where they can matter: each pair's bounding
+    spheres give distance ≥ |c_i − c_j| − h_i − h_j (c the segment midpoints, h the half
+    lengths), so the `exact_count` pairs of smallest bound are computed and the rest only if
+    one of them could still exceed the worst found (TALOS: 24 050 pairs, a few near)."""
+    if not len(pairs):
+        return -math.inf
+    mid = 0.5 * (segments[:, 0] + segments[:, 1])
+    half = 0.5 * np.linalg.norm(segments[:, 1] - segments[:, 0], axis=1)
+    i, j = pairs[:, 0], pairs[:, 1]
+    upper = (
+        radii[i] + radii[j] + margin - (np.linalg.norm(mid[i] - mid[j], axis=1) - half[i] - half[j])
+    )
+    if len(pairs) > exact_count:
+        near = np.argpartition(-upper, exact_count - 1)[:exact_count]
+    else:
+        near = np.arange(len(pairs))
+    rest = np.ones(len(pairs), dtype=bool)
+    rest[near] = False
+
+    def excess(k):
+        d = _segment_distances(
+            segments[i[k], 0], segments[i[k], 1], segments[j[k], 0], segments[j[k], 1]
+        )
+        return radii[i[k]] + radii[j[k]] + margin - d
+
+    worst = float(np.max(excess(near)))
+    if rest.any() and float(np.max(upper[rest])) >= worst:
+        worst = max(worst, float(np.max(excess(np.nonzero(rest)[0]))))
+    return worst
 
 
 def _hull_inside_distance(points: np.ndarray, p: np.ndarray) -> float:
@@ -175,14 +245,10 @@ def check_posture(
     if c.support > tolerance:
         c.failures.append(f"CoM {c.support:.3g} m short of the support margin")
     segments = model.capsule_segments(q)
-    caps = model.capsules
-    radii = np.array([cap.radius for cap in caps])
-    pairs = checked_capsule_pairs(model) if pairs is None else np.asarray(pairs).reshape(-1, 2)
-    worst = -math.inf
-    if len(pairs):
-        i, j = pairs[:, 0], pairs[:, 1]
-        d = _segment_distances(segments[i, 0], segments[i, 1], segments[j, 0], segments[j, 1])
-        worst = float(np.max(radii[i] + radii[j] + self_collision_margin - d))
+    data = _model_data(model)
+    radii = data.radii
+    pairs = data.pairs if pairs is None else np.asarray(pairs, dtype=int).reshape(-1, 2)
+    worst = _worst_pair_excess(segments, radii, pairs, self_collision_margin)
     c.self_collision = worst
     if worst > tolerance:
         c.failures.append(f"self-collision by {worst:.3g} m")
@@ -190,15 +256,10 @@ def check_posture(
     c.joint_limits = float(np.max(np.maximum(lo - q, q - hi)))
     if c.joint_limits > tolerance:
         c.failures.append(f"joint limit exceeded by {c.joint_limits:.3g}")
-    sole_support = {
-        tuple(sorted(_support(model, model.left_sole_frame))),
-        tuple(sorted(_support(model, model.right_sole_frame))),
-    }
     ground = -math.inf
-    for k, cap in enumerate(caps):
-        if tuple(sorted(_support(model, cap.link_index))) in sole_support:
-            continue
-        ground = max(ground, cap.radius - min(segments[k, 0, 2], segments[k, 1, 2]))
+    if data.above_ground.any():
+        low = np.minimum(segments[:, 0, 2], segments[:, 1, 2])
+        ground = float(np.max((radii - low)[data.above_ground]))
     c.ground = ground
     if ground > tolerance:
         c.failures.append(f"below the ground by {ground:.3g} m")
@@ -242,11 +303,17 @@ class MeshChecker:
     polygon, through Pinocchio and hpp-fcl (PyPI `pin`, the test extra) — not the capsules.
 
     Self-collision: hpp-fcl's exact mesh–mesh test on every pair of collision meshes except
-    those of bodies joined by one joint, the SRDF's pairs marked Adjacent, Always or Default
-    (MoveIt's structural pairs; its Never pairs are checked), and pairs whose meshes overlap in
-    the robot's reference posture (MoveIt's Default rule on the real meshes). Support:
-    the CoM (Pinocchio's) inside the convex hull of the feet's collision-mesh vertices within
-    `contact_height` (m) of the ground. q is ours (RobotModel, mimic joints folded in)."""
+    those of adjacent bodies (joined by one joint, bodies without collision geometry between
+    them skipped — MoveIt's rule, as RobotModel's pair selection; e.g. the HRP-2-like waist
+    and thigh, joined through the geometry-less hip-yaw and hip-roll links), the SRDF's pairs
+    marked Adjacent, Always or Default (MoveIt's structural pairs; its Never pairs are
+    checked), and pairs whose meshes overlap in the robot's reference posture (MoveIt's
+    Default rule on the real meshes). Support: the CoM (Pinocchio's) inside the convex hull of
+    the feet's collision-geometry points within `contact_height` (m) of the ground — or, when
+    the robot's description states its sole (`sole_size` (length, width) m, the robot file's
+    field, e.g. HRP-2's published 0.2172 × 0.138 m, whose collision geometry is only a
+    cylinder inside the foot), inside the hull of those rectangles centred on the sole frames
+    as Pinocchio places them. q is ours (RobotModel, mimic joints folded in)."""
 
     def __init__(
         self,
@@ -255,6 +322,7 @@ class MeshChecker:
         srdf: str | None = None,
         package_dirs: list[str] | None = None,
         contact_height: float = 0.002,
+        sole_size: tuple[float, float] | None = None,
     ) -> None:
         try:
             import pinocchio as pin
@@ -284,10 +352,20 @@ class MeshChecker:
         objs = self.geom.geometryObjects
         parents = self.ref.parents
         link_of = [self.ref.frames[o.parentFrame].name for o in objs]
+        with_geometry = {o.parentJoint for o in objs}
+
+        def geometric_parent(joint: int) -> int:
+            """The nearest joint above `joint` whose body carries collision geometry (-1)."""
+            p = parents[joint]
+            while p > 0 and p not in with_geometry:
+                p = parents[p]
+            return p if p in with_geometry else -1
+
+        above = {j: geometric_parent(j) for j in with_geometry}
         for i in range(len(objs)):
             for j in range(i + 1, len(objs)):
                 a, b = objs[i].parentJoint, objs[j].parentJoint
-                if a == b or parents[a] == b or parents[b] == a:
+                if a == b or above[a] == b or above[b] == a:
                     continue
                 if frozenset((link_of[i], link_of[j])) in skip:
                     continue
@@ -319,6 +397,15 @@ class MeshChecker:
         }
         self.foot_geoms = [k for k, o in enumerate(objs) if o.parentJoint in soles]
         self.contact_height = contact_height
+        if sole_size is not None and not (
+            len(sole_size) == 2 and all(math.isfinite(v) and v > 0 for v in sole_size)
+        ):
+            raise ValueError(f"MeshChecker: sole_size must be two lengths > 0 m, got {sole_size}")
+        self.sole_size = None if sole_size is None else (float(sole_size[0]), float(sole_size[1]))
+        self._sole_frames = [
+            self.ref.getFrameId(model.link_names[f])
+            for f in (model.left_sole_frame, model.right_sole_frame)
+        ]
 
     def configuration(self, q: np.ndarray) -> np.ndarray:
         """Pinocchio's q (quaternion free-flyer, mimic joints set) for our q (nq,)."""
@@ -359,7 +446,18 @@ class MeshChecker:
             m = self.gdata.oMg[k]
             pts.append(v @ m.rotation.T + m.translation)
         pts = np.vstack(pts)
-        low = pts[pts[:, 2] < pts[:, 2].min() + self.contact_height]
+        if self.sole_size is None:
+            low = pts[pts[:, 2] < pts[:, 2].min() + self.contact_height]
+        else:  # the stated sole rectangles at Pinocchio's sole frames
+            pin.updateFramePlacements(self.ref, self.data)
+            hx, hy = 0.5 * self.sole_size[0], 0.5 * self.sole_size[1]
+            rect = np.array([[sx * hx, sy * hy, 0.0] for sx in (-1, 1) for sy in (-1, 1)])
+            low = np.vstack(
+                [
+                    rect @ self.data.oMf[f].rotation.T + self.data.oMf[f].translation
+                    for f in self._sole_frames
+                ]
+            )
         com = pin.centerOfMass(self.ref, self.data, qp)
         inside = _hull_inside_distance(low[:, :2], com[:2])
         if inside < 0.0:

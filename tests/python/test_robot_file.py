@@ -187,6 +187,77 @@ def test_mesh_checker_uses_the_real_meshes_and_soles() -> None:
     assert any("outside the feet" in f for f in checker.check(leaning))
 
 
+def test_mesh_checker_on_the_hrp2_like_robot_skips_geometry_less_links_and_uses_its_sole() -> None:
+    """The HRP-2-like waist and thighs are joined through the geometry-less hip-yaw and
+    hip-roll links, the shanks and feet through the ankle-pitch link: adjacent (MoveIt's rule,
+    as RobotModel's), so not mesh-checked; the same 91 body pairs as check_posture. With the
+    robot file's stated sole (0.2172 × 0.138 m; the URDF's foot collision geometry is a
+    cylinder) the CoM test uses that rectangle: a CoM 7.5 cm behind the sole centre is inside
+    the real sole (±10.9 cm), outside the cylinders' footprint (±7 cm)."""
+    pytest.importorskip("pinocchio", reason="pinocchio (PyPI `pin`) is not installed")
+    from humanoid_nbv import posture_targets as pt
+
+    model = robot.RobotModel.hrp2_default()
+    checker = pt.MeshChecker(model, robot.default_urdf_path(), sole_size=(0.2172, 0.138))
+    objs = checker.geom.geometryObjects
+    pairs = {
+        frozenset((objs[p.first].name, objs[p.second].name)) for p in checker.geom.collisionPairs
+    }
+    for a, b in (("waist_0", "l_thigh_0"), ("waist_0", "r_thigh_0"), ("l_shank_0", "l_foot_0")):
+        assert frozenset((a, b)) not in pairs
+    assert frozenset(("l_thigh_0", "r_thigh_0")) in pairs
+    caps = model.capsules
+    bodies = {
+        frozenset((model.body_frame(caps[i].link_index), model.body_frame(caps[j].link_index)))
+        for i, j in pt.checked_capsule_pairs(model)
+    }
+    assert len(pairs) == len(bodies) == 91
+    assert checker.check(model.half_sitting()) == []
+    # Hips pitched back and ankles forward by 0.2 rad: soles still flat, CoM behind them.
+    back = model.half_sitting()
+    for joint, sign in (("hip_pitch", -1.0), ("ankle_pitch", 1.0)):
+        for side in "lr":
+            back[model.joint_index(f"{side}_{joint}")] += sign * 0.2
+    sole_x = model.frame_pose(back, model.left_sole_frame)[0, 3]
+    assert 0.05 < sole_x - model.center_of_mass(back)[0] < 0.1
+    on_cylinders = pt.MeshChecker(model, robot.default_urdf_path())
+    assert any("outside the feet" in f for f in on_cylinders.check(back))
+    assert not any("outside the feet" in f for f in checker.check(back))
+    with pytest.raises(ValueError, match="sole_size"):
+        pt.MeshChecker(model, robot.default_urdf_path(), sole_size=(0.2, -1.0))
+
+
+def test_check_posture_broad_phase_equals_every_pair_exactly() -> None:
+    """check_posture computes segment distances only for the pairs whose bounding spheres can
+    matter; its worst self-collision excess equals the one over every pair computed exactly
+    (HRP-2-like; TALOS too when example-robot-data is installed), also when the fall-back to
+    the remaining pairs is needed (exact_count 1)."""
+    from humanoid_nbv import posture_check as pc
+
+    models = [robot.RobotModel.hrp2_default()]
+    if ERD is not None:
+        models.append(robot.load_robot(DATA / "talos.toml"))
+    rng = np.random.default_rng(3)
+    for model in models:
+        pairs = pc.checked_capsule_pairs(model)
+        radii = np.array([c.radius for c in model.capsules])
+        lo = np.where(np.isfinite(model.lower_limits), model.lower_limits, -np.pi)
+        hi = np.where(np.isfinite(model.upper_limits), model.upper_limits, np.pi)
+        for _ in range(5):
+            q = rng.uniform(lo, hi)
+            q[:6] = 0.0
+            seg = model.capsule_segments(q)
+            i, j = pairs[:, 0], pairs[:, 1]
+            d = pc._segment_distances(seg[i, 0], seg[i, 1], seg[j, 0], seg[j, 1])
+            brute = float(np.max(radii[i] + radii[j] + 0.01 - d))
+            for count in (1, 256):
+                assert pc._worst_pair_excess(seg, radii, pairs, 0.01, count) == pytest.approx(
+                    brute, abs=1e-12
+                )
+            check = pc.check_posture(model, q, self_collision_margin=0.01)
+            assert check.self_collision == pytest.approx(brute, abs=1e-12)
+
+
 def test_first_view_sees_the_object_when_the_camera_is_mounted_looking_down(tmp_path) -> None:
     """The HRP-2-like robot with its neck pitched fully down (0.785 rad) would see only the
     floor from the default first posture; the session starts from a posture looking at the

@@ -376,8 +376,10 @@ PostureResult PostureGenerator::run(const CameraPose& target, const Eigen::Vecto
   const auto t0 = Clock::now();
   requireArg(target.vector().allFinite(), "target camera pose must be finite");
   PostureResult result;
-  const PostureProblem first(model_, options_, target, obstacles_, field_, {});
-  Eigen::VectorXd x0 = start ? first.pointFromConfiguration(*start) : first.startPoint();
+  // x = (q, λ), λ uniform (PostureProblem::pointFromConfiguration).
+  Eigen::VectorXd x0(model_.nq() + 8);
+  x0.head(model_.nq()) = start ? *start : PostureProblem::startConfiguration(model_, target);
+  x0.tail<8>().setConstant(1.0 / 8.0);
   result.q = x0.head(model_.nq());
   auto finish = [&](PostureResult& r) {
     r.achievedCamera = CameraPose::fromMatrix(model_.framePose(r.q, model_.cameraFrame()).matrix());
@@ -576,8 +578,11 @@ std::map<std::string, double> PostureGenerator::residuals(const CameraPose& targ
   const auto& caps = m.capsules();
   double self = 0.0;
   const auto seg = m.capsuleSegments(s);
+  const Eigen::Matrix4Xd spheres = m.boundingSpheres(seg);  // broad phase, squared distances
   for (const auto& [i, j] : m.selfCollisionPairs()) {
-    if (m.clearanceLowerBound(seg, i, j) > options_.selfCollisionMargin) continue;
+    const double reach = options_.selfCollisionMargin + spheres(3, i) + spheres(3, j);
+    if ((spheres.col(i).head<3>() - spheres.col(j).head<3>()).squaredNorm() > reach * reach)
+      continue;  // clearance lower bound > selfCollisionMargin
     const double dist = segmentDistance(seg[i].first, seg[i].second, seg[j].first, seg[j].second);
     self = std::max(self, caps[i].radius + caps[j].radius + options_.selfCollisionMargin - dist);
   }

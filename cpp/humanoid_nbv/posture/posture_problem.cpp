@@ -189,13 +189,23 @@ PostureProblem::PostureProblem(const RobotModel& model, const PostureOptions& op
   } else {
     // Pairs within reach, at most activePairsPerLinkPair per pair of links (their closest):
     // a link with several capsules then adds a few rows, not all its near pieces.
+    // Broad phase: the capsules' bounding spheres (RobotModel::boundingSpheres), compared
+    // squared — TALOS has 23 018 capsule pairs, of which a few dozen are within reach.
     std::map<std::pair<int, int>, std::vector<std::pair<double, std::pair<int, int>>>> near;
     std::vector<std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>>> segs;
-    for (const RobotState& st : states) segs.push_back(model.capsuleSegments(st));
+    std::vector<Eigen::Matrix4Xd> spheres;
+    for (const RobotState& st : states) {
+      segs.push_back(model.capsuleSegments(st));
+      spheres.push_back(model.boundingSpheres(segs.back()));
+    }
     for (const auto& [i, j] : model.selfCollisionPairs()) {
       double clearance = std::numeric_limits<double>::infinity();
-      for (const auto& seg : segs) {
-        if (model.clearanceLowerBound(seg, i, j) >= options_.activeSetDistance) continue;
+      for (std::size_t k = 0; k < segs.size(); ++k) {
+        const Eigen::Matrix4Xd& sp = spheres[k];
+        const double reachIJ = options_.activeSetDistance + sp(3, i) + sp(3, j);
+        if ((sp.col(i).head<3>() - sp.col(j).head<3>()).squaredNorm() >= reachIJ * reachIJ)
+          continue;  // clearance lower bound >= activeSetDistance
+        const auto& seg = segs[k];
         clearance = std::min(
             clearance, segmentDistance(seg[i].first, seg[i].second, seg[j].first, seg[j].second) -
                            caps[i].radius - caps[j].radius);
@@ -309,17 +319,22 @@ Eigen::VectorXd PostureProblem::pointFromConfiguration(const Eigen::VectorXd& q)
 }
 
 Eigen::VectorXd PostureProblem::startPoint() const {
-  Eigen::VectorXd q = model_->halfSitting();
-  const RobotState s = model_->state(q);
-  const Eigen::Isometry3d cam = s.linkPoses[model_->cameraFrame()];
+  return pointFromConfiguration(startConfiguration(*model_, target_));
+}
+
+Eigen::VectorXd PostureProblem::startConfiguration(const RobotModel& model,
+                                                   const CameraPose& target) {
+  Eigen::VectorXd q = model.halfSitting();
+  const RobotState s = model.state(q);
+  const Eigen::Isometry3d cam = s.linkPoses[model.cameraFrame()];
   const double yaw0 = std::atan2(cam.linear()(1, 0), cam.linear()(0, 0));
-  const double dyaw = wrapAngle(target_.yaw() - yaw0);
+  const double dyaw = wrapAngle(target.yaw() - yaw0);
   const Eigen::Matrix3d rz = Eigen::AngleAxisd(dyaw, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  q.head<3>() = target_.position() + rz * (q.head<3>() - cam.translation());
+  q.head<3>() = target.position() + rz * (q.head<3>() - cam.translation());
   // The reference base is upright (roll = pitch = 0), so a yaw about world z just adds.
   Eigen::Matrix3d base = rz * rotationFromEuler(q.segment<3>(3));
   q.segment<3>(3) = eulerFromRotation(base);
-  return pointFromConfiguration(q);
+  return q;
 }
 
 void PostureProblem::checkPoint(const Eigen::VectorXd& x) const {

@@ -125,6 +125,9 @@ class PostureProblem {
   /// The paper's start: the reference posture moved so that its camera is at the target
   /// position with the target yaw; λ uniform.
   Eigen::VectorXd startPoint() const;
+  /// The configuration (nq,) of startPoint(), without building a problem (which for a robot
+  /// with thousands of capsule pairs costs more than the answer).
+  static Eigen::VectorXd startConfiguration(const RobotModel& model, const CameraPose& target);
   /// x from a configuration q (nq,) with λ uniform.
   Eigen::VectorXd pointFromConfiguration(const Eigen::VectorXd& q) const;
 

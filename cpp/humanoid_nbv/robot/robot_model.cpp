@@ -870,6 +870,16 @@ double RobotModel::clearanceLowerBound(
          0.5 * (seg[j].second - seg[j].first).norm() - capsules_[i].radius - capsules_[j].radius;
 }
 
+Eigen::Matrix4Xd RobotModel::boundingSpheres(
+    const std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>>& seg) const {
+  Eigen::Matrix4Xd out(4, static_cast<Eigen::Index>(seg.size()));
+  for (std::size_t c = 0; c < seg.size(); ++c) {
+    out.col(c).head<3>() = 0.5 * (seg[c].first + seg[c].second);
+    out(3, c) = 0.5 * (seg[c].second - seg[c].first).norm() + capsules_[c].radius;
+  }
+  return out;
+}
+
 std::vector<Eigen::Vector3d> RobotModel::soleCorners(const RobotState& s, double inset) const {
   std::vector<Eigen::Vector3d> out;
   const double hx = 0.5 * frames_.soleLength - inset, hy = 0.5 * frames_.soleWidth - inset;

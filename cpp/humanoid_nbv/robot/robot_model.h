@@ -207,6 +207,13 @@ class RobotModel {
   /// world segments: from the spheres around the segments' midpoints; cheap broad phase.
   double clearanceLowerBound(const std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>>& seg,
                              int i, int j) const;
+  /// The same bounding spheres for every capsule at once, (4, capsules): rows 0-2 the world
+  /// midpoint of the segment (m), row 3 half its length plus the radius (m). Then
+  /// |c_i − c_j| − r_i − r_j is clearanceLowerBound(seg, i, j) without recomputing the
+  /// spheres per pair (the broad phase over the thousands of pairs of a robot with several
+  /// capsules per mesh).
+  Eigen::Matrix4Xd boundingSpheres(
+      const std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>>& seg) const;
 
   /// Sole rectangle corners (world, m) for one state: 4 for the left sole then 4 for the right,
   /// each inset by `inset` (m) on every side.

@@ -63,6 +63,30 @@ TEST(RobotModel, JacobiansEqualFiniteDifferences) {
   }
 }
 
+TEST(RobotModel, BoundingSpheresGiveTheClearanceLowerBound) {
+  // The broad phase of the posture problem and its residuals: |c_i − c_j| − r_i − r_j of the
+  // spheres equals clearanceLowerBound, and never exceeds the exact clearance.
+  const RobotModel& m = hrp2();
+  std::mt19937 rng(7);
+  for (int trial = 0; trial < 5; ++trial) {
+    const RobotState s = m.state(randomConfiguration(m, rng));
+    const auto seg = m.capsuleSegments(s);
+    const Eigen::Matrix4Xd spheres = m.boundingSpheres(seg);
+    ASSERT_EQ(spheres.cols(), static_cast<Eigen::Index>(m.capsules().size()));
+    for (int i = 0; i < spheres.cols(); ++i) {
+      for (int j = i + 1; j < spheres.cols(); ++j) {
+        const double bound = (spheres.col(i).head<3>() - spheres.col(j).head<3>()).norm() -
+                             spheres(3, i) - spheres(3, j);
+        EXPECT_NEAR(bound, m.clearanceLowerBound(seg, i, j), 1e-12);
+        const double exact =
+            segmentDistance(seg[i].first, seg[i].second, seg[j].first, seg[j].second) -
+            m.capsules()[i].radius - m.capsules()[j].radius;
+        EXPECT_LE(bound, exact + 1e-12);
+      }
+    }
+  }
+}
+
 TEST(RobotModel, ShippedFileEqualsBuiltIn) {
   const RobotModel file =
       RobotModel::fromUrdfFile(RobotModel::hrp2UrdfPath(HNBV_SOURCE_DIR), RobotFrames::hrp2());
