@@ -6,6 +6,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <cstring>
 #include <memory>
 
 #include "humanoid_nbv/grid/landmark_picking.h"
@@ -515,7 +516,8 @@ The NBV planning problem of one view (nbv/planner.h): the grid snapshot, its dis
 (K_d), the visibility counter of `backend` bound to the snapshot and the landmarks, the
 landmarks, the forbidden poses (eq. 12), the world starts (x, y, yaw[, z, pitch]) added to the local start
 pattern, and the multi-start NEWUOA search of f_e (eq. 13). plan(current) -> NbvSearchResult;
-add_forbidden(pose) after a posture failure. Picklable: the state is the snapshot, landmarks,
+add_forbidden(pose) after a posture failure. Picklable: the state is the snapshot (its states
+and, when it has them, its occupancy probabilities, which the gain criteria read), landmarks,
 parameters, backend, intrinsics, render options, forbidden poses and starts; the counter is
 rebuilt on unpickling (GL contexts do not cross processes). Not thread-safe: one planner per
 thread (per process for GL backends).
@@ -618,10 +620,19 @@ thread (per process for GL backends).
             for (const CameraPose& f : p.forbidden()) fb.append(f.vector());
             for (const WorldStart& w : p.worldStarts()) st.append(worldStartTuple(w));
             const CameraIntrinsics& k = p.sensorIntrinsics();
+            // The occupancy probabilities travel too (float32 bytes, C-order; None when the
+            // snapshot has none): the gain criteria read them (issue 16).
+            py::object probabilities = py::none();
+            if (s.hasProbabilities()) {
+              const std::vector<float> values = s.probabilities();
+              probabilities = py::bytes(reinterpret_cast<const char*>(values.data()),
+                                        values.size() * sizeof(float));
+            }
             return py::make_tuple(
                 py::make_tuple(
                     s.origin(), s.resolution(), s.dims(),
-                    py::bytes(reinterpret_cast<const char*>(states.data()), states.size())),
+                    py::bytes(reinterpret_cast<const char*>(states.data()), states.size()),
+                    probabilities),
                 lms, p.parameters(), p.backend(),
                 py::make_tuple(k.width, k.height, k.fx, k.fy, k.cx, k.cy), p.renderOptions(), fb,
                 st);
@@ -635,6 +646,18 @@ thread (per process for GL backends).
               states[i] = static_cast<VoxelState>(static_cast<std::uint8_t>(raw[i]));
             GridSnapshot snapshot(snap[0].cast<Eigen::Vector3d>(), snap[1].cast<double>(),
                                   snap[2].cast<Eigen::Vector3i>(), std::move(states));
+            requireArg(snap.size() == 4 || snap.size() == 5,
+                       "NbvPlanner state: the snapshot entry must have 4 or 5 entries, got ",
+                       snap.size());
+            if (snap.size() == 5 && !snap[4].is_none()) {
+              const std::string bytes = snap[4].cast<std::string>();
+              requireArg(bytes.size() == raw.size() * sizeof(float),
+                         "NbvPlanner state: ", bytes.size(), " bytes of probabilities for ",
+                         raw.size(), " voxels (4 bytes each expected)");
+              std::vector<float> values(raw.size());
+              std::memcpy(values.data(), bytes.data(), bytes.size());
+              snapshot.setProbabilities(std::move(values));
+            }
             std::vector<Landmark> lms;
             for (py::handle h : t[1]) lms.push_back(landmarkFromTuple(h));
             const auto k = t[4].cast<py::tuple>();

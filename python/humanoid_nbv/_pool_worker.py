@@ -1,9 +1,11 @@
 """The planning worker process of :class:`humanoid_nbv.pool.PlanningPool`:
 ``python -m humanoid_nbv._pool_worker SOCKET_FD PARENT_PID``.
 
-Messages (pickled over the socket): ``("problem", generation, shm_name, shape, state)`` — the
-step's planner: the snapshot's states (uint8, `shape`) in the shared-memory block `shm_name`, the
-rest of NbvPlanner's pickled state in `state` (its snapshot entry without states);
+Messages (pickled over the socket): ``("problem", generation, shm_name, shape, offset, state)`` —
+the step's planner: the snapshot's states (uint8, `shape`) in the shared-memory block
+`shm_name`, and its occupancy probabilities (float32, `shape`) at byte `offset` of the block
+(None: not sent; only a gain criterion reads them), the rest of NbvPlanner's pickled state in
+`state` (its snapshot entry without states and probabilities);
 ``("start", i, parameters, pose)`` → ``("start", i, StartOutcome)``;
 ``("landscape", i, xs, ys, height, parameters, options, begin, end)`` → ``("landscape", i,
 Landscape)``; ``("close",)``. Any exception → ``("error", i, type, message, traceback)``.
@@ -16,25 +18,33 @@ import os
 import pickle
 import sys
 from multiprocessing.connection import Connection
+from typing import Any
 
 from humanoid_nbv._process import die_with_parent
 
 
-def _read_states(name: str, shape: tuple[int, ...]) -> bytes:
-    """The snapshot's states from the shared block (a copy: the planner keeps its own)."""
+def _read_block(name: str, shape: tuple[int, ...], offset: int | None) -> tuple[bytes, Any]:
+    """The snapshot's states from the shared block, and its float32 probabilities at `offset`
+    (None: the block has none) — copies: the planner keeps its own."""
     size = 1
     for n in shape:
         size *= int(n)
+    end = size if offset is None else offset + 4 * size
+
+    def split(buffer: Any) -> tuple[bytes, Any]:
+        states = bytes(buffer[:size])
+        return states, (None if offset is None else bytes(buffer[offset:end]))
+
     path = f"/dev/shm/{name.lstrip('/')}"
     if os.path.exists(path):  # Linux: map it directly (no resource tracker in the worker)
         with open(path, "rb") as f, mmap.mmap(f.fileno(), 0, access=mmap.ACCESS_READ) as m:
-            return bytes(m[:size])
+            return split(m)
     from multiprocessing import resource_tracker, shared_memory
 
     shm = shared_memory.SharedMemory(name=name)
     try:
         resource_tracker.unregister(shm._name, "shared_memory")  # the parent owns it
-        return bytes(shm.buf[:size])
+        return split(shm.buf)
     finally:
         shm.close()
 
@@ -63,10 +73,10 @@ def main(argv: list[str]) -> int:
         index = message[1]
         try:
             if kind == "problem":
-                _, gen, shm_name, shape, rest = message
+                _, gen, shm_name, shape, offset, rest = message
                 state = list(pickle.loads(rest))
-                origin, resolution, dims, _ = state[0]
-                state[0] = (origin, resolution, dims, _read_states(shm_name, shape))
+                origin, resolution, dims = state[0][:3]
+                state[0] = (origin, resolution, dims, *_read_block(shm_name, shape, offset))
                 planner = None  # free the previous counter's GL context first
                 planner = NbvPlanner.__new__(NbvPlanner)
                 planner.__setstate__(tuple(state))

@@ -7,8 +7,9 @@ processes do (BENCHMARKS.md "Visibility counter": ×2.0 on two). :class:`Plannin
 own planner while the caller waits) and N − 1 worker processes kept for a whole run. Each
 worker builds the step's :class:`~humanoid_nbv.nbv.NbvPlanner` (its own GL context, distance
 field and face mesh) from the planning snapshot, which the parent writes once per step into one
-shared-memory block (``multiprocessing.shared_memory``; the rest of the problem — landmarks,
-forbidden poses, parameters, a few kB — is pickled), and runs the starts it is handed
+shared-memory block (``multiprocessing.shared_memory``: its states and, for a gain criterion,
+its occupancy probabilities; the rest of the problem — landmarks, forbidden poses, parameters,
+a few kB — is pickled), and runs the starts it is handed
 (:func:`~humanoid_nbv.nbv.run_start`). The parent combines the outcomes in start order
 (:func:`~humanoid_nbv.nbv.combine_starts`, the one-process search's tie rule), so the best
 pose is the same, bit for bit, for every worker count (tests/python/test_pool.py).
@@ -56,7 +57,6 @@ from ._core.nbv import (
     StartExecutor,
     StartOutcome,
     plan_with_executor,
-    run_start,
 )
 from ._pool_process import (
     WorkerError,
@@ -68,7 +68,8 @@ from ._pool_process import (
 
 _log = logging.getLogger(__name__)
 
-#: The criteria whose counters read only the snapshot's states (what the workers get).
+#: The criteria whose counters read only the snapshot's states; the workers of any other (a
+#: gain criterion, render/information_gain.h) get the snapshot's probabilities too.
 _STATE_CRITERIA = ("unknown_voxels", "unknown_pixels")
 
 
@@ -93,6 +94,7 @@ class PlanningPool(StartExecutor):
         self._procs: list[_Worker] = []
         self._shm: shared_memory.SharedMemory | None = None
         self._states: np.ndarray | None = None  # the shared block's view
+        self._probabilities: np.ndarray | None = None  # ... and of its probabilities, if any
         self._problem_key: bytes | None = None
         self._generation = 0
         self._message: tuple | None = None  # the current problem's message to the workers
@@ -129,6 +131,7 @@ class PlanningPool(StartExecutor):
         self._kill_workers()
         if self._shm is not None:
             self._states = None
+            self._probabilities = None
             self._shm.close()
             self._shm.unlink()
             self._shm = None
@@ -157,40 +160,70 @@ class PlanningPool(StartExecutor):
     # --- the problem: snapshot in shared memory, the rest pickled -------------------------
     def _publish(self, planner: NbvPlanner) -> int:
         """Makes `planner`'s problem the workers' current one; returns its generation."""
-        # The states only: the visibility counters of the voxel and pixel criteria do not read
-        # the snapshot's probabilities (the gain criteria do: run_starts keeps those here).
-        states = planner.snapshot.states  # (nx, ny, nz) uint8, read-only view
+        # The block holds the states (uint8) and, for a gain criterion (which reads them), the
+        # occupancy probabilities (float32, at an 8-byte aligned offset after the states); the
+        # voxel and pixel criteria's counters read the states only.
+        snapshot = planner.snapshot
+        states = snapshot.states  # (nx, ny, nz) uint8, read-only view
+        probabilities = None
+        if str(planner.parameters.criterion) not in _STATE_CRITERIA and snapshot.has_probabilities:
+            probabilities = snapshot.probabilities  # (nx, ny, nz) float32, a copy
+        offset = -(-states.nbytes // 8) * 8 if probabilities is not None else None
+        size = states.nbytes if offset is None else offset + probabilities.nbytes
         state = list(planner.__getstate__())
-        origin, resolution, dims, _ = state[0]
-        state[0] = (origin, resolution, dims, None)
+        origin, resolution, dims = state[0][:3]
+        state[0] = (origin, resolution, dims, None, None)
         # The backend that runs in the parent: workers count with the same one (auto could
         # otherwise pick GL in a worker and the ray cast here).
         if planner.backend == "auto" and planner.backend_used in ("osmesa", "egl", "raycast"):
             state[3] = planner.backend_used
         rest = pickle.dumps(tuple(state), protocol=pickle.HIGHEST_PROTOCOL)
-        if self._shm is None or self._shm.size < states.nbytes or self._states is None:
+        if self._shm is None or self._shm.size < size or self._states is None:
             if self._shm is not None:
                 self._states = None
+                self._probabilities = None
                 self._shm.close()
                 self._shm.unlink()
-            self._shm = shared_memory.SharedMemory(create=True, size=max(1, states.nbytes))
+            self._shm = shared_memory.SharedMemory(create=True, size=max(1, size))
             self._states = None
+            self._probabilities = None
             self._problem_key = None
         view = np.ndarray(states.shape, dtype=np.uint8, buffer=self._shm.buf)
+        pview = (
+            None
+            if offset is None
+            else np.ndarray(states.shape, dtype=np.float32, buffer=self._shm.buf, offset=offset)
+        )
         same_states = (
             self._states is not None
             and self._states.shape == states.shape
             and np.array_equal(self._states, states)
         )
-        if same_states and self._problem_key == rest:
+        same_probabilities = (probabilities is None and self._probabilities is None) or (
+            probabilities is not None
+            and self._probabilities is not None
+            and self._probabilities.shape == probabilities.shape
+            and np.array_equal(self._probabilities, probabilities)
+        )
+        if same_states and same_probabilities and self._problem_key == rest:
             return self._generation
         # Workers are idle between calls (one caller at a time), so the block may be rewritten.
         if not same_states:
             view[...] = states
+        if pview is not None and not same_probabilities:
+            pview[...] = probabilities
         self._states = view
+        self._probabilities = pview
         self._problem_key = rest
         self._generation += 1
-        self._message = ("problem", self._generation, self._shm.name, tuple(states.shape), rest)
+        self._message = (
+            "problem",
+            self._generation,
+            self._shm.name,
+            tuple(states.shape),
+            offset,
+            rest,
+        )
         return self._generation
 
     # --- dispatch -------------------------------------------------------------------------
@@ -341,15 +374,6 @@ class PlanningPool(StartExecutor):
         done: Callable[[int, StartOutcome], None] | None,
     ) -> list[StartOutcome]:
         """Every start on the workers (see :class:`~humanoid_nbv.nbv.StartExecutor`)."""
-        if str(parameters.criterion) not in _STATE_CRITERIA:
-            # An information-gain criterion reads the snapshot's occupancy probabilities, which
-            # the workers do not get yet: its starts run here, in order (the same result).
-            out = []
-            for i, s in enumerate(starts):
-                out.append(run_start(planner, parameters, s))
-                if done is not None:
-                    done(i, out[-1])
-            return out
         tasks = [("start", parameters, np.asarray(s.vector(), dtype=np.float64)) for s in starts]
         return self._run(planner, tasks, done)
 

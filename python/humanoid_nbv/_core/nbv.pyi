@@ -962,7 +962,8 @@ class NbvPlanner:
     (K_d), the visibility counter of `backend` bound to the snapshot and the landmarks, the
     landmarks, the forbidden poses (eq. 12), the world starts (x, y, yaw[, z, pitch]) added to the local start
     pattern, and the multi-start NEWUOA search of f_e (eq. 13). plan(current) -> NbvSearchResult;
-    add_forbidden(pose) after a posture failure. Picklable: the state is the snapshot, landmarks,
+    add_forbidden(pose) after a posture failure. Picklable: the state is the snapshot (its states
+    and, when it has them, its occupancy probabilities, which the gain criteria read), landmarks,
     parameters, backend, intrinsics, render options, forbidden poses and starts; the counter is
     rebuilt on unpickling (GL contexts do not cross processes). Not thread-safe: one planner per
     thread (per process for GL backends).
