@@ -223,13 +223,14 @@ def run_robot_file(path: Path, count: int, seed: int) -> None:
         ],
         "capsule_pairs_checked_by_check_posture": len(pt.checked_capsule_pairs(model)),
     }
-    t0 = time.perf_counter()
+    t0, c0 = time.perf_counter(), time.process_time()
     try:
         postures = pt.sample_standing_postures(model, count, seed=seed, max_tries=20_000)
     except RuntimeError as error:  # no standing posture passes the capsule check
         results["sampling"] = str(error)
         postures = []
     results["sampling_seconds"] = time.perf_counter() - t0
+    results["sampling_cpu_seconds"] = time.process_time() - c0
     if postures:
         meshes = mesh_checker(path, model)
         results["half_sitting_mesh_check"] = meshes.check(model.half_sitting())

@@ -162,6 +162,61 @@ def test_talos_from_its_file_alone() -> None:
 
 
 @needs_erd
+def test_cli_models_with_talos_from_its_robot_file_alone(tmp_path: Path) -> None:
+    """`humanoid-nbv model --robot talos.toml`: no URDF or frame option, the robot file is all
+    the CLI needs; every view's posture is TALOS's (nq 38) and passes check_posture (and the
+    mesh check on its own meshes when Pinocchio is installed)."""
+    import json
+    import os
+    import subprocess
+    import sys
+
+    import humanoid_nbv as hn
+    from humanoid_nbv import posture_targets as pt
+
+    out = tmp_path / "talos_run"
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(p for p in sys.path if p))
+    args = ["--scene", "small", "--robot", str(DATA / "talos.toml"), "--max-views", "1"]
+    r = subprocess.run(
+        [sys.executable, "-m", "humanoid_nbv", "model", *args, "--workers", "1"]
+        + ["--no-pictures", "--out", str(out), "--quiet"],
+        capture_output=True,
+        text=True,
+        timeout=300,
+        env=env,
+    )
+    assert r.returncode == 0, r.stderr
+    log = json.loads((out / "run_log.json").read_text())
+    model = robot.load_robot(DATA / "talos.toml")
+    assert len(log["views"]) == 1
+    try:
+        import pinocchio  # noqa: F401
+
+        meshes = pt.MeshChecker(
+            model,
+            str(ERD / "talos_data/robots/talos_reduced.urdf"),
+            str(ERD / "talos_data/srdf/talos.srdf"),
+        )
+    except ImportError:
+        meshes = None
+    opts = log["config"]["posture"]
+    for view in log["views"]:
+        q = np.asarray(view["q"])
+        assert q.shape == (model.nq,) == (38,)
+        target = hn.CameraPose(view["achieved"]["position"], view["achieved"]["angles"])
+        check = pt.check_posture(
+            model,
+            q,
+            target=target,
+            support_margin=opts["support_margin"],
+            self_collision_margin=opts["self_collision_margin"],
+        )
+        assert check.ok, check.failures
+        if meshes is not None:
+            assert meshes.check(q) == []
+
+
+@needs_erd
 def test_mesh_checker_uses_the_real_meshes_and_soles() -> None:
     """TALOS's SRDF half-sitting passes the independent mesh check; a leg swung across the other
     collides mesh on mesh; the body tipped over the toes puts the CoM outside the feet."""

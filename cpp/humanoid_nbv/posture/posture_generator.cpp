@@ -94,7 +94,7 @@ class PostureTnlp : public Ipopt::TNLP {
 
   bool eval_g(Ipopt::Index n, const Ipopt::Number* x, bool, Ipopt::Index m,
               Ipopt::Number* g) override {
-    if (!update(n, x)) return false;
+    if (!update(n, x, false)) return false;
     Eigen::Map<Eigen::VectorXd>(g, m) = g_;
     return true;
   }
@@ -108,7 +108,7 @@ class PostureTnlp : public Ipopt::TNLP {
         for (int c : support[r]) rows[k] = static_cast<int>(r), cols[k] = c, ++k;
       return true;
     }
-    if (!update(n, x)) return false;
+    if (!update(n, x, true)) return false;
     int k = 0;
     for (std::size_t r = 0; r < support.size(); ++r)
       for (int c : support[r]) values[k++] = jac_(static_cast<Eigen::Index>(r), c);
@@ -162,15 +162,21 @@ class PostureTnlp : public Ipopt::TNLP {
   double objectiveValue() const { return objective_; }
 
  private:
-  bool update(int n, const Ipopt::Number* x) {
+  /// g (and, when `withJacobian`, its Jacobian) at x, cached for the last x. Ipopt asks for
+  /// g at every line-search trial point (about 3 per iteration) and for the Jacobian only at
+  /// accepted ones, so g alone is evaluated first (g does not depend on whether the Jacobian
+  /// is computed beside it).
+  bool update(int n, const Ipopt::Number* x, bool withJacobian) {
     Eigen::Map<const Eigen::VectorXd> xv(x, n);
-    if (haveCache_ && cachedX_.size() == n && cachedX_ == xv) return cacheOk_;
+    if (haveCache_ && cachedX_.size() == n && cachedX_ == xv && (haveJac_ || !withJacobian))
+      return cacheOk_;
     cachedX_ = xv;
     haveCache_ = true;
+    haveJac_ = withJacobian;
     cacheOk_ = xv.allFinite();
     if (cacheOk_) {
-      problem_.evaluate(cachedX_, g_, &jac_);
-      cacheOk_ = g_.allFinite() && jac_.allFinite();
+      problem_.evaluate(cachedX_, g_, withJacobian ? &jac_ : nullptr);
+      cacheOk_ = g_.allFinite() && (!withJacobian || jac_.allFinite());
     }
     return cacheOk_;
   }
@@ -178,7 +184,7 @@ class PostureTnlp : public Ipopt::TNLP {
   const PostureProblem& problem_;
   Eigen::VectorXd start_, x_, cachedX_, g_;
   Eigen::MatrixXd jac_;
-  bool haveCache_ = false, cacheOk_ = false, wallTimeout_ = false;
+  bool haveCache_ = false, haveJac_ = false, cacheOk_ = false, wallTimeout_ = false;
   int nnz_ = 0, iterations_ = 0;
   double objective_ = 0.0;
   Clock::time_point deadline_;
