@@ -26,7 +26,7 @@ include(Dependencies)
 include(HnbvStage)
 
 # Pipeline stages in dependency order: each stage may link only the stages before it.
-set(HNBV_STAGES core scene sensor grid render nbv robot posture modeling)
+set(HNBV_STAGES core scene sensor grid render nbv robot posture registration modeling)
 
 add_subdirectory(cpp)
 

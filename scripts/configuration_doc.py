@@ -20,7 +20,7 @@ PAGE = REPO / "docs" / "configuration.md"
 
 def option_types() -> list[tuple[type, bool]]:
     """(class, is a parameter-file section), in the order of the page."""
-    from humanoid_nbv import grid, modeling, nbv, posture, render, sensor
+    from humanoid_nbv import grid, modeling, nbv, posture, registration, render, sensor
 
     return [
         (modeling.ModelingOptions, True),
@@ -28,6 +28,7 @@ def option_types() -> list[tuple[type, bool]]:
         (posture.PostureOptions, True),
         (sensor.StereoCamera, True),
         (grid.ObservableOptions, True),
+        (registration.RegistrationOptions, True),
         (render.RenderOptions, False),
         (nbv.LandscapeOptions, False),
     ]

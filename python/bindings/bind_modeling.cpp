@@ -150,6 +150,8 @@ void bind_modeling(py::module_ m) {
       .def_readonly("attempts", &ViewRecord::attempts)
       .def_readonly("nbv_evaluations", &ViewRecord::nbvEvaluations)
       .def_readonly("stop_reason", &ViewRecord::stopReason, "set on the last view")
+      .def_readonly("registration", &ViewRecord::registration,
+                    "registration.RegistrationRecord (active only with drift or registration)")
       .def_readonly("seconds", &ViewRecord::seconds);
 
   py::class_<SessionState>(m, "SessionState", "Where the loop stands between two views.")
@@ -163,7 +165,9 @@ void bind_modeling(py::module_ m) {
       .def_readwrite("landmarks", &SessionState::landmarks)
       .def_readwrite("forbidden", &SessionState::forbidden)
       .def_readwrite("finished", &SessionState::finished)
-      .def_readwrite("stop_reason", &SessionState::stopReason);
+      .def_readwrite("stop_reason", &SessionState::stopReason)
+      .def_readwrite("registration", &SessionState::registration,
+                     "registration.RegistrationState (odometry error, landmark tracks)");
 
   py::class_<ModelingEvent>(m, "ModelingEvent", "Given to the progress callback.")
       .def_readonly("stage", &ModelingEvent::stage)
@@ -191,9 +195,10 @@ picks landmarks, and plans the view after it (NBV search, posture generator; a f
 makes the desired pose forbidden and the search runs again). Deterministic for a seed.
 )doc")
       .def(py::init<const Scene&, const RobotModel&, const StereoCamera&, const NbvParameters&,
-                    const PostureOptions&, const ModelingOptions&>(),
+                    const PostureOptions&, const ModelingOptions&, const RegistrationOptions&>(),
            py::arg("scene"), py::arg("robot"), py::arg("camera"), py::arg("nbv"),
-           py::arg("posture"), py::arg("options"))
+           py::arg("posture"), py::arg("options"), py::arg("registration") = RegistrationOptions{},
+           "registration: odometry drift and landmark registration (off by default).")
       .def_static("default_initial_posture", &ModelingSession::defaultInitialPosture,
                   py::arg("scene"), py::arg("robot"), py::arg("camera"), py::arg("nbv"),
                   "(nq,) half-sitting posture on the object's -y side, facing +y.")
@@ -250,6 +255,7 @@ makes the desired pose forbidden and the search runs again). Deterministic for a
       .def_property_readonly("camera", &ModelingSession::camera)
       .def_property_readonly("nbv_parameters", &ModelingSession::nbvParameters)
       .def_property_readonly("options", &ModelingSession::options)
+      .def_property_readonly("registration_options", &ModelingSession::registrationOptions)
       .def("view_parameters", &ModelingSession::viewParameters, py::arg("current"), py::arg("view"),
            "NbvParameters of one view (ring starts appended).")
       .def_property_readonly("backend_used", &ModelingSession::backendUsed)

@@ -27,7 +27,18 @@ if _core.__pybind11_version__ < (2, 12, 0) and int(_np.__version__.split(".")[0]
 
 # One Python module per pipeline stage (humanoid_nbv/<stage>.py re-exports _core.<stage>), in
 # pipeline order; a stage not built into this extension is simply absent.
-_STAGES = ("core", "scene", "sensor", "grid", "render", "nbv", "robot", "posture", "modeling")
+_STAGES = (
+    "core",
+    "scene",
+    "sensor",
+    "grid",
+    "render",
+    "nbv",
+    "robot",
+    "posture",
+    "registration",
+    "modeling",
+)
 for _stage in _STAGES:
     if hasattr(_core, _stage):
         _importlib.import_module(f"{__name__}.{_stage}")

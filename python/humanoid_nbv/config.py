@@ -23,6 +23,7 @@ from ._core.grid import ObservableOptions
 from ._core.modeling import ModelingOptions, ModelingSession
 from ._core.nbv import NbvParameters
 from ._core.posture import PostureOptions
+from ._core.registration import RegistrationOptions
 from ._core.sensor import StereoCamera
 from .scene_sizing import auto_resolution, scene_warnings
 
@@ -34,6 +35,7 @@ SECTIONS: dict[str, type] = {
     "posture": PostureOptions,
     "observable": ObservableOptions,
     "camera": StereoCamera,
+    "registration": RegistrationOptions,
 }
 #: "robot" is a robot file's [robot] table (humanoid_nbv.robot.load_robot).
 FILE_SECTIONS = (*SECTIONS, "scene", "robot")
@@ -68,6 +70,8 @@ class RunConfig:
     posture: dict[str, Any] = field(default_factory=dict)
     observable: dict[str, Any] = field(default_factory=dict)
     camera: dict[str, Any] = field(default_factory=dict)
+    #: Odometry drift and landmark registration (issue 17; RegistrationOptions; off by default).
+    registration: dict[str, Any] = field(default_factory=dict)
     #: Extra known obstacles: dicts with min (3,), max (3,) (m), occludes_view, name.
     obstacles: list[dict[str, Any]] = field(default_factory=list)
     #: A mesh file's scale (e.g. 0.001 for millimetres) and up axis (scene.UP_AXES); the
@@ -127,13 +131,14 @@ class RunConfig:
 def load_parameter_file(path: str | os.PathLike[str]) -> dict[str, dict[str, Any]]:
     """Read a JSON (.json) or TOML (.toml) parameter file.
 
-    Sections (all optional): ``modeling``, ``nbv``, ``posture``, ``observable``, ``camera``
-    (the fields of ModelingOptions, NbvParameters, PostureOptions, ObservableOptions and
-    StereoCamera: docs/configuration.md), ``scene`` (``obstacles``: a list of tables with
-    ``min``, ``max`` (m), ``occludes_view`` (default false) and ``name``: known obstacles added
-    to the scene), ``robot`` (a robot file's [robot] table, humanoid_nbv.robot.load_robot; its
-    paths are relative to the parameter file). Unknown sections raise ValueError naming them;
-    unknown keys do when the configuration is built.
+    Sections (all optional): ``modeling``, ``nbv``, ``posture``, ``observable``, ``camera``,
+    ``registration`` (the fields of ModelingOptions, NbvParameters, PostureOptions,
+    ObservableOptions, StereoCamera and RegistrationOptions: docs/configuration.md), ``scene``
+    (``obstacles``: a list of tables with ``min``, ``max`` (m), ``occludes_view`` (default
+    false) and ``name``: known obstacles added to the scene), ``robot`` (a robot file's [robot]
+    table, humanoid_nbv.robot.load_robot; its paths are relative to the parameter file).
+    Unknown sections raise ValueError naming them; unknown keys do when the configuration is
+    built.
     """
     p = Path(path)
     if not p.is_file():
@@ -329,4 +334,5 @@ def build_session(config: RunConfig) -> ModelingSession:
         config.options("nbv"),
         config.options("posture"),
         modeling,
+        config.options("registration"),
     )

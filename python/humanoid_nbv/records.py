@@ -17,7 +17,9 @@ from ._core.modeling import PostureStatus, SessionState, StopReason, ViewRecord
 
 SCHEMA = "humanoid_nbv.run_log"
 #: 2: posture attempts carry posture_status (issue 14); version-1 logs lack it.
-SCHEMA_VERSION = 2
+#: 3: the config's "registration" section and each view's "registration" record (issue 17:
+#: odometry drift and landmark registration; null when both are off); version-2 logs lack them.
+SCHEMA_VERSION = 3
 
 #: How "observable" is defined (copied into every run log).
 OBSERVABLE_DEFINITION = (
@@ -62,6 +64,35 @@ def attempt_dict(a) -> dict[str, Any]:
     }
 
 
+def registration_dict(g) -> dict[str, Any] | None:
+    """A view's RegistrationRecord (issue 17); None when drift and registration are off."""
+    if not g.active:
+        return None
+    return {
+        "true_pose": pose_dict(g.true_pose),
+        "believed_pose": pose_dict(g.believed_pose),
+        "corrected_pose": pose_dict(g.corrected_pose),
+        "walked": float(g.walked),
+        "turned": float(g.turned),
+        "attempted": bool(g.attempted),
+        "success": bool(g.success),
+        "reason": g.reason,
+        "candidates": int(g.candidates),
+        "matches": int(g.matches),
+        "false_matches": int(g.false_matches),
+        "inliers": int(g.inliers),
+        "false_inliers": int(g.false_inliers),
+        "residual": float(g.residual),
+        "believed_position_error": float(g.believed_position_error),
+        "believed_angle_error": float(g.believed_angle_error),
+        "position_error": float(g.position_error),
+        "angle_error": float(g.angle_error),
+        "surface_occupied": int(g.surface_occupied),
+        "occupied_off_surface": int(g.occupied_off_surface),
+        "occupied_far_from_surface": int(g.occupied_far_from_surface),
+    }
+
+
 def view_dict(r: ViewRecord) -> dict[str, Any]:
     return {
         "index": int(r.index),
@@ -87,6 +118,7 @@ def view_dict(r: ViewRecord) -> dict[str, Any]:
         "posture_attempts": [attempt_dict(a) for a in r.attempts],
         "posture_failures": sum(1 for a in r.attempts if a.status == PostureStatus.FAILED),
         "stop_reason": str(r.stop_reason) or None,
+        "registration": registration_dict(r.registration),
         "files": {
             "grid": f"grids/view_{r.index:02d}.bt",
             "picture": f"views/view_{r.index:02d}.png",
@@ -132,7 +164,42 @@ def state_dict(s: SessionState) -> dict[str, Any]:
         "forbidden": [pose_dict(p) for p in s.forbidden],
         "finished": bool(s.finished),
         "stop_reason": str(s.stop_reason),
+        "registration": registration_state_dict(s.registration),
     }
+
+
+def registration_state_dict(g) -> dict[str, Any]:
+    """The registration stage's RegistrationState (odometry error, last believed pose, landmark
+    tracks): exact floats, so that a resumed run continues bit for bit."""
+    return {
+        "odometry_error": [[float(x) for x in row] for row in np.asarray(g.odometry_error)],
+        "last_believed": pose_dict(g.last_believed) if g.last_believed is not None else None,
+        "tracks": [
+            {
+                "id": int(t.id),
+                "map_point": [float(x) for x in t.map_point],
+                "true_point": [float(x) for x in t.true_point],
+                "true_normal": [float(x) for x in t.true_normal],
+                "min_pixels": float(t.min_pixels),
+            }
+            for t in g.tracks
+        ],
+    }
+
+
+def registration_state_from_dict(d: Mapping[str, Any] | None):
+    from ._core.registration import LandmarkTrack, RegistrationState
+
+    g = RegistrationState()
+    if d is None:  # a state written before issue 17, or without its stage
+        return g
+    g.odometry_error = np.asarray(d["odometry_error"], dtype=np.float64)
+    g.last_believed = pose_from_dict(d["last_believed"]) if d["last_believed"] else None
+    g.tracks = [
+        LandmarkTrack(t["id"], t["map_point"], t["true_point"], t["true_normal"], t["min_pixels"])
+        for t in d["tracks"]
+    ]
+    return g
 
 
 def state_from_dict(d: Mapping[str, Any]) -> SessionState:
@@ -154,6 +221,7 @@ def state_from_dict(d: Mapping[str, Any]) -> SessionState:
     s.forbidden = [pose_from_dict(p) for p in d["forbidden"]]
     s.finished = bool(d["finished"])
     s.stop_reason = StopReason.parse(d["stop_reason"])
+    s.registration = registration_state_from_dict(d.get("registration"))
     return s
 
 

@@ -73,7 +73,6 @@ std::vector<Landmark> pickLandmarks(OccupancyGrid& grid, const PointCloud& view,
     }
     const int firstId = request.firstId.value_or(int(grid.landmarks().size()));
     const double r = grid.resolution();
-    const Eigen::Matrix3d Rt = pose.rotation().transpose();
     for (int i = 0; i < take; ++i) {
       const int c = order[i];
       Landmark l;
@@ -83,18 +82,26 @@ std::vector<Landmark> pickLandmarks(OccupancyGrid& grid, const PointCloud& view,
       const Eigen::Vector3d& nrm = normalSum[c];
       l.normal = nrm.norm() > 0 ? nrm.normalized()
                                 : Eigen::Vector3d(-(l.position - view.origin).normalized());
-      const Eigen::Vector3d ray = l.position - pose.position();
-      const double z = (Rt * ray).x();  // depth along the optical axis (head frame x)
-      const double side = z > 1e-9 ? r / z : 0.0;
-      const double foreshortening = std::max(0.1, std::abs(l.normal.dot(ray.normalized())));
       l.minPixels =
-          std::max(1.0, request.pminFraction * (k.fx * side) * (k.fy * side) * foreshortening);
+          std::max(1.0, landmarkFacePixels(l.position, l.normal, pose, k, r, request.pminFraction));
       l.viewIndex = request.viewIndex;
       out.push_back(l);
     }
   }
   grid.appendLandmarks(out);
   return out;
+}
+
+double landmarkFacePixels(const Eigen::Vector3d& position, const Eigen::Vector3d& normal,
+                          const CameraPose& pose, const CameraIntrinsics& k, double voxelSize,
+                          double fraction) {
+  const Eigen::Vector3d ray = position - pose.position();
+  const Eigen::Matrix3d Rt = pose.rotation().transpose();
+  const double z = (Rt * ray).x();  // depth along the optical axis (head frame x)
+  const double side = z > 1e-9 ? voxelSize / z : 0.0;
+  const double foreshortening = std::max(0.1, std::abs(normal.dot(ray.normalized())));
+  // The product in pickLandmarks' original order (bit-identical pmin_i).
+  return fraction * (k.fx * side) * (k.fy * side) * foreshortening;
 }
 
 int landmarksHit(const OccupancyGrid& grid, const PointCloud& view,

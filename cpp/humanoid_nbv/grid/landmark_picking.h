@@ -45,6 +45,16 @@ std::vector<Landmark> pickLandmarks(OccupancyGrid& grid, const PointCloud& view,
                                     const CameraPose& viewPose, const CameraIntrinsics& intrinsics,
                                     const LandmarkRequest& request);
 
+/// `fraction` × the pixels (in `intrinsics`) that a voxel face of side `voxelSize` (m) at
+/// `position` (world, m) with outward normal `normal` covers from `pose`:
+/// fraction·(fx·r/Z)·(fy·r/Z)·max(0.1, |N·u|), Z the depth along the optical axis, u the unit
+/// ray from the camera (0 when Z ≤ 1e-9: behind the camera). pickLandmarks' pmin_i is this with
+/// its pmin fraction (before the max with 1); the synthetic re-detection of the registration
+/// stage compares it (fraction 1) with pmin_i (eq. 7).
+double landmarkFacePixels(const Eigen::Vector3d& position, const Eigen::Vector3d& normal,
+                          const CameraPose& pose, const CameraIntrinsics& intrinsics,
+                          double voxelSize, double fraction = 1.0);
+
 /// How many of `landmarks` lie in a voxel that an object point of `view` falls in (the landmarks
 /// a view sees again; the run log's landmarks_visible). Voxels on the grid's lattice.
 int landmarksHit(const OccupancyGrid& grid, const PointCloud& view,

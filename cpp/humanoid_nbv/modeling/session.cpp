@@ -15,6 +15,7 @@
 #include "humanoid_nbv/nbv/coarse_to_fine.h"
 #include "humanoid_nbv/nbv/evaluation.h"
 #include "humanoid_nbv/nbv/planner.h"
+#include "humanoid_nbv/registration/model_quality.h"
 #include "humanoid_nbv/render/visibility_counter.h"
 
 namespace hnbv {
@@ -167,13 +168,15 @@ void ModelingOptions::validate() const { table().validate(*this); }
 
 ModelingSession::ModelingSession(const Scene& scene, const RobotModel& robot,
                                  const StereoCamera& camera, const NbvParameters& nbv,
-                                 const PostureOptions& posture, const ModelingOptions& options)
+                                 const PostureOptions& posture, const ModelingOptions& options,
+                                 const RegistrationOptions& registration)
     : scene_(scene),
       robot_(robot),
       camera_(camera),
       nbv_(nbv),
       options_(options),
-      grid_((options.validate(), scene.validate(),
+      registration_(registration),
+      grid_((options.validate(), registration.validate(), scene.validate(),
              OccupancyGrid::regionAround(scene, options.roiMargin)),
             options.resolution) {
   camera_.validate();
@@ -348,8 +351,39 @@ ViewRecord ModelingSession::step(const ModelingCallback& callback) {
   // Sense.
   report("sense");
   auto t0 = Clock::now();
-  const PointCloud cloud = sensor_->capture(rec.achieved, viewSeed(options_.seed, v, 0));
+  // Odometry drift and registration (issue 17, registration/view_registration.h; off by
+  // default, and then nothing below changes): the sensor captures from the TRUE pose, the view
+  // is carved at `mapPose` — the believed pose, or the pose registered to the landmarks.
+  const bool registering = registration_.active();
+  CameraPose sensedPose = rec.achieved;
+  RegistrationSeeds seeds;
+  if (registering) {
+    seeds = {viewSeed(options_.seed, v, 4), viewSeed(options_.seed, v, 5),
+             viewSeed(options_.seed, v, 6), viewSeed(options_.seed, v, 7)};
+    sensedPose = beginRegistrationView(registration_, state_.registration, v, rec.achieved, seeds,
+                                       rec.registration);
+  }
+  PointCloud cloud = sensor_->capture(sensedPose, viewSeed(options_.seed, v, 0));
   rec.points = cloud.size();
+  CameraPose mapPose = rec.achieved;
+  PointCloud trueCloud;  // the capture in the true world frame (registering only)
+  Eigen::Isometry3d mapFromTrue = Eigen::Isometry3d::Identity();
+  if (registering) {
+    DetectionModel model;
+    model.camera = camera_;
+    model.renderIntrinsics = renderOptions().renderIntrinsics(camera_.intrinsics);
+    model.voxelSize = grid_.resolution();
+    model.beta = nbv_.beta;
+    model.phi = nbv_.phi;
+    model.disparitySigma = registration_.disparitySigma;
+    model.pixelSigma = registration_.pixelSigma;
+    model.falseMatchFraction = registration_.falseMatchFraction;
+    mapPose = registerView(registration_, state_.registration, v, sensedPose, rec.achieved,
+                           sensor_->rayCaster(), model, seeds, rec.registration);
+    mapFromTrue = mapPose.isometry() * sensedPose.isometry().inverse();
+    trueCloud = std::move(cloud);
+    cloud = transformCloud(trueCloud, mapFromTrue);
+  }
   rec.seconds.sense = secondsSince(t0);
 
   // Landmarks seen again: earlier landmarks whose voxel holds an object point of this view.
@@ -379,8 +413,14 @@ ViewRecord ModelingSession::step(const ModelingCallback& callback) {
   request.firstId = static_cast<int>(state_.landmarks.size());
   request.pminFraction = options_.landmarkMinPixelsFraction;
   const std::vector<Landmark> picked = pickLandmarks(
-      grid_, cloud, rec.achieved, renderOptions().renderIntrinsics(camera_.intrinsics), request);
+      grid_, cloud, mapPose, renderOptions().renderIntrinsics(camera_.intrinsics), request);
   state_.landmarks.insert(state_.landmarks.end(), picked.begin(), picked.end());
+  if (registering) {
+    const std::vector<LandmarkTrack> tracks =
+        trackLandmarks(grid_, cloud, trueCloud, picked, mapFromTrue);
+    state_.registration.tracks.insert(state_.registration.tracks.end(), tracks.begin(),
+                                      tracks.end());
+  }
   rec.landmarksPicked = static_cast<int>(picked.size());
   rec.landmarksTotal = static_cast<int>(state_.landmarks.size());
   rec.seconds.landmarks = secondsSince(t0);
@@ -402,6 +442,12 @@ ViewRecord ModelingSession::step(const ModelingCallback& callback) {
   } else {
     rec.observableCovered = rec.surfaceCovered;
     rec.coverageObservable = rec.coverageAll;
+  }
+  if (registering) {
+    const ModelQuality quality = modelQuality(*truth_, snapshot);
+    rec.registration.surfaceOccupied = quality.surfaceOccupied;
+    rec.registration.occupiedOffSurface = quality.occupiedOffSurface;
+    rec.registration.occupiedFarFromSurface = quality.occupiedFarFromSurface;
   }
 
   state_.nextView = v + 1;
@@ -507,13 +553,13 @@ ViewRecord ModelingSession::step(const ModelingCallback& callback) {
     const SearchProgressCallback progress = [&](const SearchProgress& p) {
       report("nbv", attempt, &p);
     };
+    // From where the robot is in its map (the achieved pose unless registration moved it).
     NbvSearchResult nbvResult = executor_
-                                    ? planWithExecutor(searched, *executor_, rec.achieved, progress)
-                                    : searched.plan(rec.achieved, progress);
+                                    ? planWithExecutor(searched, *executor_, mapPose, progress)
+                                    : searched.plan(mapPose, progress);
     if (coarse)
-      nbvResult =
-          refineAtFullResolution(planner, std::move(nbvResult), planner.parametersAt(rec.achieved),
-                                 options_.refineCandidates);
+      nbvResult = refineAtFullResolution(planner, std::move(nbvResult),
+                                         planner.parametersAt(mapPose), options_.refineCandidates);
     const double nbvSeconds = secondsSince(t0);
     rec.seconds.nbv += nbvSeconds;
 

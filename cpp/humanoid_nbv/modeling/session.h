@@ -47,6 +47,8 @@
 #include "humanoid_nbv/nbv/search.h"
 #include "humanoid_nbv/nbv/start_patterns.h"
 #include "humanoid_nbv/posture/posture_generator.h"
+#include "humanoid_nbv/registration/registration_options.h"
+#include "humanoid_nbv/registration/view_registration.h"
 #include "humanoid_nbv/render/visibility_counter.h"
 #include "humanoid_nbv/robot/robot_model.h"
 #include "humanoid_nbv/scene/scene.h"
@@ -219,6 +221,9 @@ struct ViewRecord {
   std::int64_t nbvEvaluations = 0;       ///< summed over the attempts
   /// Set on the last view (records.h); None before.
   StopReason stopReason = StopReason::None;
+  /// Odometry drift and registration of this view (issue 17); active only when
+  /// RegistrationOptions::active() (the sense time includes it).
+  RegistrationRecord registration;
   StageTimes seconds;
 };
 
@@ -234,6 +239,8 @@ struct SessionState {
   std::vector<CameraPose> forbidden;
   bool finished = false;
   StopReason stopReason = StopReason::None;
+  /// Odometry error, last believed pose and landmark tracks (issue 17; unused when off).
+  RegistrationState registration;
 };
 
 /// Reported during step(): `stage` is "sense", "carve", "landmarks", "snapshot", "nbv",
@@ -254,9 +261,15 @@ class ModelingSession {
  public:
   /// Builds the grid over OccupancyGrid::regionAround(scene, roiMargin), its ground truth, the
   /// sensor and the posture generator. Throws std::invalid_argument on bad options/parameters.
+  /// `registration` (issue 17): odometry drift and landmark registration, both off by default
+  /// (then every view is sensed and carved at the achieved pose, as before). With drift the
+  /// sensor captures from the TRUE camera pose (registration/odometry.h) and the view is carved
+  /// at the believed pose — the achieved pose, FK of q in the robot's map — or, with
+  /// register_views, at the pose registered to the landmarks seen before; the next NBV search
+  /// starts from that pose.
   ModelingSession(const Scene& scene, const RobotModel& robot, const StereoCamera& camera,
                   const NbvParameters& nbv, const PostureOptions& posture,
-                  const ModelingOptions& options);
+                  const ModelingOptions& options, const RegistrationOptions& registration = {});
   ~ModelingSession();
 
   /// The default first view: the half-sitting robot (its own camera height and head pitch)
@@ -308,6 +321,7 @@ class ModelingSession {
   const StereoCamera& camera() const { return camera_; }
   const NbvParameters& nbvParameters() const { return nbv_; }
   const ModelingOptions& options() const { return options_; }
+  const RegistrationOptions& registrationOptions() const { return registration_; }
   const PostureGenerator& postureGenerator() const { return *posture_; }
   /// The NBV parameters of one view from `current`: nbvParameters() with the view's seed and
   /// the object-centred starts of ModelingOptions (ring, centre, inner ring: objectStarts())
@@ -333,6 +347,7 @@ class ModelingSession {
   StereoCamera camera_;
   NbvParameters nbv_;
   ModelingOptions options_;
+  RegistrationOptions registration_;
   OccupancyGrid grid_;
   std::unique_ptr<SurfaceGroundTruth> truth_;
   std::unique_ptr<StereoSensor> sensor_;

@@ -6,6 +6,7 @@ import humanoid_nbv._core.core
 import humanoid_nbv._core.grid
 import humanoid_nbv._core.nbv
 import humanoid_nbv._core.posture
+import humanoid_nbv._core.registration
 import humanoid_nbv._core.robot
 import humanoid_nbv._core.scene
 import humanoid_nbv._core.sensor
@@ -602,6 +603,11 @@ class ViewRecord:
         (nq,) robot posture
         """
     @property
+    def registration(self) -> humanoid_nbv._core.registration.RegistrationRecord:
+        """
+        registration.RegistrationRecord (active only with drift or registration)
+        """
+    @property
     def revealed(self) -> int:
         """
         unknown voxels made known
@@ -636,6 +642,14 @@ class SessionState:
     stop_reason: StopReason
     def __init__(self) -> None:
         ...
+    @property
+    def registration(self) -> humanoid_nbv._core.registration.RegistrationState:
+        """
+        registration.RegistrationState (odometry error, landmark tracks)
+        """
+    @registration.setter
+    def registration(self, arg0: humanoid_nbv._core.registration.RegistrationState) -> None:
+        ...
 class ModelingEvent:
     """
     Given to the progress callback.
@@ -665,8 +679,10 @@ class ModelingSession:
         """
         (nq,) half-sitting posture on the object's -y side, facing +y.
         """
-    def __init__(self, scene: humanoid_nbv._core.scene.Scene, robot: humanoid_nbv._core.robot.RobotModel, camera: humanoid_nbv._core.sensor.StereoCamera, nbv: humanoid_nbv._core.nbv.NbvParameters, posture: humanoid_nbv._core.posture.PostureOptions, options: ModelingOptions) -> None:
-        ...
+    def __init__(self, scene: humanoid_nbv._core.scene.Scene, robot: humanoid_nbv._core.robot.RobotModel, camera: humanoid_nbv._core.sensor.StereoCamera, nbv: humanoid_nbv._core.nbv.NbvParameters, posture: humanoid_nbv._core.posture.PostureOptions, options: ModelingOptions, registration: humanoid_nbv._core.registration.RegistrationOptions = ...) -> None:
+        """
+        registration: odometry drift and landmark registration (off by default).
+        """
     def restore(self, grid: humanoid_nbv._core.grid.OccupancyGrid, state: SessionState) -> None:
         """
         Continue from a checkpoint (grid after the last completed view, its state).
@@ -745,6 +761,9 @@ class ModelingSession:
         ...
     @property
     def options(self) -> ModelingOptions:
+        ...
+    @property
+    def registration_options(self) -> humanoid_nbv._core.registration.RegistrationOptions:
         ...
     @property
     def robot(self) -> humanoid_nbv._core.robot.RobotModel:
