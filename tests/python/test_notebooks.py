@@ -73,6 +73,13 @@ EXPECTED = {
         "poses": (2, True),
         "report_bytes": (1, True),
     },
+    "registration_paths": {
+        "true_path": (2, True),
+        "believed_path": (2, True),
+        "corrected_path": (2, True),
+        "position_error": (1, True),
+        "position_error_without": (1, True),
+    },
 }
 
 
@@ -156,6 +163,12 @@ def test_notebook_runs_and_makes_its_figures(path: Path, kernel_name: str, tmp_p
     if path.stem == "04_parameter_sweep":
         assert np.all((arrays["final_coverage"] >= 0) & (arrays["final_coverage"] <= 1))
         assert len(arrays["views"]) == 9 and np.all(arrays["views"] >= 1)
+    if path.stem == "registration_paths":
+        true, believed = arrays["true_path"], arrays["believed_path"]
+        assert true.shape == believed.shape == arrays["corrected_path"].shape
+        assert true.shape[1] == 3 and len(true) >= 2
+        np.testing.assert_array_equal(true[0], believed[0])  # view 0 defines the map frame
+        assert np.abs(true[1:] - believed[1:]).max() > 1e-3  # the drift moved the belief
     if path.stem == "05_house_modeling":
         assert {"coverage", "last_view", "montage"} <= set(figures)
         curve = arrays["coverage_curve"]
