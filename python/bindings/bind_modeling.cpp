@@ -72,6 +72,11 @@ void bind_modeling(py::module_ m) {
       py::arg("camera_z"), py::arg("aim_z"),
       "The baselines' ring: count poses from azimuth0 (rad) at camera_z (m, clamped to the "
       "height range) aimed at aim_z (m) on the object's axis (modeling/view_planner.h).");
+  m.def("framing_far_plane", &framingFarPlane, py::arg("scene"), py::arg("camera"), py::arg("nbv"),
+        "The visibility render's default far plane, m (ModelingOptions.render_far_plane None): "
+        "the camera's max_range, or for an object too big to frame within 0.6 max_range the "
+        "framing ring's radius plus half the footprint's larger side when nearer "
+        "(modeling/view_planner.h).");
   m.def("view_seed", &viewSeed, py::arg("seed"), py::arg("view"), py::arg("stage"),
         "Seed of one draw: SplitMix64 mix of the session seed, the view index and the stage "
         "(0 sensor noise, 1 landmarks, 2 NBV random sampling).");

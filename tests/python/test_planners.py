@@ -77,6 +77,23 @@ def test_ring_poses_frame_the_object_and_aim_at_it() -> None:
         assert params.pitch_min <= p.angles[1] <= params.pitch_max
 
 
+def test_default_far_plane_stops_at_the_far_side_of_an_object_too_big_to_frame() -> None:
+    from humanoid_nbv import nbv, scene, sensor
+
+    camera = sensor.StereoCamera.hrp2_default()
+    params = nbv.NbvParameters()
+
+    def far(name: str) -> float:
+        return modeling.framing_far_plane(scene.builtin_scene(name), camera, params)
+
+    # Statues fit the view from their framing ring; the house's ring reaches beyond the range.
+    for name in ("bust", "figure", "small", "house"):
+        assert far(name) == camera.max_range, name
+    # The 3.01 m sculpture needs 9.04 m to fit the 18.9° vertical field of view, more than
+    # 0.6 × 10 m: ring at 1.23 + 6 m, far plane 1.23 m beyond the centre.
+    assert far("sculpture") == pytest.approx(1.23 + 6.0 + 1.23, abs=1e-9)
+
+
 def test_planner_comparison_plot(comparison, tmp_path) -> None:
     from humanoid_nbv import viz
 

@@ -97,8 +97,9 @@ const OptionTable<ModelingOptions>& ModelingOptions::table() {
                  "Visibility render height.")
         .optionalReal("render_far_plane", &O::renderFarPlane, "m", R::above(0).orInfinite(),
                       "Far clipping distance of the visibility render; None: the stereo "
-                      "camera's max_range (N_uv counts only what the sensor can measure); inf: "
-                      "no limit.")
+                      "camera's max_range (N_uv counts only what the sensor can measure), or "
+                      "for an object too big to frame within 0.6 max_range the distance from "
+                      "the framing ring to its far side when nearer; inf: no limit.")
         .integer("ring_starts", &O::ringStarts, "", R::closed(0, 64),
                  "Extra NBV starts evenly in azimuth on a circle around the object, at the "
                  "current camera height, looking at its centre (0: none).")
@@ -561,8 +562,9 @@ RenderOptions ModelingSession::renderOptions() const {
   RenderOptions render;
   render.width = options_.renderWidth;
   render.height = options_.renderHeight;
-  // None: the camera's max range; inf: no limit (RenderOptions' None).
-  const double far = options_.renderFarPlane.value_or(camera_.maxRange);
+  // None: the camera's max range, nearer for an object too big to frame (framingFarPlane);
+  // inf: no limit (RenderOptions' None).
+  const double far = options_.renderFarPlane.value_or(framingFarPlane(scene_, camera_, nbv_));
   if (std::isfinite(far)) render.farPlane = far;
   return render;
 }

@@ -92,7 +92,9 @@ struct ModelingOptions {
   /// Far clipping distance of the visibility render, m: nullopt (default) = the stereo
   /// camera's maxRange, so that N_uv counts only unknown voxels that the sensor can measure
   /// (without it the search backs away: farther poses see more of the object, but the sensor
-  /// sees nothing beyond maxRange); +inf = no limit.
+  /// sees nothing beyond maxRange) — nearer for an object too big to frame within 0.6 ×
+  /// maxRange (the sculpture: 8.46 m), where it stops at the object's far side seen from the
+  /// framing ring (view_planner.h framingFarPlane); +inf = no limit.
   std::optional<double> renderFarPlane;
   /// Extra NBV starts on a ring around the object (not in the paper, whose starts all lie
   /// around the current pose: §III-B notes that a local pattern leaves the robot in a local

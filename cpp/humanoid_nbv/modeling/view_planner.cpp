@@ -17,6 +17,9 @@ struct RingGeometry {
   double halfSide = 0.0;  ///< half the footprint's larger side, m
   double radius = 0.0;    ///< ring radius, m
   double height = 0.0;    ///< object top, m
+  /// True when the standoff that frames the whole object exceeds 0.6 × the camera's maxRange,
+  /// so that the ring stands at that cap and the object does not fit the view from it.
+  bool capped = false;
 };
 
 RingGeometry ringGeometry(const Scene& scene, const StereoCamera& camera,
@@ -33,6 +36,7 @@ RingGeometry ringGeometry(const Scene& scene, const StereoCamera& camera,
       std::max(0.5 * size.maxCoeff() / std::tan(0.5 * hfov), 0.5 * g.height / std::tan(0.5 * vfov));
   const double standoff = std::max(2.0 * nbv.dMin, std::min(0.6 * camera.maxRange, fit));
   g.radius = g.halfSide + standoff;
+  g.capped = fit > 0.6 * camera.maxRange;
   return g;
 }
 
@@ -82,6 +86,12 @@ std::vector<CameraPose> randomPoses(const Scene& scene, const StereoCamera& came
 }  // namespace
 
 std::vector<std::string> viewPlannerNames() { return {"nbv", "ring", "ring2", "random", "oracle"}; }
+
+double framingFarPlane(const Scene& scene, const StereoCamera& camera, const NbvParameters& nbv) {
+  const RingGeometry g = ringGeometry(scene, camera, nbv);
+  if (!g.capped) return camera.maxRange;
+  return std::min(camera.maxRange, g.radius + g.halfSide);
+}
 
 std::vector<CameraPose> ringPoses(const Scene& scene, const StereoCamera& camera,
                                   const NbvParameters& nbv, int count, double azimuth0,

@@ -62,6 +62,17 @@ std::vector<CameraPose> ringPoses(const Scene& scene, const StereoCamera& camera
                                   const NbvParameters& nbv, int count, double azimuth0,
                                   double cameraZ, double aimZ);
 
+/// The visibility render's default far plane (ModelingOptions::renderFarPlane unset), m: the
+/// camera's maxRange, except for an object too big to frame from the ring's largest standoff
+/// (0.6 × maxRange: the whole object in the field of view would need the camera farther), where
+/// it is the distance from that ring to the object's far side (ring radius + half the
+/// footprint's larger side) when nearer than maxRange. Without it the search backs away from
+/// such an object to the end of the sensor's range, where N_uv counts unknown space around the
+/// object while the object's far part lies beyond the range (BENCHMARKS.md "Planning quality":
+/// the sculpture, 8.46 m). Objects that fit (the statues) and the house (14 m > 10 m) keep
+/// maxRange.
+double framingFarPlane(const Scene& scene, const StereoCamera& camera, const NbvParameters& nbv);
+
 /// The first `count` poses of the ring2 sequence (`ringViews` azimuths from the object's −y
 /// side, alternating the low and high aim heights; the other height on the next round): the
 /// baselines' candidate views, which the NBV search also starts from

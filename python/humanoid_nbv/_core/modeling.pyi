@@ -12,7 +12,7 @@ import humanoid_nbv._core.sensor
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ModelingEvent', 'ModelingOptions', 'ModelingSession', 'PostureAttempt', 'PostureStatus', 'SessionState', 'StageTimes', 'StopReason', 'ViewRecord', 'ring_poses', 'view_planner_names', 'view_seed']
+__all__: list[str] = ['ModelingEvent', 'ModelingOptions', 'ModelingSession', 'PostureAttempt', 'PostureStatus', 'SessionState', 'StageTimes', 'StopReason', 'ViewRecord', 'framing_far_plane', 'ring_poses', 'view_planner_names', 'view_seed']
 class ModelingOptions:
     """
     Settings of the modeling loop (paper §III-B): grid, landmarks, stop rules, visibility render and the extra NBV starts around and inside the object.
@@ -235,7 +235,7 @@ class ModelingOptions:
     @property
     def render_far_plane(self) -> float | None:
         """
-        Far clipping distance of the visibility render; None: the stereo camera's max_range (N_uv counts only what the sensor can measure); inf: no limit. Unit: m. Range: > 0 or inf. Default: None.
+        Far clipping distance of the visibility render; None: the stereo camera's max_range (N_uv counts only what the sensor can measure), or for an object too big to frame within 0.6 max_range the distance from the framing ring to its far side when nearer; inf: no limit. Unit: m. Range: > 0 or inf. Default: None.
         """
     @render_far_plane.setter
     def render_far_plane(self, arg1: typing.Any) -> None:
@@ -763,6 +763,10 @@ class ModelingSession:
     @property
     def stop_reason(self) -> StopReason:
         ...
+def framing_far_plane(scene: humanoid_nbv._core.scene.Scene, camera: humanoid_nbv._core.sensor.StereoCamera, nbv: humanoid_nbv._core.nbv.NbvParameters) -> float:
+    """
+    The visibility render's default far plane, m (ModelingOptions.render_far_plane None): the camera's max_range, or for an object too big to frame within 0.6 max_range the framing ring's radius plus half the footprint's larger side when nearer (modeling/view_planner.h).
+    """
 def ring_poses(scene: humanoid_nbv._core.scene.Scene, camera: humanoid_nbv._core.sensor.StereoCamera, nbv: humanoid_nbv._core.nbv.NbvParameters, count: int, azimuth0: float, camera_z: float, aim_z: float) -> list[humanoid_nbv._core.core.CameraPose]:
     """
     The baselines' ring: count poses from azimuth0 (rad) at camera_z (m, clamped to the height range) aimed at aim_z (m) on the object's axis (modeling/view_planner.h).
