@@ -1,6 +1,7 @@
 """The view planners of the modeling loop (modeling/view_planner.h) through
 studies.compare_planners: every planner runs in the same loop; the ground-truth oracle is at
-least as good as every planner on a small scene; bad names are rejected."""
+least as good as every planner on a small scene (also against the default NBV); bad names are
+rejected; the render's default far plane."""
 
 from __future__ import annotations
 
@@ -51,6 +52,23 @@ def test_the_oracle_is_at_least_as_good_as_every_planner(comparison) -> None:
     for planner in table.columns:
         # After every view count (greedy on the truth: never behind another planner here).
         assert (oracle >= table[planner] - 1e-9).all(), (planner, table)
+
+
+def test_the_oracle_beats_the_default_nbv_on_a_small_scene() -> None:
+    # The NBV as `humanoid-nbv model` runs it (the quick configuration above stops it after one
+    # view), one worker; 3 views of the small scene (~10 s).
+    with cf.ThreadPoolExecutor(1) as pool:
+        table = studies.compare_planners(
+            "small",
+            ["nbv", "oracle"],
+            seeds=(0,),
+            options={"modeling": {"workers": 1}},
+            max_views=3,
+            executor=pool,
+            progress=False,
+        ).pivot_table(index="views", columns="planner", values="coverage")
+    assert table["nbv"].iloc[-1] > 0.5, table  # a real search, not a stopped run
+    assert (table["oracle"] >= table["nbv"] - 1e-9).all(), table
 
 
 def test_bad_planner_names_are_rejected() -> None:

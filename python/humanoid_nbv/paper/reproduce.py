@@ -85,7 +85,8 @@ def reproduce(
             "Fig. 2: f_e over XY around an object carved once",
             "3 m high object, z = 1.3 m, x, y in [−15, 15] m every 0.1 m",
             f"{config.scene}, {grid_text}; the stereo range ({camera_range:g} m) applied "
-            "as the render far plane, as in the modeling loop",
+            "as the render far plane (the modeling loop's default stops the sculpture's at "
+            "8.46 m: modeling.framing_far_plane)",
             f"studies.compute_landscape, {search_text}",
         ),
         (
