@@ -54,6 +54,27 @@ def leg_chains(model) -> tuple[list[int], list[int]]:
     return left, right
 
 
+def _solve_spd(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """x with a x = b for a small symmetric positive definite a (n, n), by Cholesky in plain
+    Python. np.linalg.solve goes through the threaded BLAS, whose thread hand-offs cost more
+    than the 6 × 6 solve itself on a loaded machine: TALOS's sampler took 9.5 s of wall time
+    (1.7 s CPU) for 3 targets with it, 3.7 s (1.1 s CPU) with this (load ≈ 14; the same targets
+    to 1e-15)."""
+    m, v, n = a.tolist(), b.tolist(), len(b)
+    low = [[0.0] * n for _ in range(n)]
+    for i in range(n):
+        for j in range(i + 1):
+            s = m[i][j] - sum(low[i][k] * low[j][k] for k in range(j))
+            low[i][j] = math.sqrt(s) if i == j else s / low[j][j]
+    y = [0.0] * n
+    for i in range(n):
+        y[i] = (v[i] - sum(low[i][k] * y[k] for k in range(i))) / low[i][i]
+    x = [0.0] * n
+    for i in reversed(range(n)):
+        x[i] = (y[i] - sum(low[k][i] * x[k] for k in range(i + 1, n))) / low[i][i]
+    return np.array(x)
+
+
 def _sole_ik(model, q: np.ndarray, frame: int, joints: list[int], goal: np.ndarray) -> bool:
     """Damped Newton on the leg joints so that `frame` reaches the pose goal (4, 4), within the
     joint limits; q is updated in place. True when within 1e-9 m / rad."""
@@ -67,7 +88,7 @@ def _sole_ik(model, q: np.ndarray, frame: int, joints: list[int], goal: np.ndarr
         if np.abs(e).max() < 1e-10 and np.trace(r) > 2.9:
             return True
         jac = model.frame_jacobian(q, frame)[:, joints]
-        step = jac.T @ np.linalg.solve(jac @ jac.T + 1e-8 * np.eye(6), e)
+        step = jac.T @ _solve_spd(jac @ jac.T + 1e-8 * np.eye(6), e)
         q[joints] = np.clip(q[joints] + step, lo, hi)
     return False
 

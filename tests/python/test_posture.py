@@ -234,3 +234,16 @@ def test_reachable_camera_range_fits_both_ends_and_says_which_way(model) -> None
         generator.reachable_camera_range([0.0], 1.8, 1.9)
     with pytest.raises(ValueError, match="below the robot's reach.*raise nbv.z_min"):
         generator.reachable_camera_range([0.0], 0.05, 0.1)
+
+
+def test_sampler_small_solve_equals_lapack() -> None:
+    """The standing-posture sampler's plain-Python Cholesky (kept off the threaded BLAS) solves
+    its damped 6 × 6 normal equations as LAPACK does."""
+    rng = np.random.default_rng(11)
+    for _ in range(20):
+        jac = rng.normal(size=(6, 12))
+        a = jac @ jac.T + 1e-8 * np.eye(6)
+        b = rng.normal(size=6)
+        np.testing.assert_allclose(
+            pt._solve_spd(a, b), np.linalg.solve(a, b), rtol=1e-9, atol=1e-12
+        )
