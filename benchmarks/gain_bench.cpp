@@ -3,11 +3,13 @@
 //   - agreement: the fast engine against the exact reference on 100 seeded poses around the
 //     house (render_bench's poses): the largest relative difference per metric, and whether the
 //     counts (RSV, VG's ray classes, voxel visits) are identical;
+//     and each metric through its own layout (FastGainEngine::value, what the planner's counter
+//     calls: coarser signatures, fewer steps);
 //   - speed: evaluations per second (wall and the thread's CPU time, one core) of the reference
-//     and the fast engine, cycling through the poses; the fast engine computes all eight metrics
-//     in one traversal, so each metric's rate is the engine's; and of the whole counter that f_e
+//     (all eight metrics in one traversal), the fast engine's all-eight traversal, each metric
+//     through its own layout, cycling through the poses; and of the whole counter that f_e
 //     calls (InformationGainCounter: the GL visibility render for N_uv and the landmarks + the
-//     fast gain) beside the plain GL counter.
+//     fast OA) beside the plain GL counter.
 //
 //   build/<preset>/benchmarks/gain_bench [--out benchmarks/results/gain_bench.json]
 //                                        [--resolution 0.1] [--seconds 2] [--poses 100]
@@ -112,50 +114,75 @@ int main(int argc, char** argv) {
   double t0 = now();
   ReferenceGainEngine reference(house.snapshot, k, render);
   const double referenceBuild = now() - t0;
-  t0 = now();
   FastGainEngine fast(house.snapshot, k, render);
-  const double fastBuild = now() - t0;
+  const double fastBuild = fast.prepare(GainMetric::None);  // evaluate()'s full layout
   std::printf(
-      "house %.2f m: %lld voxels, %zu signatures, mean homogeneous radius %.2f voxels; "
-      "fast tables built in %.1f ms\n",
+      "house %.2f m: %lld voxels; full layout: %zu signatures, mean homogeneous radius %.2f "
+      "voxels, built in %.1f ms\n",
       resolution, static_cast<long long>(house.snapshot.size()), fast.signatureCount(),
       fast.meanRadius(), 1e3 * fastBuild);
 
-  // Agreement on every pose.
-  double maxRel[8] = {0, 0, 0, 0, 0, 0, 0, 0}, mean[8] = {0, 0, 0, 0, 0, 0, 0, 0};
-  bool countsIdentical = true;
-  double referenceSteps = 0, fastSteps = 0;  // per ray, mean over the poses
+  // Agreement on every pose: the full layout (all eight in one traversal) and each metric's own
+  // layout (FastGainEngine::value, what the planner's counter calls) against the reference.
   const double rays = double(*render.width) * *render.height;
+  double maxRel[8] = {0, 0, 0, 0, 0, 0, 0, 0}, maxRelOwn[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  double mean[8] = {0, 0, 0, 0, 0, 0, 0, 0}, ownSteps[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  double ownBuild[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  bool countsIdentical = true;
+  for (int m = 0; m < 8; ++m) ownBuild[m] = fast.prepare(static_cast<GainMetric>(m));
+  double referenceSteps = 0, fastSteps = 0;  // per ray, mean over the poses
+  auto relative = [](double a, double b) {
+    return a == b ? 0.0 : std::abs(a - b) / std::max(std::abs(a), 1e-300);
+  };
   for (const CameraPose& pose : poses) {
     const GainValues a = reference.evaluate(pose), b = fast.evaluate(pose);
     referenceSteps += a.traversalSteps / rays / double(poses.size());
     fastSteps += b.traversalSteps / rays / double(poses.size());
     for (int m = 0; m < 8; ++m) {
-      const double den = std::max(std::abs(a.value[m]), 1e-300);
-      const double rel = a.value[m] == b.value[m] ? 0.0 : std::abs(a.value[m] - b.value[m]) / den;
-      maxRel[m] = std::max(maxRel[m], rel);
+      const GainMetric metric = static_cast<GainMetric>(m);
+      const double own = fast.value(pose, metric);
+      maxRel[m] = std::max(maxRel[m], relative(a.value[m], b.value[m]));
+      maxRelOwn[m] = std::max(maxRelOwn[m], relative(a.value[m], own));
       mean[m] += a.value[m] / double(poses.size());
+      ownSteps[m] += fast.steps(pose, metric) / rays / double(poses.size());
+      // Counts are identical: RSV (a count of rays) through its own layout too.
+      if (metric == GainMetric::RearSideVoxel)
+        countsIdentical = countsIdentical && own == a[metric];
     }
     countsIdentical = countsIdentical && a.vgOccupied == b.vgOccupied &&
                       a.vgOccplane == b.vgOccplane && a.vgUnobserved == b.vgUnobserved &&
                       a.voxelVisits == b.voxelVisits &&
                       a[GainMetric::RearSideVoxel] == b[GainMetric::RearSideVoxel];
   }
-  for (int m = 0; m < 8; ++m)
-    std::printf("  %-18s mean %12.4f  max |fast - reference| / reference %.2e\n",
-                toString(static_cast<GainMetric>(m)), mean[m], maxRel[m]);
+  std::printf("  %-18s %12s  %-22s %-22s %s\n", "metric", "mean", "max rel. diff (all 8)",
+              "max rel. diff (own)", "own layout: signatures, steps/ray, build ms");
+  for (int m = 0; m < 8; ++m) {
+    const GainMetric metric = static_cast<GainMetric>(m);
+    std::printf("  %-18s %12.4f  %-22.2e %-22.2e %zu, %.1f, %.1f\n", toString(metric), mean[m],
+                maxRel[m], maxRelOwn[m], fast.signatureCount(metric), ownSteps[m],
+                1e3 * ownBuild[m]);
+  }
   std::printf("  counts (RSV, VG classes, voxel visits) identical on %zu poses: %s\n", poses.size(),
               countsIdentical ? "yes" : "NO");
-  std::printf("  steps per ray: reference %.1f (one per voxel), fast %.1f (one per run)\n",
-              referenceSteps, fastSteps);
+  std::printf(
+      "  steps per ray: reference %.1f (one per voxel), fast all-eight %.1f (one per run)\n",
+      referenceSteps, fastSteps);
 
   // Speed, all in this run.
   const Rate refRate = timeIt(poses, seconds, [&](const CameraPose& p) { reference.evaluate(p); });
   const Rate fastRate = timeIt(poses, seconds, [&](const CameraPose& p) { fast.evaluate(p); });
-  std::printf("reference: %.1f evaluations/s wall, %.1f /s CPU\n", refRate.perWall(),
+  std::printf("reference (all eight): %.1f evaluations/s wall, %.1f /s CPU\n", refRate.perWall(),
               refRate.perCpu());
-  std::printf("fast:      %.1f evaluations/s wall, %.1f /s CPU (x%.1f the reference, CPU)\n",
+  std::printf("fast, all eight in one traversal: %.1f /s wall, %.1f /s CPU (x%.1f the reference)\n",
               fastRate.perWall(), fastRate.perCpu(), fastRate.perCpu() / refRate.perCpu());
+  Rate ownRate[8];
+  for (int m = 0; m < 8; ++m) {
+    const GainMetric metric = static_cast<GainMetric>(m);
+    ownRate[m] = timeIt(poses, seconds, [&](const CameraPose& p) { fast.value(p, metric); });
+    std::printf("fast, %-18s (own layout): %.1f /s wall, %.1f /s CPU (x%.1f the reference)\n",
+                toString(metric), ownRate[m].perWall(), ownRate[m].perCpu(),
+                ownRate[m].perCpu() / refRate.perCpu());
+  }
 
   std::string glJson = "null", counterJson = "null", innerName = "none";
   try {
@@ -163,6 +190,7 @@ int main(int argc, char** argv) {
     auto counter = makeGainCounter(GainMetric::OcclusionAware, "gl", house.snapshot,
                                    house.landmarks, k, render, GainImplementation::Fast);
     innerName = counter->backendName();
+    counter->count(poses[0]);  // builds the layout
     const Rate glRate = timeIt(poses, seconds, [&](const CameraPose& p) { gl->count(p); });
     const Rate counterRate =
         timeIt(poses, seconds, [&](const CameraPose& p) { counter->count(p); });
@@ -187,7 +215,18 @@ int main(int argc, char** argv) {
       << ",\n  \"load_average\": [" << load0 << ", " << load1 << "],\n  \"agreement\": {";
     for (int m = 0; m < 8; ++m)
       j << (m ? ", " : "") << "\"" << toString(static_cast<GainMetric>(m))
-        << "\": {\"mean\": " << mean[m] << ", \"max_relative_difference\": " << maxRel[m] << "}";
+        << "\": {\"mean\": " << mean[m] << ", \"max_relative_difference\": " << maxRel[m]
+        << ", \"max_relative_difference_own_layout\": " << maxRelOwn[m] << "}";
+    j << "},\n  \"own_layout\": {";
+    for (int m = 0; m < 8; ++m) {
+      const GainMetric metric = static_cast<GainMetric>(m);
+      j << (m ? ",\n    " : "\n    ") << "\"" << toString(metric)
+        << "\": {\"signatures\": " << fast.signatureCount(metric)
+        << ", \"mean_homogeneous_radius\": " << fast.meanRadius(metric)
+        << ", \"steps_per_ray\": " << ownSteps[m] << ", \"build_s\": " << ownBuild[m]
+        << ", \"rate\": " << rateJson(ownRate[m])
+        << ", \"over_reference_cpu\": " << ownRate[m].perCpu() / refRate.perCpu() << "}";
+    }
     j << "},\n  \"counts_identical\": " << (countsIdentical ? "true" : "false")
       << ",\n  \"reference\": " << rateJson(refRate) << ",\n  \"fast\": " << rateJson(fastRate)
       << ",\n  \"fast_over_reference_cpu\": " << fastRate.perCpu() / refRate.perCpu()

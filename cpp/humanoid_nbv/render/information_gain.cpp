@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -305,157 +306,58 @@ GainValues ReferenceGainEngine::evaluate(const CameraPose& pose) {
 
 // --- fast -------------------------------------------------------------------------------------
 
-FastGainEngine::FastGainEngine(const GridSnapshot& snapshot, const CameraIntrinsics& intrinsics,
-                               const RenderOptions& options, const GainOptions& gain)
-    : origin_(snapshot.origin()),
-      resolution_(snapshot.resolution()),
-      dims_(snapshot.dims()),
-      options_(options),
-      gain_(gain) {
-  options.validate();
-  gain.validate();
-  intrinsics_ = options.renderIntrinsics(intrinsics);
-  const Eigen::Vector3i n = dims_;
-  const std::size_t count = static_cast<std::size_t>(snapshot.size());
-  const auto& states = snapshot.states();
-  const std::int64_t stride[3] = {std::int64_t(n.y()) * n.z(), n.z(), 1};
+struct FastGainEngine::Layout {
+  std::vector<Signature> table;
+  std::vector<std::uint16_t> id16;  // per voxel (C-order): signature id, when < 2^16 of them
+  std::vector<std::uint32_t> id32;  // ... otherwise
+  /// Per direction octant o (bit 2: the ray steps −x, bit 1: −y, bit 0: −z; an axis it does
+  /// not move on counts as +) and voxel v: the edge s ≤ 255 of the largest cube of one
+  /// signature with v as its corner extending along the octant (its voxels v + (a·sx, b·sy,
+  /// c·sz), 0 ≤ a, b, c < s; voxels outside the box do not limit it).
+  std::array<std::vector<std::uint8_t>, 8> forward;
+  static constexpr std::size_t kMaxRun = 3 * 255 + 2;  // a run has at most 1 + 3·254 voxels
+  std::vector<double> powers;  // τ^k per signature (row) and run length k (column); or empty
+  double buildSeconds = 0.0;
+};
 
-  // Occplane flags and nearest-occupied squared distances, stamped from each occupied voxel.
-  const double dMax = gain.proximityDistance;
-  const int reach = reachOf(dMax, resolution_);
-  std::vector<std::uint8_t> occplane(count, 0);
-  std::vector<long> nearest2(count, -1);
-  for (int i = 0; i < n.x(); ++i)
-    for (int j = 0; j < n.y(); ++j)
-      for (int k = 0; k < n.z(); ++k) {
-        if (states[snapshot.index(i, j, k)] != VoxelState::Occupied) continue;
-        for (int a = -reach; a <= reach; ++a)
-          for (int b = -reach; b <= reach; ++b)
-            for (int c = -reach; c <= reach; ++c) {
-              const int x = i + a, y = j + b, z = k + c;
-              if (!snapshot.contains(x, y, z)) continue;
-              const std::int64_t q = snapshot.index(x, y, z);
-              const long d2 = long(a) * a + long(b) * b + long(c) * c;
-              if (nearest2[q] < 0 || d2 < nearest2[q]) nearest2[q] = d2;
-              if (std::abs(a) <= 1 && std::abs(b) <= 1 && std::abs(c) <= 1 && d2 > 0)
-                occplane[q] = 1;
-            }
-      }
+namespace {
 
-  // Signatures: voxels with equal (class, P, proximity weight) contribute equally.
-  struct Key {
-    std::uint8_t cls;
-    float p;
-    double w;
-    bool operator==(const Key& o) const { return cls == o.cls && p == o.p && w == o.w; }
-  };
-  struct KeyHash {
-    std::size_t operator()(const Key& k) const {
-      return std::hash<float>()(k.p) * 31 + std::hash<double>()(k.w) * 7 + k.cls;
-    }
-  };
-  std::unordered_map<Key, std::uint32_t, KeyHash> ids;
-  signature_.resize(count);
-  for (int i = 0; i < n.x(); ++i)
-    for (int j = 0; j < n.y(); ++j)
-      for (int k = 0; k < n.z(); ++k) {
-        const std::int64_t q = snapshot.index(i, j, k);
-        Key key{0, snapshot.probability(i, j, k), 0.0};
-        if (states[q] == VoxelState::Unknown) {
-          key.cls = 1 | (occplane[q] ? 4 : 0);
-          key.w = proximityWeight(nearest2[q], resolution_, dMax);
-        } else if (states[q] == VoxelState::Occupied) {
-          key.cls = 2;
-        }
-        auto it = ids.find(key);
-        if (it == ids.end()) {
-          it = ids.emplace(key, static_cast<std::uint32_t>(table_.size())).first;
-          Signature sig;
-          sig.cls = key.cls;
-          sig.p = key.p;
-          sig.entropy = binaryEntropy(sig.p);
-          sig.transmit = 1.0 - sig.p;
-          sig.logTransmit = sig.p < 1.0 ? std::log1p(-sig.p) : -kInf;
-          sig.proximity = key.w;
-          table_.push_back(sig);
-        }
-        signature_[q] = it->second;
-      }
-
-  // Homogeneous radius: BFS (26-neighbourhood) through voxels of one signature from the voxels
-  // that touch another signature (radius 0); the box's outside counts as any signature, since
-  // the ray's range ends at the box exit. A box of one signature keeps 255 everywhere. A voxel at
-  // BFS level L has every voxel within Chebyshev distance L of the same signature (see
-  // docs/information_gain.md).
-  radius_.assign(count, 255);
-  std::vector<std::int64_t> queue;
-  queue.reserve(count / 4);
-  std::vector<std::uint8_t> seen(count, 0);
-  for (int i = 0; i < n.x(); ++i)
-    for (int j = 0; j < n.y(); ++j)
-      for (int k = 0; k < n.z(); ++k) {
-        const std::int64_t q = snapshot.index(i, j, k);
-        bool seed = false;
-        for (int a = -1; a <= 1 && !seed; ++a)
-          for (int b = -1; b <= 1 && !seed; ++b)
-            for (int c = -1; c <= 1 && !seed; ++c) {
-              const int x = i + a, y = j + b, z = k + c;
-              // The box's outside does not stop a cube: the ray's range ends at the box exit.
-              if (snapshot.contains(x, y, z) &&
-                  signature_[snapshot.index(x, y, z)] != signature_[q])
-                seed = true;
-            }
-        if (seed) {
-          radius_[q] = 0;
-          seen[q] = 1;
-          queue.push_back(q);
-        }
-      }
-  for (std::size_t head = 0; head < queue.size(); ++head) {
-    const std::int64_t q = queue[head];
-    if (radius_[q] >= 254) continue;
-    const int i = static_cast<int>(q / stride[0]), j = static_cast<int>((q / stride[1]) % n.y()),
-              k = static_cast<int>(q % n.z());
-    for (int a = -1; a <= 1; ++a)
-      for (int b = -1; b <= 1; ++b)
-        for (int c = -1; c <= 1; ++c) {
-          const int x = i + a, y = j + b, z = k + c;
-          if (!snapshot.contains(x, y, z)) continue;
-          const std::int64_t u = snapshot.index(x, y, z);
-          if (seen[u] || signature_[u] != signature_[q]) continue;
-          seen[u] = 1;
-          radius_[u] = static_cast<std::uint8_t>(radius_[q] + 1);
-          queue.push_back(u);
-        }
+/// Which layout a metric reads (FastGainEngine's comment): 0 the full one, 1 (state, P),
+/// 2 the state, 3 (state, proximity weight), 4 (state, occplane).
+int layoutKind(GainMetric metric) {
+  switch (metric) {
+    case GainMetric::None:
+      return 0;
+    case GainMetric::RearSideVoxel:
+      return 2;
+    case GainMetric::ProximityCount:
+      return 3;
+    case GainMetric::VasquezGomez:
+      return 4;
+    default:
+      return 1;  // OA, UV, RSE, AE, KR read the state and P
   }
-  buildPowers();
 }
 
-void FastGainEngine::buildPowers() {
-  // τ^k for every signature and run length k ≤ kMaxRun − 1 (a run has at most 1 + 3·255
-  // voxels), by repeated multiplication; skipped (exp per run instead) for many signatures.
-  if (table_.size() > 512) return;
-  powers_.assign(table_.size() * kMaxRun, 1.0);
-  for (std::size_t s = 0; s < table_.size(); ++s)
-    for (std::size_t k = 1; k < kMaxRun; ++k)
-      powers_[s * kMaxRun + k] = powers_[s * kMaxRun + k - 1] * table_[s].transmit;
+double secondsSince(const std::chrono::steady_clock::time_point& t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-double FastGainEngine::meanRadius() const {
-  double sum = 0.0;
-  for (std::uint8_t r : radius_) sum += r;
-  return radius_.empty() ? 0.0 : sum / static_cast<double>(radius_.size());
-}
-
-GainValues FastGainEngine::evaluate(const CameraPose& pose) {
-  const Eigen::Vector3i n = dims_;
+/// Every metric of one view through the runs of `layout` (exact for the metrics the layout
+/// was built for; see FastGainEngine); Id: the layout's signature id type.
+template <typename Id>
+GainValues traverse(const FastGainEngine::Layout& layout, const Id* ids,
+                    const GridSnapshot& snapshot, const CameraIntrinsics& intrinsics,
+                    const RenderOptions& options, const GainOptions& gain, const CameraPose& pose) {
+  using Signature = FastGainEngine::Signature;
+  constexpr std::size_t kMaxRun = FastGainEngine::Layout::kMaxRun;
+  const Eigen::Vector3i n = snapshot.dims();
   const std::int64_t stride[3] = {std::int64_t(n.y()) * n.z(), n.z(), 1};
-  const Signature* table = table_.data();
-  const std::uint32_t* signature = signature_.data();
-  const std::uint8_t* radius = radius_.data();
+  const Signature* table = layout.table.data();
+  const double* powers = layout.powers.empty() ? nullptr : layout.powers.data();
   Sums sum;
   forEachPixelRay(
-      origin_, resolution_, n, intrinsics_, options_, pose,
+      snapshot.origin(), snapshot.resolution(), n, intrinsics, options, pose,
       [&](const Eigen::Vector3d& eye, const Eigen::Vector3d& d, double tNear, double tFar) {
         RayWalk w;
         if (!startRay(eye, d, n, tNear, tFar, w)) {
@@ -465,8 +367,32 @@ GainValues FastGainEngine::evaluate(const CameraPose& pose) {
         double visibility = 1.0, rseRun = 0.0;
         bool prevUnknown = false, prevFree = true, registered = false;
         std::int64_t index = w.v.x() * stride[0] + w.v.y() * stride[1] + w.v.z();
+        // The cube edges of the ray's direction octant.
+        const std::uint8_t* forward =
+            layout
+                .forward[(w.step[0] < 0 ? 4 : 0) | (w.step[1] < 0 ? 2 : 0) |
+                         (w.step[2] < 0 ? 1 : 0)]
+                .data();
+        // tn[a] = w.tAt(a, w.j[a]): the next crossing on each axis (the same expression,
+        // kept instead of recomputed).
+        double tn[3] = {w.tAt(0, 0), w.tAt(1, 0), w.tAt(2, 0)};
+        // The crossing out of the box on each axis has a fixed index (j + the voxels left on
+        // that side is invariant as the ray advances): the first of them, in the traversal's
+        // order, is the box exit (the cube may reach beyond the box).
+        long boxIndex[3] = {0, 0, 0};
+        double tBox = kInf;
+        int eBox = -1;
+        for (int a = 0; a < 3; ++a) {
+          if (w.step[a] == 0) continue;
+          boxIndex[a] = w.step[a] > 0 ? n[a] - 1 - w.v[a] : w.v[a];
+          const double tb = w.tAt(a, boxIndex[a]);
+          if (tb < tBox) {
+            tBox = tb;
+            eBox = a;
+          }
+        }
         for (;;) {
-          const std::uint32_t sigId = signature[index];
+          const std::size_t sigId = ids[index];
           const Signature& sig = table[sigId];
           if (sig.cls & 2) {  // occupied: one voxel, and the ray stops
             ++sum.visits;
@@ -484,16 +410,16 @@ GainValues FastGainEngine::evaluate(const CameraPose& pose) {
             break;
           }
           // The run: this voxel and every voxel the ray crosses inside the homogeneous cube
-          // of radius r around it (all of this voxel's signature).
+          // of edge r + 1 with this voxel as its corner, along the ray's octant (all of this
+          // voxel's signature): the ray leaves it at its (r + 1)-th crossing on some axis.
           long k = 1;
           bool ends = false;
-          const int r = radius[index];
+          const int r = static_cast<int>(forward[index]) - 1;
           if (r > 0) {
             // Two events may end the run, whichever comes first in the traversal's order (time,
-            // then axis): the crossing out of the cube, and the crossing out of the box (the
-            // cube may reach beyond the box).
-            int e = -1, eBox = -1;
-            double tCube = kInf, tBox = kInf;
+            // then axis): the crossing out of the cube, and the crossing out of the box.
+            int e = -1;
+            double tCube = kInf;
             for (int a = 0; a < 3; ++a) {
               if (w.step[a] == 0) continue;
               const double tc = w.tAt(a, w.j[a] + r);
@@ -501,38 +427,37 @@ GainValues FastGainEngine::evaluate(const CameraPose& pose) {
                 tCube = tc;
                 e = a;
               }
-              const long inside = w.step[a] > 0 ? n[a] - 1 - w.v[a] : w.v[a];
-              const double tb = w.tAt(a, w.j[a] + inside);
-              if (tb < tBox) {
-                tBox = tb;
-                eBox = a;
-              }
             }
             const bool boxFirst = tBox < tCube || (tBox == tCube && eBox < e);
             const double tLimit = boxFirst ? tBox : tCube;
             const int eLimit = boxFirst ? eBox : e;
             const bool byRange = tLimit > w.t1;  // the ray's range ends first
             ends = byRange || boxFirst;
-            long crossings[3] = {0, 0, 0};
             for (int a = 0; a < 3; ++a) {
               if (w.step[a] == 0) continue;
-              // The crossings on axis a that happen before the run ends.
-              auto before = [&](double t) {
-                return byRange ? t <= w.t1 : (t < tLimit || (t == tLimit && a < eLimit));
-              };
-              const double bound = byRange ? w.t1 : tLimit;
-              long c = std::max(
-                  0L, static_cast<long>(std::ceil((bound - w.tFirst[a]) * w.perUnit[a] - w.j[a])));
-              c = std::min<long>(c, r);
-              while (c > 0 && !before(w.tAt(a, w.j[a] + c - 1))) --c;
-              while (c < r && before(w.tAt(a, w.j[a] + c))) ++c;
-              crossings[a] = c;
-            }
-            for (int a = 0; a < 3; ++a) {
-              w.j[a] += crossings[a];
-              w.v[a] += w.step[a] * static_cast<int>(crossings[a]);
-              index += w.step[a] * crossings[a] * stride[a];
-              k += crossings[a];
+              long cr;
+              if (a == eLimit && !byRange) {
+                // The axis whose crossing ends the run: every crossing before it is earlier.
+                cr = boxFirst ? boxIndex[a] - w.j[a] : r;
+              } else {
+                // The crossings on axis a that happen before the run ends.
+                auto before = [&](double t) {
+                  return byRange ? t <= w.t1 : (t < tLimit || (t == tLimit && a < eLimit));
+                };
+                const double bound = byRange ? w.t1 : tLimit;
+                // A first guess (the loops below make it exact): ⌈x⌉ without libm's call.
+                const double x = (bound - w.tFirst[a]) * w.perUnit[a] - double(w.j[a]);
+                cr = x > 0.0 ? (x < double(r) ? static_cast<long>(x) : long(r)) : 0L;
+                if (cr < r && double(cr) < x) ++cr;
+                while (cr > 0 && !before(w.tAt(a, w.j[a] + cr - 1))) --cr;
+                while (cr < r && before(w.tAt(a, w.j[a] + cr))) ++cr;
+              }
+              if (cr == 0) continue;
+              w.j[a] += cr;
+              w.v[a] += w.step[a] * static_cast<int>(cr);
+              index += w.step[a] * cr * stride[a];
+              k += cr;
+              tn[a] = w.tAt(a, w.j[a]);
             }
           }
           // Closed form of the run's k terms: Σ_{i<k} V τ^i = V (1 − τ^k) / (1 − τ).
@@ -541,9 +466,9 @@ GainValues FastGainEngine::evaluate(const CameraPose& pose) {
             weight = visibility;
             next = visibility * sig.transmit;
           } else {
-            const double tk = powers_.empty() ? std::exp(static_cast<double>(k) * sig.logTransmit)
-                                              : powers_[sigId * kMaxRun + std::size_t(k)];
-            weight = sig.p > 0.0 ? visibility * (1.0 - tk) / sig.p : visibility * double(k);
+            const double tk = powers ? powers[sigId * kMaxRun + std::size_t(k)]
+                                     : std::exp(static_cast<double>(k) * sig.logTransmit);
+            weight = sig.p > 0.0 ? visibility * (1.0 - tk) * sig.invP : visibility * double(k);
             next = visibility * tk;
           }
           ++sum.runs;
@@ -567,17 +492,209 @@ GainValues FastGainEngine::evaluate(const CameraPose& pose) {
           }
           visibility = next;
           if (ends) break;
-          const int a = w.nextAxis();
-          if (w.tAt(a, w.j[a]) > w.t1) break;
+          // The next voxel (RayWalk::advance on the kept crossings; ties x, y, z).
+          int a = 0;
+          if (tn[1] < tn[a]) a = 1;
+          if (tn[2] < tn[a]) a = 2;
+          if (tn[a] > w.t1) break;
           w.v[a] += w.step[a];
           if (w.v[a] < 0 || w.v[a] >= n[a]) break;
           ++w.j[a];
+          tn[a] = w.tAt(a, w.j[a]);
           index += w.step[a] * stride[a];
         }
         if (!registered) ++sum.vgUn;
       },
       [&] { ++sum.vgUn; });
-  return sum.values(gain_);
+  return sum.values(gain);
+}
+
+}  // namespace
+
+FastGainEngine::FastGainEngine(const GridSnapshot& snapshot, const CameraIntrinsics& intrinsics,
+                               const RenderOptions& options, const GainOptions& gain)
+    : snapshot_(snapshot), options_(options), gain_(gain) {
+  options.validate();
+  gain.validate();
+  intrinsics_ = options.renderIntrinsics(intrinsics);
+}
+
+FastGainEngine::~FastGainEngine() = default;
+
+void FastGainEngine::stampNeighbourhood() {
+  if (!nearest2_.empty() || snapshot_.size() == 0) return;
+  // Occplane flags and nearest-occupied squared distances, stamped from each occupied voxel.
+  const GridSnapshot& s = snapshot_;
+  const Eigen::Vector3i n = s.dims();
+  const std::size_t count = static_cast<std::size_t>(s.size());
+  const auto& states = s.states();
+  const int reach = reachOf(gain_.proximityDistance, s.resolution());
+  occplane_.assign(count, 0);
+  nearest2_.assign(count, -1);
+  for (int i = 0; i < n.x(); ++i)
+    for (int j = 0; j < n.y(); ++j)
+      for (int k = 0; k < n.z(); ++k) {
+        if (states[s.index(i, j, k)] != VoxelState::Occupied) continue;
+        for (int a = -reach; a <= reach; ++a)
+          for (int b = -reach; b <= reach; ++b)
+            for (int c = -reach; c <= reach; ++c) {
+              const int x = i + a, y = j + b, z = k + c;
+              if (!s.contains(x, y, z)) continue;
+              const std::int64_t q = s.index(x, y, z);
+              const long d2 = long(a) * a + long(b) * b + long(c) * c;
+              if (nearest2_[q] < 0 || d2 < nearest2_[q]) nearest2_[q] = d2;
+              if (std::abs(a) <= 1 && std::abs(b) <= 1 && std::abs(c) <= 1 && d2 > 0)
+                occplane_[q] = 1;
+            }
+      }
+}
+
+const FastGainEngine::Layout& FastGainEngine::layout(int kind) {
+  if (layouts_[kind]) return *layouts_[kind];
+  const auto t0 = std::chrono::steady_clock::now();
+  const GridSnapshot& s = snapshot_;
+  const Eigen::Vector3i n = s.dims();
+  const std::size_t count = static_cast<std::size_t>(s.size());
+  const auto& states = s.states();
+  const std::int64_t stride[3] = {std::int64_t(n.y()) * n.z(), n.z(), 1};
+  const bool readsP = kind <= 1, readsProximity = kind == 0 || kind == 3,
+             readsOccplane = kind == 0 || kind == 4;
+  if (readsProximity || readsOccplane) stampNeighbourhood();
+  const double dMax = gain_.proximityDistance;
+  auto out = std::make_unique<Layout>();
+  Layout& L = *out;
+
+  // Signatures: voxels with equal (class, P, proximity weight) — as far as the layout reads
+  // them — contribute equally.
+  struct Key {
+    std::uint8_t cls;
+    float p;
+    double w;
+    bool operator==(const Key& o) const { return cls == o.cls && p == o.p && w == o.w; }
+  };
+  struct KeyHash {
+    std::size_t operator()(const Key& k) const {
+      return std::hash<float>()(k.p) * 31 + std::hash<double>()(k.w) * 7 + k.cls;
+    }
+  };
+  std::unordered_map<Key, std::uint32_t, KeyHash> ids;
+  std::vector<std::uint32_t> signature(count);
+  for (int i = 0; i < n.x(); ++i)
+    for (int j = 0; j < n.y(); ++j)
+      for (int k = 0; k < n.z(); ++k) {
+        const std::int64_t q = s.index(i, j, k);
+        Key key{0, readsP ? s.probability(i, j, k) : 0.0f, 0.0};
+        if (states[q] == VoxelState::Unknown) {
+          key.cls = 1 | (readsOccplane && occplane_[q] ? 4 : 0);
+          if (readsProximity) key.w = proximityWeight(nearest2_[q], s.resolution(), dMax);
+        } else if (states[q] == VoxelState::Occupied) {
+          key.cls = 2;
+        }
+        auto it = ids.find(key);
+        if (it == ids.end()) {
+          requireArg(L.table.size() < (1u << 24),
+                     "FastGainEngine: more than 2^24 distinct voxel signatures");
+          it = ids.emplace(key, static_cast<std::uint32_t>(L.table.size())).first;
+          Signature sig;
+          sig.cls = key.cls;
+          sig.p = key.p;
+          sig.entropy = binaryEntropy(sig.p);
+          sig.transmit = 1.0 - sig.p;
+          sig.logTransmit = sig.p < 1.0 ? std::log1p(-sig.p) : -kInf;
+          sig.proximity = key.w;
+          sig.invP = sig.p > 0.0 ? 1.0 / sig.p : 0.0;
+          L.table.push_back(sig);
+        }
+        signature[q] = it->second;
+      }
+
+  // Forward cubes, per octant: the largest-square recurrence in 3-D, from the octant's far
+  // corner back: s(v) = 1 + min over the 7 neighbours v + (a·sx, b·sy, c·sz), (a, b, c) ∈
+  // {0, 1}³ \ 0, of s, when all of them have v's signature (a neighbour outside the box does not
+  // limit it: the ray's range ends at the box exit), else 1; capped at 255. Exact: the cube of
+  // edge m at v is v and the 7 neighbours' cubes of edge m − 1 (docs/information_gain.md).
+  for (int o = 0; o < 8; ++o) {
+    const int sx = (o & 4) ? -1 : 1, sy = (o & 2) ? -1 : 1, sz = (o & 1) ? -1 : 1;
+    std::vector<std::uint8_t>& edge = L.forward[o];
+    edge.assign(count, 1);
+    for (int ii = 0; ii < n.x(); ++ii) {
+      const int i = sx > 0 ? n.x() - 1 - ii : ii;
+      for (int jj = 0; jj < n.y(); ++jj) {
+        const int j = sy > 0 ? n.y() - 1 - jj : jj;
+        for (int kk = 0; kk < n.z(); ++kk) {
+          const int k = sz > 0 ? n.z() - 1 - kk : kk;
+          const std::int64_t q = i * stride[0] + j * stride[1] + k;
+          int m = 254;
+          bool same = true;
+          for (int c = 1; c < 8 && same; ++c) {
+            const int x = i + ((c & 4) ? sx : 0), y = j + ((c & 2) ? sy : 0),
+                      z = k + ((c & 1) ? sz : 0);
+            if (!s.contains(x, y, z)) continue;
+            const std::int64_t u = x * stride[0] + y * stride[1] + z;
+            if (signature[u] != signature[q])
+              same = false;
+            else
+              m = std::min<int>(m, edge[u]);
+          }
+          edge[q] = static_cast<std::uint8_t>(same ? m + 1 : 1);
+        }
+      }
+    }
+  }
+  if (L.table.size() <= 65536)
+    L.id16.assign(signature.begin(), signature.end());
+  else
+    L.id32 = std::move(signature);
+
+  // τ^k for every signature and run length k < kMaxRun, by repeated multiplication; skipped
+  // (exp per run instead) for many signatures.
+  if (L.table.size() <= 512) {
+    L.powers.assign(L.table.size() * Layout::kMaxRun, 1.0);
+    for (std::size_t g = 0; g < L.table.size(); ++g)
+      for (std::size_t k = 1; k < Layout::kMaxRun; ++k)
+        L.powers[g * Layout::kMaxRun + k] =
+            L.powers[g * Layout::kMaxRun + k - 1] * L.table[g].transmit;
+  }
+  L.buildSeconds = secondsSince(t0);
+  layouts_[kind] = std::move(out);
+  return *layouts_[kind];
+}
+
+double FastGainEngine::prepare(GainMetric metric) {
+  const int kind = layoutKind(metric);
+  if (layouts_[kind]) return 0.0;
+  return layout(kind).buildSeconds;
+}
+
+std::size_t FastGainEngine::signatureCount(GainMetric metric) {
+  return layout(layoutKind(metric)).table.size();
+}
+
+double FastGainEngine::meanRadius(GainMetric metric) {
+  const Layout& L = layout(layoutKind(metric));
+  double sum = 0.0;
+  for (const auto& edge : L.forward)
+    for (std::uint8_t e : edge) sum += e - 1;
+  const std::size_t count = L.forward[0].size();
+  return count == 0 ? 0.0 : sum / (8.0 * static_cast<double>(count));
+}
+
+GainValues FastGainEngine::run(int kind, const CameraPose& pose) {
+  const Layout& L = layout(kind);
+  return L.id16.empty() && !L.id32.empty()
+             ? traverse(L, L.id32.data(), snapshot_, intrinsics_, options_, gain_, pose)
+             : traverse(L, L.id16.data(), snapshot_, intrinsics_, options_, gain_, pose);
+}
+
+GainValues FastGainEngine::evaluate(const CameraPose& pose) { return run(0, pose); }
+
+double FastGainEngine::value(const CameraPose& pose, GainMetric metric) {
+  requireArg(metric != GainMetric::None, "FastGainEngine::value needs a metric, got none");
+  return run(layoutKind(metric), pose)[metric];
+}
+
+std::int64_t FastGainEngine::steps(const CameraPose& pose, GainMetric metric) {
+  return run(layoutKind(metric), pose).traversalSteps;
 }
 
 // --- counter ----------------------------------------------------------------------------------
@@ -608,7 +725,7 @@ InformationGainCounter::InformationGainCounter(std::unique_ptr<VisibilityCounter
 VisibilityCounts InformationGainCounter::count(const CameraPose& pose) {
   VisibilityCounts c = inner_->count(pose);
   c.gainMetric = metric_;
-  c.gain = engine_->evaluate(pose)[metric_];
+  c.gain = engine_->value(pose, metric_);
   return c;
 }
 

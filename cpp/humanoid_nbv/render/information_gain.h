@@ -40,11 +40,13 @@
 //   occplane) searched in the snapshot around a voxel the first time a ray visits it.
 // - FastGainEngine: the same rays and traversal decisions (the same crossing-parameter
 //   expressions), but a ray crosses a run of k voxels with identical (state, P, d_occ
-//   weight, occplane) in one step — a Chebyshev "homogeneous radius" per voxel (BFS over the
-//   snapshot) tells how far the ray may go — and adds the run's terms in closed form
-//   (geometric series: Σ_{n<k} V τ^n = V (1 − τ^k) / (1 − τ), τ = 1 − P). All eight metrics
-//   come from one traversal. Agrees with the reference within rounding (tests: 1e-9
-//   relative; identical counts).
+//   weight, occplane) — or only those of these a metric reads — in one step: a "forward cube"
+//   per voxel and direction octant (the largest cube of one signature with the voxel as its
+//   corner, by the 3-D largest-square recurrence) tells how far the ray may go, and the run's
+//   terms are added in closed form (geometric series: Σ_{n<k} V τ^n = V (1 − τ^k) / (1 − τ),
+//   τ = 1 − P). evaluate() gives all eight metrics from one traversal, value() one metric on
+//   its own coarser layout. Agrees with the reference within rounding (tests: 1e-9 relative;
+//   identical counts).
 //
 // Thread model: an engine is immutable after construction except for scratch buffers, so one
 // instance is used by one thread at a time (like every VisibilityCounter).
@@ -97,7 +99,11 @@ struct GainValues {
 class GainEngine {
  public:
   virtual ~GainEngine();
+  /// Every metric of one view.
   virtual GainValues evaluate(const CameraPose& pose) = 0;
+  /// One metric of one view (what InformationGainCounter::count asks for): evaluate(pose)[metric]
+  /// unless an engine has a faster way to the same value.
+  virtual double value(const CameraPose& pose, GainMetric metric) { return evaluate(pose)[metric]; }
   virtual const char* implementationName() const = 0;  ///< "reference" or "fast"
 };
 
@@ -121,39 +127,54 @@ class ReferenceGainEngine : public GainEngine {
   std::vector<std::int8_t> occplane_;
 };
 
-/// The fast path (see the file comment). Construction precomputes the per-voxel tables in
-/// O(voxels · (1 + neighbourhood)): about 30-60 ms at 0.1 m on the house.
+/// The fast path (see the file comment). Its per-voxel tables (a *layout*: signature and
+/// homogeneous radius per voxel) are built on first use, one layout per set of quantities a
+/// metric reads: evaluate() uses the full one (state, P, proximity weight, occplane: every
+/// metric exact); value(pose, metric) a coarser one with only what that metric reads —
+/// (state, P) for OA, UV, RSE, AE and KR, the state for RSV, (state, proximity weight) for PC,
+/// (state, occplane) for VG — so its homogeneous regions are larger and its rays take fewer
+/// steps, for the same value up to rounding. The snapshot is copied.
 class FastGainEngine : public GainEngine {
  public:
   FastGainEngine(const GridSnapshot& snapshot, const CameraIntrinsics& intrinsics,
                  const RenderOptions& options = {}, const GainOptions& gain = {});
+  ~FastGainEngine() override;
   GainValues evaluate(const CameraPose& pose) override;
+  double value(const CameraPose& pose, GainMetric metric) override;
   const char* implementationName() const override { return "fast"; }
 
-  /// Distinct voxel signatures (state, P, proximity weight, occplane) in the snapshot.
-  std::size_t signatureCount() const { return table_.size(); }
-  /// Mean homogeneous Chebyshev radius over the box's voxels (how far the ray skips).
-  double meanRadius() const;
+  /// Builds the layout `metric` uses (GainMetric::None: evaluate()'s full one) now rather than
+  /// at its first use; returns the seconds it took (0 when it was already built).
+  double prepare(GainMetric metric = GainMetric::None);
+  /// Distinct voxel signatures of that layout (builds it).
+  std::size_t signatureCount(GainMetric metric = GainMetric::None);
+  /// Mean over the box's voxels and the 8 direction octants of that layout's forward cube edge
+  /// − 1 (how far a run reaches; builds it).
+  double meanRadius(GainMetric metric = GainMetric::None);
+  /// Traversal steps of value(pose, metric) (one per run; builds the layout): for benchmarks.
+  std::int64_t steps(const CameraPose& pose, GainMetric metric);
 
   /// Per-signature constants (public for the .cpp's traversal helper).
   struct Signature {
     std::uint8_t cls = 0;  // bit 0 unknown, bit 1 occupied, bit 2 occplane
     double p = 0.0, entropy = 0.0, transmit = 1.0, logTransmit = 0.0, proximity = 0.0;
+    double invP = 0.0;  // 1 / p (0 when p = 0)
   };
+  struct Layout;
 
  private:
-  Eigen::Vector3d origin_;
-  double resolution_;
-  Eigen::Vector3i dims_;
+  GridSnapshot snapshot_;
   CameraIntrinsics intrinsics_;
   RenderOptions options_;
   GainOptions gain_;
-  std::vector<Signature> table_;
-  std::vector<std::uint32_t> signature_;  // per voxel, C-order
-  std::vector<std::uint8_t> radius_;      // per voxel: homogeneous Chebyshev radius (≤ 255)
-  static constexpr std::size_t kMaxRun = 3 * 255 + 2;
-  std::vector<double> powers_;  // τ^k per signature (row) and run length k (column)
-  void buildPowers();
+  // Neighbourhood tables, stamped from the occupied voxels on first need (PC, VG, the full
+  // layout): occplane flag and squared voxel distance to the nearest occupied voxel.
+  std::vector<std::uint8_t> occplane_;
+  std::vector<long> nearest2_;
+  std::array<std::unique_ptr<Layout>, 5> layouts_;
+  const Layout& layout(int kind);
+  GainValues run(int kind, const CameraPose& pose);
+  void stampNeighbourhood();
 };
 
 /// Which engine an InformationGainCounter uses.

@@ -181,10 +181,21 @@ TEST(InformationGain, FastAgreesWithTheReferenceOnTheHouseLikeGrid) {
   ReferenceGainEngine reference(s, k, o);
   FastGainEngine fast(s, k, o);
   EXPECT_GT(fast.signatureCount(), 5u);
+  // The metrics' own layouts read less, so they have fewer signatures and longer runs.
+  EXPECT_LT(fast.signatureCount(GainMetric::RearSideVoxel), fast.signatureCount());
+  EXPECT_GE(fast.meanRadius(GainMetric::OcclusionAware), fast.meanRadius());
+  EXPECT_THROW(fast.value(test::randomPoses(s, 1, 3)[0], GainMetric::None), std::invalid_argument);
   int withRearSide = 0;
   for (const CameraPose& pose : test::randomPoses(s, 6, 3)) {
     const GainValues a = reference.evaluate(pose), b = fast.evaluate(pose);
     expectAllEqual(a, b, 1e-9);
+    // Each metric through its own (coarser) layout, as the planner's counter asks for it.
+    for (int m = 0; m < 8; ++m) {
+      const GainMetric metric = static_cast<GainMetric>(m);
+      EXPECT_NEAR(fast.value(pose, metric), a[metric], 1e-9 * std::max(1.0, std::abs(a[metric])))
+          << toString(metric);
+    }
+    EXPECT_EQ(fast.value(pose, GainMetric::RearSideVoxel), a[GainMetric::RearSideVoxel]);
     withRearSide += a[GainMetric::RearSideVoxel] > 0;
   }
   EXPECT_GT(withRearSide, 0);
