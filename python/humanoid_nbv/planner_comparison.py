@@ -4,11 +4,12 @@
 from __future__ import annotations
 
 import concurrent.futures as _cf
+import itertools
 import os
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from typing import Any
 
-from .sweeps import sweep
+from .sweeps import run_task, sweep
 
 
 def compare_planners(
@@ -22,6 +23,9 @@ def compare_planners(
     executor: _cf.Executor | None = None,
     cache_dir: str | os.PathLike[str] | None = None,
     progress: bool = True,
+    criteria: Mapping[str, float] | Sequence[str] | None = None,
+    coverage_target: float = 1.0,
+    task: Callable[..., dict[str, Any]] = run_task,
 ):
     """Coverage after each view of every planner (ModelingOptions.planner:
     ``modeling.view_planner_names()``) on every scene and seed, in the same modeling loop (same
@@ -32,11 +36,20 @@ def compare_planners(
     a planner stops on low gain or posture failure) and ``parameters`` (the "nbv" section).
     Runs through :func:`sweep` (``executor``, ``cache_dir``, ``progress`` as there).
 
+    The objectives (issue 16): ``criteria`` names NbvParameters.criterion values (a mapping
+    gives each its λn, NbvParameters.lambda_n; a sequence keeps ``parameters``' λn), and every
+    planner runs once per criterion (column "criterion", and "lambda_n"). ``coverage_target``:
+    the runs' modeling.coverage_target (with modeling.stop_at_coverage_target in ``options`` a
+    run stops there). ``task``: the sweep task (run_task's signature and outcomes; one whose
+    outcome has an "entropy_curve" — humanoid_nbv.gain_study.entropy_task — adds the column
+    "entropy": the map entropy after that view, nats, and "initial_entropy").
+
     Returns:
         DataFrame, one row per (scene, planner, seed, view): columns "scene", "planner",
         "seed", "views" (views sensed so far, 1 …), "coverage" (observable coverage after that
         view; a run that stopped early keeps its last coverage for the remaining view counts),
-        "stop_reason" and "sensed" (False for those carried-over rows).
+        "stop_reason" and "sensed" (False for those carried-over rows); with ``criteria`` also
+        "criterion" and "lambda_n", with an entropy task "entropy" and "initial_entropy".
     """
     import pandas as pd
 
@@ -50,14 +63,29 @@ def compare_planners(
         raise ValueError(f"unknown planner(s) {unknown}; valid: {view_planner_names()}")
     if max_views < 1:
         raise ValueError(f"max_views must be >= 1, got {max_views}")
+    if criteria is None:
+        objectives: list[tuple[str | None, float | None]] = [(None, None)]
+    elif isinstance(criteria, Mapping):
+        objectives = [(str(c), float(v)) for c, v in criteria.items()]
+    else:
+        objectives = [(str(c), None) for c in criteria]
+    if not objectives:
+        raise ValueError("criteria must name at least one NbvParameters.criterion")
     rows = []
-    for planner in planners:
+    for (criterion, lambda_n), planner in itertools.product(objectives, planners):
         sections = {k: dict(v) if isinstance(v, Mapping) else v for k, v in (options or {}).items()}
         modeling = dict(sections.get("modeling", {}))
-        modeling.update(planner=planner, max_views=int(max_views), coverage_target=1.0)
+        modeling.update(
+            planner=planner, max_views=int(max_views), coverage_target=float(coverage_target)
+        )
         sections["modeling"] = modeling
+        nbv = dict(parameters or {})
+        if criterion is not None:
+            nbv["criterion"] = criterion
+        if lambda_n is not None:
+            nbv["lambda_n"] = lambda_n
         table = sweep(
-            [dict(parameters or {})],
+            [nbv],
             scenes,
             seeds,
             sections,
@@ -65,19 +93,27 @@ def compare_planners(
             cache_dir=cache_dir,
             progress=progress,
             keep_curves=True,
+            task=task,
         )
         for record in table.to_dict("records"):
             curve = list(record["coverage_curve"])
+            entropy = record.get("entropy_curve")
+            entropy = list(entropy) if isinstance(entropy, (list, tuple)) else None
             for v in range(1, max_views + 1):
-                rows.append(
-                    {
-                        "scene": record["scene"],
-                        "planner": planner,
-                        "seed": int(record["seed"]),
-                        "views": v,
-                        "coverage": float(curve[min(v, len(curve)) - 1]) if curve else 0.0,
-                        "stop_reason": record["stop_reason"],
-                        "sensed": v <= len(curve),
-                    }
-                )
+                row = {
+                    "scene": record["scene"],
+                    "planner": planner,
+                    "seed": int(record["seed"]),
+                    "views": v,
+                    "coverage": float(curve[min(v, len(curve)) - 1]) if curve else 0.0,
+                    "stop_reason": record["stop_reason"],
+                    "sensed": v <= len(curve),
+                }
+                if criterion is not None:
+                    row["criterion"] = criterion
+                    row["lambda_n"] = float(nbv.get("lambda_n", float("nan")))
+                if entropy:
+                    row["entropy"] = float(entropy[min(v, len(entropy) - 1)])
+                    row["initial_entropy"] = float(entropy[0])
+                rows.append(row)
     return pd.DataFrame(rows)

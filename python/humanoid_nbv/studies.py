@@ -30,6 +30,7 @@ from .carving import (  # noqa: F401  (_object_centre, _far_plane: paper.py, tes
     make_evaluation_function,
     make_planner,
 )
+from .gain_study import calibrate_lambda_n, entropy_task, map_entropy  # issue 16
 from .landscapes import (  # noqa: F401  (_pose_at: used by humanoid_nbv.paper)
     Fig3Study,
     _pose_at,
@@ -59,15 +60,18 @@ __all__ = [
     "OUTCOME_COLUMNS",
     "QUICK_RUN_OPTIONS",
     "QUICK_RUN_PARAMETERS",
+    "calibrate_lambda_n",
     "carve_once",
     "compare_planners",
     "compute_landscape",
     "default_executor",
+    "entropy_task",
     "Fig3Study",
     "fig3_landscapes",
     "fig3_study",
     "make_evaluation_function",
     "make_planner",
+    "map_entropy",
     "outcomes_of_log",
     "parameter_grid",
     "run_task",
