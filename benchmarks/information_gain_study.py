@@ -1,30 +1,31 @@
 """Objectives × scenes × seeds with the humanoid's constraints on (issue 16): the paper's N_uv
 and the eight information-gain metrics as f_e's unknown term, each run a whole modeling loop
-(NBV search + posture generator + carving) through ``studies.sweep`` with the task below.
+(NBV search + the HRP-2-like robot's posture generator + carving) through
+``studies.compare_planners`` (planner "nbv", its ``criteria`` dimension, the entropy task
+``humanoid_nbv.gain_study.entropy_task``).
 
     PYTHONPATH=build/test/python .venv/bin/python benchmarks/information_gain_study.py \
-        [--scenes house sculpture small] [--seeds 3] [--max-views 8] [--workers 2]
+        [--scenes house sculpture bust] [--seeds 3] [--objectives ...] [--workers 2] \
+        [--cache DIR] [--no-write]
 
-Writes benchmarks/results/information_gain_study.json (every run: coverage and map entropy
-after each view) and benchmarks/results/information_gain_study.png (coverage against views per
+Runs are cached per run in --cache (default runs/information_gain_study_cache, ignored by
+git): split a study into invocations of a few scenes or objectives each, then run it
+whole once more to write benchmarks/results/information_gain_study.json (every run: coverage
+and map entropy after each view) and information_gain_study.png (coverage against views per
 objective and scene, mean over seeds).
 
-λn per metric: the metrics' scales differ by orders of magnitude, so each gets
-λn = mean N_uv / mean metric over the same 60 poses around the house after its first view
-(the carved house, the runs' render size): the term −λn·gain is then of N_uv's size against the same
-penalty weights. Outcomes per run: views to 50 / 70 / 90 % of the observable surface (None when
-not reached within the view budget), final coverage, and the entropy reduction per view
-(ΔH / views, H = Σ over the ROI of each voxel's binary entropy from its log-odds, in nats;
-also as a fraction of the initial N·ln 2).
+λn per metric (gain_study.calibrate_lambda_n): mean N_uv / mean metric over 60 poses around
+the house after its first view, at the runs' render size, so that −λn·gain is of N_uv's size
+against the same penalty weights. Outcomes per run: views to 50 / 90 % of the observable
+surface (None when not reached within the view budget), final coverage, and the entropy
+reduction per view (ΔH / views sensed, H the map entropy, also as a fraction of the initial
+N·ln 2).
 """
 
 from __future__ import annotations
 
 import argparse
 import json
-import math
-import os
-import tempfile
 import time
 from pathlib import Path
 from typing import Any
@@ -43,122 +44,78 @@ OBJECTIVES = [
     "vasquez_gomez",
     "kriegel",
 ]
+#: Views at most per scene (the runs stop at 90 % of the observable surface before that).
+MAX_VIEWS = {"house": 70, "sculpture": 40, "bust": 30, "figure": 30, "small": 20}
 
-#: The runs' configuration besides the objective: small view budgets, 48×36 renders, the 5 NBV
-#: starts of the default pattern (no ring or centre starts) of 40 evaluations without
-#: restarts, the camera height range fixed to the robot's reach at every pitch (1.0–1.3 m), a
-#: coarse observable lattice.
+#: Every run: the default modeling loop (the robot's camera height range fitted, the default
+#: start pattern with the ring of starts, the posture generator, forbidden poses) except 48×36
+#: renders (the gain counters cost ~10× a GL count), 2 restarts of at most 60 evaluations,
+#: no gain-based stop (a metric's value is no N_uv: every objective runs to 90 % or the view
+#: budget), a coarse observable lattice, no NBV worker pool (runs go side by side).
 OPTIONS: dict[str, Any] = {
     "modeling": {
-        "coverage_target": 0.9,
         "stop_at_coverage_target": True,
         "min_expected_gain": 0.0,
         "min_gain_fraction": 0.0,
         "backend": "auto",
         "render_width": 48,
         "render_height": 36,
-        "ring_starts": 0,
-        "framing_starts": 0,
-        "centre_starts": 0,
-        "fit_camera_height_to_robot": False,
+        "workers": 1,
     },
     "posture": {"time_limit": 60.0},
     "observable": {"position_spacing": 1.0, "heights": 2, "reach": 3.0, "points_per_voxel": 1},
 }
-PARAMETERS: dict[str, Any] = {"z_max": 1.3, "max_restarts": 0, "max_evaluations_per_run": 40}
+PARAMETERS: dict[str, Any] = {"max_restarts": 2, "max_evaluations_per_run": 60}
 
 
-def _entropy(grid: Any) -> float:
-    p = grid.snapshot().probabilities.astype(np.float64)
-    with np.errstate(divide="ignore", invalid="ignore"):
-        h = -(p * np.log(p) + (1 - p) * np.log1p(-p))
-    return float(np.nansum(h))
+def scene_sections(name: str) -> tuple[dict[str, Any], dict[str, Any]]:
+    """(options, parameters) of a scene: OPTIONS / PARAMETERS, and for the house its preset
+    (inner ring of starts, d_min for the door, no frustum test, no framing starts)."""
+    from humanoid_nbv import config
+
+    options = json.loads(json.dumps(OPTIONS))
+    parameters = dict(PARAMETERS)
+    if name in config.preset_names():
+        preset = config.load_preset(name)
+        options["modeling"].update(preset.get("modeling", {}))
+        parameters.update(preset.get("nbv", {}))
+    return options, parameters
 
 
-def gain_task(
-    parameters: dict[str, Any], scene: str, seed: int, options: dict[str, Any] | None = None
-) -> dict[str, Any]:
-    """One modeling run stepped view by view (studies.sweep's task signature): coverage of the
-    observable surface and map entropy after each view."""
-    from humanoid_nbv import modeling, studies
-
-    config = studies.task_config(parameters, scene, seed, options)  # as studies.run_task
-    session = modeling.build_session(config)
-    mask, _ = modeling.observable_mask(session, config.to_dict()["observable"])
-    session.set_observable_mask(mask)
-    h0 = _entropy(session.grid)
-    coverage, entropy, failures = [], [], 0
-    t0 = time.perf_counter()
-    while not session.finished:
-        record = session.step()
-        coverage.append(float(record.coverage_observable))
-        entropy.append(_entropy(session.grid))
-        failures += int(getattr(record, "posture_failures", 0) or 0)
-    seconds = time.perf_counter() - t0
-
-    def views_to(level: float) -> int | None:
-        return next((i + 1 for i, c in enumerate(coverage) if c >= level), None)
-
-    views = len(coverage)
-    return {
-        "views": views,
-        "views_to_50": views_to(0.5),
-        "views_to_70": views_to(0.7),
-        "views_to_90": views_to(0.9),
-        "final_coverage": coverage[-1] if coverage else 0.0,
-        "entropy_reduction_per_view": (h0 - entropy[-1]) / views if views else 0.0,
-        "entropy_reduction_fraction": (h0 - entropy[-1]) / h0 if h0 > 0 else 0.0,
-        "stop_reason": str(session.stop_reason),
-        "seconds": seconds,
-        "coverage_curve": coverage,
-        "entropy_curve": [h0, *entropy],
-    }
-
-
-def calibrate(objectives: list[str]) -> dict[str, float]:
-    """λn per objective: mean N_uv / mean metric over 60 poses around the carved house, at the
-    runs' render size."""
-    from humanoid_nbv import core, grid, render, scene, sensor
-
-    house = scene.builtin_scene("house")
-    camera = sensor.StereoCamera.hrp2_default()
-    g = grid.OccupancyGrid.for_scene(house, resolution=0.1, margin=0.5)
-    view = core.CameraPose([0.0, -9.0, 1.3], [0.0, -0.05, math.pi / 2])
-    g.carve(sensor.StereoSensor(house, camera).capture(view))
-    snap = g.snapshot()
-    m = OPTIONS["modeling"]
-    options = render.RenderOptions(
-        width=m["render_width"], height=m["render_height"], far_plane=camera.max_range
-    )
-    counter = render.make_gain_counter(
-        "oa", "raycast", snap, [], camera.intrinsics, options, implementation="fast"
-    )
-    rng = np.random.default_rng(11)
-    lo, hi = np.asarray(snap.origin), np.asarray(snap.upper_corner)
-    mid = 0.5 * (lo + hi)
-    sums = {name: 0.0 for name in objectives}
-    for _ in range(60):
-        a, d = rng.uniform(-math.pi, math.pi), rng.uniform(1.0, 7.0)
-        half = 0.5 * (hi - lo)[:2]
-        direction = np.array([math.cos(a), math.sin(a)])
-        t = min(half[0] / max(1e-9, abs(direction[0])), half[1] / max(1e-9, abs(direction[1])))
-        c = np.array([*(mid[:2] + (t + d) * direction), rng.uniform(1.0, 1.3)])
-        yaw = math.atan2(mid[1] - c[1], mid[0] - c[0]) + rng.uniform(-0.25, 0.25)
-        pose = core.CameraPose(c, [0.0, rng.uniform(-0.1, 0.3), yaw])
-        gains = counter.gains(pose)
-        sums["unknown_voxels"] += counter.count(pose).unknown_voxels
-        for name in objectives[1:]:
-            sums[name] += gains[name]
-    return {
-        name: (1.0 if name == "unknown_voxels" else sums["unknown_voxels"] / max(sums[name], 1e-12))
-        for name in objectives
-    }
+def summarise(table: Any) -> list[dict[str, Any]]:
+    """One row per (scene, criterion): views to 50 / 90 % per seed, coverage after the last
+    view, entropy reduction per view sensed (as a fraction of the initial entropy)."""
+    rows = []
+    for (scene, criterion), part in table.groupby(["scene", "criterion"], sort=False):
+        to50, to90, final, dh, views = [], [], [], [], []
+        for _, run in part.groupby("seed"):
+            run = run.sort_values("views")
+            sensed = run[run["sensed"]]
+            cov = sensed["coverage"].to_numpy()
+            to50.append(next((i + 1 for i, c in enumerate(cov) if c >= 0.5), None))
+            to90.append(next((i + 1 for i, c in enumerate(cov) if c >= 0.9), None))
+            final.append(float(cov[-1]) if len(cov) else 0.0)
+            h0, h1 = float(run["initial_entropy"].iloc[0]), float(sensed["entropy"].iloc[-1])
+            dh.append((h0 - h1) / h0 / max(1, len(cov)))
+            views.append(len(cov))
+        rows.append(
+            {
+                "scene": scene,
+                "criterion": criterion,
+                "lambda_n": float(part["lambda_n"].iloc[0]),
+                "views_to_50": to50,
+                "views_to_90": to90,
+                "views": views,
+                "final_coverage_mean": float(np.mean(final)),
+                "entropy_reduction_per_view_mean": float(np.mean(dh)),
+                "stop_reasons": sorted(set(part["stop_reason"])),
+            }
+        )
+    return rows
 
 
 def plot(table: Any, path: Path) -> None:
-    import matplotlib
-
-    matplotlib.use("Agg")
+    from humanoid_nbv._durable import write_bytes_durably
     from matplotlib.figure import Figure
 
     scenes = list(dict.fromkeys(table["scene"]))
@@ -167,13 +124,12 @@ def plot(table: Any, path: Path) -> None:
         ax = fig.add_subplot(1, len(scenes), n + 1)
         for objective in OBJECTIVES:
             rows = table[(table["scene"] == name) & (table["criterion"] == objective)]
-            curves = [list(c) for c in rows["coverage_curve"] if c]
-            if not curves:
+            if rows.empty:
                 continue
-            length = max(len(c) for c in curves)
-            padded = np.array([c + [c[-1]] * (length - len(c)) for c in curves])
+            mean = rows.groupby("views")["coverage"].mean()
             style = "k-" if objective == "unknown_voxels" else "-"
-            ax.plot(np.arange(1, length + 1), padded.mean(axis=0), style, label=objective)
+            label = "N_uv (the paper)" if objective == "unknown_voxels" else objective
+            ax.plot(mean.index, mean.to_numpy(), style, lw=2 if style == "k-" else 1, label=label)
         ax.axhline(0.9, color="grey", lw=0.5)
         ax.set_title(f"{name} (mean of seeds)")
         ax.set_xlabel("views")
@@ -182,70 +138,79 @@ def plot(table: Any, path: Path) -> None:
         if n == 0:
             ax.legend(fontsize=7)
     fig.tight_layout()
-    tmp = path.with_suffix(".tmp.png")
-    fig.savefig(tmp, dpi=100)
-    with open(tmp, "rb") as f:
-        os.fsync(f.fileno())
-    tmp.replace(path)
+    import io
+
+    buffer = io.BytesIO()
+    fig.savefig(buffer, format="png", dpi=100)
+    write_bytes_durably(path, buffer.getvalue())
 
 
 def main() -> None:
     parser = argparse.ArgumentParser()
-    parser.add_argument("--scenes", nargs="+", default=["house", "sculpture", "small"])
+    parser.add_argument("--scenes", nargs="+", default=["house", "sculpture", "bust"])
     parser.add_argument("--seeds", type=int, default=3)
-    parser.add_argument("--max-views", type=int, default=8)
-    parser.add_argument("--workers", type=int, default=2)
-    parser.add_argument("--cache", default=None, help="sweep cache folder (resumable)")
+    parser.add_argument("--objectives", nargs="+", default=OBJECTIVES)
+    parser.add_argument("--workers", type=int, default=2, help="runs side by side")
+    parser.add_argument("--cache", default=str(ROOT / "runs/information_gain_study_cache"))
+    parser.add_argument("--no-write", action="store_true", help="run (cache) only")
     args = parser.parse_args()
-    from humanoid_nbv import studies
+    import pandas as pd
+    from humanoid_nbv import gain_study, studies
+    from humanoid_nbv._durable import write_text_durably
 
     t0 = time.perf_counter()
-    lambdas = calibrate(OBJECTIVES)
-    options = json.loads(json.dumps(OPTIONS))
-    options["modeling"]["max_views"] = args.max_views
-    sets = [{**PARAMETERS, "criterion": c, "lambda_n": lambdas[c]} for c in OBJECTIVES]
-    with tempfile.TemporaryDirectory(prefix="hnbv_ig_") as scratch:
-        os.environ.setdefault("HNBV_CACHE_DIR", scratch)
-        with studies.default_executor(args.workers) as pool:
-            table = studies.sweep(
-                sets,
-                args.scenes,
-                list(range(1, args.seeds + 1)),
-                options,
-                executor=pool,
-                cache_dir=args.cache,
-                task=gain_task,
-                progress=False,
-                keep_curves=True,
+    lambdas = gain_study.calibrate_lambda_n(
+        args.objectives,
+        render_width=OPTIONS["modeling"]["render_width"],
+        render_height=OPTIONS["modeling"]["render_height"],
+    )
+    seeds = list(range(1, args.seeds + 1))
+    tables = []
+    with studies.default_executor(args.workers) as pool:
+        for name in args.scenes:
+            options, parameters = scene_sections(name)
+            tables.append(
+                studies.compare_planners(
+                    [name],
+                    ["nbv"],
+                    seeds,
+                    options,
+                    parameters=parameters,
+                    max_views=MAX_VIEWS.get(name, 40),
+                    executor=pool,
+                    cache_dir=args.cache,
+                    progress=False,
+                    criteria={c: lambdas[c] for c in args.objectives},
+                    coverage_target=0.9,
+                    task=gain_study.entropy_task,
+                )
             )
+            print(f"{name}: done at {time.perf_counter() - t0:.0f} s", flush=True)
+    table = pd.concat(tables, ignore_index=True)
+    summary = summarise(table)
+    for row in summary:
+        print(
+            f"{row['scene']:>10} {row['criterion']:>18} to50={row['views_to_50']} "
+            f"to90={row['views_to_90']} cov={row['final_coverage_mean']:.3f} "
+            f"dH/view={100 * row['entropy_reduction_per_view_mean']:.2f}% {row['stop_reasons']}"
+        )
+    if args.no_write:
+        return
     results = ROOT / "benchmarks" / "results"
-    rows = json.loads(table.drop(columns=["key"]).to_json(orient="records"))
     record = {
         "benchmark": "information_gain_study",
         "lambda_n": lambdas,
         "parameters": PARAMETERS,
-        "options": options,
-        "seeds": list(range(1, args.seeds + 1)),
-        "wall_seconds": round(time.perf_counter() - t0, 1),
-        "runs": rows,
+        "options": OPTIONS,
+        "max_views": MAX_VIEWS,
+        "seeds": seeds,
+        "wall_seconds_this_invocation": round(time.perf_counter() - t0, 1),
+        "summary": summary,
+        "rows": json.loads(table.to_json(orient="records")),
     }
-    out = results / "information_gain_study.json"
-    tmp = out.with_suffix(".tmp")
-    with open(tmp, "w", encoding="utf-8") as f:
-        json.dump(record, f, indent=1)
-        f.flush()
-        os.fsync(f.fileno())
-    tmp.replace(out)
+    write_text_durably(results / "information_gain_study.json", json.dumps(record, indent=1))
     plot(table, results / "information_gain_study.png")
-    summary = (
-        table.groupby(["scene", "criterion"])[
-            ["views_to_50", "views_to_70", "views_to_90", "final_coverage"]
-        ]
-        .mean()
-        .join(table.groupby(["scene", "criterion"])["entropy_reduction_fraction"].mean())
-    )
-    print(summary.to_string())
-    print(f"wrote {out}")
+    print(f"wrote {results / 'information_gain_study.json'}")
 
 
 if __name__ == "__main__":

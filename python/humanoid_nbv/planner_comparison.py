@@ -4,7 +4,6 @@
 from __future__ import annotations
 
 import concurrent.futures as _cf
-import itertools
 import os
 from collections.abc import Callable, Mapping, Sequence
 from typing import Any
@@ -71,21 +70,24 @@ def compare_planners(
         objectives = [(str(c), None) for c in criteria]
     if not objectives:
         raise ValueError("criteria must name at least one NbvParameters.criterion")
+    sets = []  # one NBV parameter set per objective: one sweep per planner runs them all
+    for criterion, lambda_n in objectives:
+        nbv = dict(parameters or {})
+        if criterion is not None:
+            nbv["criterion"] = criterion
+        if lambda_n is not None:
+            nbv["lambda_n"] = lambda_n
+        sets.append(nbv)
     rows = []
-    for (criterion, lambda_n), planner in itertools.product(objectives, planners):
+    for planner in planners:
         sections = {k: dict(v) if isinstance(v, Mapping) else v for k, v in (options or {}).items()}
         modeling = dict(sections.get("modeling", {}))
         modeling.update(
             planner=planner, max_views=int(max_views), coverage_target=float(coverage_target)
         )
         sections["modeling"] = modeling
-        nbv = dict(parameters or {})
-        if criterion is not None:
-            nbv["criterion"] = criterion
-        if lambda_n is not None:
-            nbv["lambda_n"] = lambda_n
         table = sweep(
-            [nbv],
+            sets,
             scenes,
             seeds,
             sections,
@@ -109,9 +111,9 @@ def compare_planners(
                     "stop_reason": record["stop_reason"],
                     "sensed": v <= len(curve),
                 }
-                if criterion is not None:
-                    row["criterion"] = criterion
-                    row["lambda_n"] = float(nbv.get("lambda_n", float("nan")))
+                if criteria is not None:
+                    row["criterion"] = str(record["criterion"])
+                    row["lambda_n"] = float(record.get("lambda_n", float("nan")))
                 if entropy:
                     row["entropy"] = float(entropy[min(v, len(entropy) - 1)])
                     row["initial_entropy"] = float(entropy[0])
