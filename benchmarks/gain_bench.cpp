@@ -117,10 +117,10 @@ int main(int argc, char** argv) {
   FastGainEngine fast(house.snapshot, k, render);
   const double fastBuild = fast.prepare(GainMetric::None);  // evaluate()'s full layout
   std::printf(
-      "house %.2f m: %lld voxels; full layout: %zu signatures, mean homogeneous radius %.2f "
-      "voxels, built in %.1f ms\n",
+      "house %.2f m: %lld voxels; full layout: %zu signatures, mean forward-cube reach %.2f "
+      "voxels (edge - 1, over the 8 octants), built in %.1f ms\n",
       resolution, static_cast<long long>(house.snapshot.size()), fast.signatureCount(),
-      fast.meanRadius(), 1e3 * fastBuild);
+      fast.meanReach(), 1e3 * fastBuild);
 
   // Agreement on every pose: the full layout (all eight in one traversal) and each metric's own
   // layout (FastGainEngine::value, what the planner's counter calls) against the reference.
@@ -209,7 +209,7 @@ int main(int argc, char** argv) {
       << ",\n  \"image\": [" << *render.width << ", " << *render.height
       << "],\n  \"poses\": " << poses.size() << ",\n  \"voxels\": " << house.snapshot.size()
       << ",\n  \"signatures\": " << fast.signatureCount()
-      << ",\n  \"mean_homogeneous_radius\": " << fast.meanRadius()
+      << ",\n  \"mean_forward_cube_reach\": " << fast.meanReach()
       << ",\n  \"steps_per_ray\": {\"reference\": " << referenceSteps << ", \"fast\": " << fastSteps
       << "},\n  \"fast_build_s\": " << fastBuild << ",\n  \"reference_build_s\": " << referenceBuild
       << ",\n  \"load_average\": [" << load0 << ", " << load1 << "],\n  \"agreement\": {";
@@ -222,7 +222,7 @@ int main(int argc, char** argv) {
       const GainMetric metric = static_cast<GainMetric>(m);
       j << (m ? ",\n    " : "\n    ") << "\"" << toString(metric)
         << "\": {\"signatures\": " << fast.signatureCount(metric)
-        << ", \"mean_homogeneous_radius\": " << fast.meanRadius(metric)
+        << ", \"mean_forward_cube_reach\": " << fast.meanReach(metric)
         << ", \"steps_per_ray\": " << ownSteps[m] << ", \"build_s\": " << ownBuild[m]
         << ", \"rate\": " << rateJson(ownRate[m])
         << ", \"over_reference_cpu\": " << ownRate[m].perCpu() / refRate.perCpu() << "}";

@@ -45,7 +45,7 @@ OBJECTIVES = [
     "kriegel",
 ]
 #: Views at most per scene (the runs stop at 90 % of the observable surface before that).
-MAX_VIEWS = {"house": 70, "sculpture": 30, "bust": 20, "figure": 20, "small": 20}
+MAX_VIEWS = {"house": 70, "sculpture": 15, "bust": 20, "figure": 20, "small": 20}
 
 #: Every run: the default modeling loop (the robot's camera height range fitted, the default
 #: start pattern with the ring of starts, the posture generator, forbidden poses) except 48×36

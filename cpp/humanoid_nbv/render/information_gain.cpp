@@ -670,7 +670,7 @@ std::size_t FastGainEngine::signatureCount(GainMetric metric) {
   return layout(layoutKind(metric)).table.size();
 }
 
-double FastGainEngine::meanRadius(GainMetric metric) {
+double FastGainEngine::meanReach(GainMetric metric) {
   const Layout& L = layout(layoutKind(metric));
   double sum = 0.0;
   for (const auto& edge : L.forward)

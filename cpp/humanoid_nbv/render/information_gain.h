@@ -150,7 +150,7 @@ class FastGainEngine : public GainEngine {
   std::size_t signatureCount(GainMetric metric = GainMetric::None);
   /// Mean over the box's voxels and the 8 direction octants of that layout's forward cube edge
   /// − 1 (how far a run reaches; builds it).
-  double meanRadius(GainMetric metric = GainMetric::None);
+  double meanReach(GainMetric metric = GainMetric::None);
   /// Traversal steps of value(pose, metric) (one per run; builds the layout): for benchmarks.
   std::int64_t steps(const CameraPose& pose, GainMetric metric);
 

@@ -183,7 +183,7 @@ TEST(InformationGain, FastAgreesWithTheReferenceOnTheHouseLikeGrid) {
   EXPECT_GT(fast.signatureCount(), 5u);
   // The metrics' own layouts read less, so they have fewer signatures and longer runs.
   EXPECT_LT(fast.signatureCount(GainMetric::RearSideVoxel), fast.signatureCount());
-  EXPECT_GE(fast.meanRadius(GainMetric::OcclusionAware), fast.meanRadius());
+  EXPECT_GE(fast.meanReach(GainMetric::OcclusionAware), fast.meanReach());
   EXPECT_THROW(fast.value(test::randomPoses(s, 1, 3)[0], GainMetric::None), std::invalid_argument);
   int withRearSide = 0;
   for (const CameraPose& pose : test::randomPoses(s, 6, 3)) {
