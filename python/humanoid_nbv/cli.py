@@ -113,8 +113,24 @@ def _cmd_reproduce(args: argparse.Namespace) -> int:
     if args.processes < 0:
         raise CliError(f"--processes must be >= 0, got {args.processes}")
     config = dataclasses.replace(config, **changes)
+    full_size: paper.FullSizeConfig | bool = not args.no_full_size
+    if full_size and args.full_size_seeds is not None:
+        if args.full_size_seeds < 0:
+            raise CliError(f"--full-size-seeds must be >= 0, got {args.full_size_seeds}")
+        base = paper.QUICK_FULL_SIZE if args.quick else paper.FULL_SIZE
+        full_size = dataclasses.replace(
+            base,
+            seeds=args.full_size_seeds,
+            range_seeds=min(base.range_seeds, args.full_size_seeds),
+        )
+        full_size = full_size if args.full_size_seeds > 0 else False
     record = paper.reproduce(
-        args.out, quick=args.quick, config=config, processes=args.processes, cache=args.cache
+        args.out,
+        quick=args.quick,
+        config=config,
+        processes=args.processes,
+        cache=args.cache,
+        full_size=full_size,
     )
     print(f"wrote {args.out} ({record['seconds']:g} s)")
     print(json.dumps({k: record[k] for k in ("fig2", "fig3")}, indent=2))
@@ -335,7 +351,8 @@ range and default: docs/configuration.md), e.g. params.toml:
         help="measure the paper's claims and write docs/paper_reproduction.md",
         description="Run the paper's experiments this engine can (Fig. 2 with and without the "
         "landmark term, Fig. 3 with a converged per-position search, the δ sweep, NEWUOA "
-        "restarts and starts) and write one table 'claim | paper | this engine | how measured' "
+        "restarts and starts, the voxel and pixel criteria, the house against the stereo "
+        "range) and write one table 'claim | paper | this engine | how measured' "
         "with its figures (humanoid_nbv.paper).",
     )
     reproduce.add_argument(
@@ -353,9 +370,20 @@ range and default: docs/configuration.md), e.g. params.toml:
         "--criterion-seeds", type=int, default=None, help="seeds of the voxel/pixel runs (0: none)"
     )
     reproduce.add_argument(
+        "--full-size-seeds",
+        type=int,
+        default=None,
+        help="seeds of the full-size runs (house and sculpture criteria, house against the "
+        "stereo range; 0: not run)",
+    )
+    reproduce.add_argument(
+        "--no-full-size", action="store_true", help="skip the full-size runs (issue 15 items 2-3)"
+    )
+    reproduce.add_argument(
         "--cache",
         default=None,
-        help="folder of pickled Fig. 2/3 results to reuse (shared with scripts/make_figures.py)",
+        help="folder of pickled Fig. 2/3 results and full-size run records to reuse (shared "
+        "with scripts/make_figures.py)",
     )
     reproduce.set_defaults(func=_cmd_reproduce)
     return parser

@@ -139,6 +139,7 @@ def test_reproduce_quick_writes_the_table_and_its_figures(tmp_path) -> None:
     out = tmp_path / "docs" / "paper_reproduction.md"
     argv = ["reproduce", "--quick", "--out", str(out), "--processes", "0", "--scene", "small"]
     argv += ["--half", "2", "--step", "1", "--deltas", "0.3,10", "--criterion-seeds", "1"]
+    argv += ["--no-full-size"]  # test_full_size_study_rows_and_tables runs them, smaller
     assert cli.main(argv) == 0
     text = out.read_text()
     assert "| claim | paper | this engine | how measured |" in text
@@ -170,6 +171,50 @@ def test_reproduce_quick_writes_the_table_and_its_figures(tmp_path) -> None:
     for name in ("fig2_landscape.png", "fig3_forbidden_pose.png", "delta_sweep.png"):
         assert (tmp_path / "docs" / "images" / "paper" / name).stat().st_size > 10_000
     assert cli.main(["reproduce", "--quick", "--out", str(out), "--step", "-1"]) == 2
+    assert cli.main(["reproduce", "--quick", "--out", str(out), "--full-size-seeds", "-1"]) == 2
+    assert "not run (full_size off)" in text
+
+
+def test_full_size_study_rows_and_tables(tmp_path) -> None:
+    """Issue 15 items 2-3 on a tiny configuration: every criterion row per seed, λn = 1/ppv
+    from the pixel run's first view, the range rows with their bound, the report's tables, and
+    a second call read back from the run cache."""
+    from humanoid_nbv import paper
+    from humanoid_nbv.paper.report import (
+        _full_size_criterion_summary,
+        _full_size_tables,
+        _range_summary,
+    )
+
+    config = paper.FullSizeConfig(
+        scenes=("small",),
+        resolutions=(0.1,),
+        seeds=1,
+        max_views=(("small", 3),),
+        ranges=(4.0, 10.0),
+        range_resolutions=(0.1,),
+        range_scene="small",
+        range_max_views=3,
+        processes=1,
+    )
+    full = paper.full_size_study(config, cache=tmp_path / "cache")
+    criteria, ranges = full["criteria"], full["ranges"]
+    assert [r["criterion"] for r in criteria] == list(paper.full_size.CRITERIA)
+    ppv = criteria[1]["pixels_per_voxel"]
+    assert ppv > 1.0 and criteria[2]["lambda_n"] == pytest.approx(1.0 / ppv, rel=1e-3)
+    for r in criteria + ranges:
+        assert 1 <= r["views"] <= 3 and 0.0 < r["final_coverage"] <= 1.0
+        assert r["coverage_after_8"] is None  # 3 views only
+    assert [r["max_range"] for r in ranges] == [4.0, 10.0]
+    # The frustum's cross-section grows with the range squared; the bound shrinks with it.
+    assert ranges[1]["frustum_area_m2"] == pytest.approx(ranges[0]["frustum_area_m2"] * 6.25, 0.02)
+    assert ranges[1]["views_bound_90"] <= ranges[0]["views_bound_90"]
+    text = "\n".join(_full_size_tables(full))
+    assert text.count("| small | 0.1 |") == 5 and "bound on views to 90 %" in text
+    assert "small at 0.1 m, views to 90 %" in _full_size_criterion_summary(criteria, {"small": 3})
+    assert "Closest to 8 poses" in _range_summary(ranges, 3)
+    again = paper.full_size_study(config, cache=tmp_path / "cache")  # read back, not rerun
+    assert again["criteria"] == criteria and again["ranges"] == ranges
 
 
 def test_carving_setup_far_plane() -> None:

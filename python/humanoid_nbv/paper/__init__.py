@@ -20,8 +20,8 @@ measured" — with its figures, and the numbers as JSON beside it:
 
 Everything is deterministic (seeded carving and runs, exact ray-cast counter); the timings are
 wall times of this machine. The full-size experiments of issue 15 (the criteria on the house and
-sculpture at 0.1 / 0.2 m, coverage against stereo range) are not part of it yet: the report
-says so.
+sculpture at 0.1 / 0.2 m, coverage against stereo range) are in :mod:`.full_size` and part of
+the full run (``full_size`` of :func:`reproduce`).
 """
 
 from .experiments import (
@@ -36,10 +36,14 @@ from .experiments import (
     fig2_pair,
     restart_study,
 )
+from .full_size import FULL_SIZE, QUICK_FULL_SIZE, FullSizeConfig, full_size_study
 from .reproduce import reproduce
 
 __all__ = [
     "FULL",
+    "FULL_SIZE",
+    "FullSizeConfig",
+    "QUICK_FULL_SIZE",
     "QUICK",
     "Figures",
     "ReproduceConfig",
@@ -48,6 +52,7 @@ __all__ = [
     "delta_sweep",
     "draw_figures",
     "fig2_pair",
+    "full_size_study",
     "reproduce",
     "restart_study",
 ]

@@ -119,6 +119,7 @@ def _report(config, quick, rows, record, sweep, restarts, criteria, images: Path
                 + " | ".join("never" if r[k] is None else str(r[k]) for k in levels)
                 + " |"
             )
+    parts += _full_size_tables(record.get("full_size") or {})
     parts += [
         "",
         "## Configuration\n",
@@ -145,3 +146,121 @@ def _plot_delta_sweep(sweep: list[dict[str, Any]], path: Path) -> None:
     ax.legend(fontsize=8)
     fig.subplots_adjust(left=0.14, right=0.97, bottom=0.13, top=0.9)
     save_png(fig, path, dpi=100)
+
+
+def _mean_views(rows: list[dict[str, Any]], key: str, budget: int) -> str:
+    """Mean views to a level over the runs; a run that never reached it counts as its budget
+    and the text says how many did not ("> n" when none did)."""
+    reached = [r[key] for r in rows if r[key] is not None]
+    if not reached:
+        return f"> {budget}"
+    text = f"{np.mean([r[key] if r[key] is not None else budget for r in rows]):.3g}"
+    return text if len(reached) == len(rows) else text + f" ({len(reached)}/{len(rows)} runs)"
+
+
+def _full_size_criterion_summary(rows: list[dict[str, Any]], budgets: dict[str, int]) -> str:
+    """Per scene × voxel size: mean views to each coverage level per criterion, and how many
+    fewer views the voxel criterion needs than each pixel variant at the levels that variant
+    reached in some run (a run that never reached a level counts as its budget there, so the
+    reduction is then a lower bound)."""
+    from .full_size import CRITERIA
+
+    keys = [f"views_to_{int(100 * c)}" for c in COVERAGE_LEVELS]
+    out = []
+    for scene, res in dict.fromkeys((r["scene"], r["resolution"]) for r in rows):
+        mine = [r for r in rows if r["scene"] == scene and r["resolution"] == res]
+        budget = budgets.get(scene, 30)
+        runs = {n: [r for r in mine if r["criterion"] == n] for n in CRITERIA}
+        runs = {n: v for n, v in runs.items() if v}
+        cells = [
+            f"{n}: "
+            + " / ".join(_mean_views(v, k, budget) for k in keys)
+            + f" (final {100 * np.mean([r['final_coverage'] for r in v]):.0f} %)"
+            for n, v in runs.items()
+        ]
+        fewer = []
+        voxels = runs.get(CRITERIA[0], [])
+        for name in CRITERIA[1:]:
+            pixel = runs.get(name, [])
+            levels = []
+            for level, k in zip(COVERAGE_LEVELS, keys):
+                if not voxels or not any(r[k] is not None for r in pixel):
+                    continue
+                v = np.mean([r[k] or budget for r in voxels])
+                p = np.mean([r[k] or budget for r in pixel])
+                levels.append(f"{100 * (1 - v / p):.0f} % at {int(100 * level)} %")
+            if pixel:
+                fewer.append(f"than {name}: " + (", ".join(levels) or "it reached no level"))
+        out.append(
+            f"{scene} at {res:g} m, views to {'/'.join(str(int(100 * c)) for c in COVERAGE_LEVELS)}"
+            " % — " + "; ".join(cells) + ". Voxels need fewer views " + "; ".join(fewer)
+        )
+    return ". ".join(out)
+
+
+def _range_summary(rows: list[dict[str, Any]], budget: int) -> str:
+    """Coverage after 8 views and views to 90 % per stereo range and voxel size, and the
+    setting closest to the paper's 8 poses."""
+    cells = []
+    for res, rng in dict.fromkeys((r["resolution"], r["max_range"]) for r in rows):
+        mine = [r for r in rows if r["resolution"] == res and r["max_range"] == rng]
+        after8 = [r["coverage_after_8"] for r in mine if r["coverage_after_8"] is not None]
+        c8 = f"{100 * np.mean(after8):.0f} %" if after8 else "n/a"
+        cells.append(
+            f"{rng:g} m / {res:g} m: {c8} after 8, 90 % after "
+            f"{_mean_views(mine, 'views_to_90', budget)} (bound ≥ {mine[0]['views_bound_90']})"
+        )
+    best = max(rows, key=lambda r: r["coverage_after_8"] or 0.0)
+    return (
+        "; ".join(cells)
+        + f". Closest to 8 poses: range {best['max_range']:g} m at {best['resolution']:g} m "
+        f"({100 * (best['coverage_after_8'] or 0.0):.0f} % after 8 views)"
+    )
+
+
+def _full_size_tables(full: dict[str, list[dict[str, Any]]]) -> list[str]:
+    levels = [f"views_to_{int(100 * c)}" for c in COVERAGE_LEVELS]
+    head = " | ".join(f"views to {int(100 * c)} %" for c in COVERAGE_LEVELS)
+    parts = []
+    if full.get("criteria"):
+        parts += [
+            "",
+            "## Voxel against pixel criterion (§III-B), house and sculpture\n",
+            "Modeling runs with the default configuration (the house with its preset), each to "
+            "90 % of the observable surface or its view budget, no gain stop.\n",
+            "| scene | voxel (m) | seed | criterion | pixels per voxel | λn | views | stop | "
+            f"final coverage | {head} | s |",
+            "|---|---|---|---|---|---|---|---|---|" + "---|" * len(levels) + "---|",
+        ]
+        for r in full["criteria"]:
+            ppv = "n/a" if r["pixels_per_voxel"] is None else f"{r['pixels_per_voxel']:g}"
+            parts.append(
+                f"| {r['scene']} | {r['resolution']:g} | {r['seed']} | {r['criterion']} | "
+                f"{ppv} | {r['lambda_n']:.4g} | {r['views']} | {r['stop_reason']} | "
+                f"{r['final_coverage']:.3f} | "
+                + " | ".join("never" if r[k] is None else str(r[k]) for k in levels)
+                + f" | {r['seconds']:g} |"
+            )
+    if full.get("ranges"):
+        parts += [
+            "",
+            "## Views against the sensor's reach (§III-B's 8 poses)\n",
+            "The bound: the fewest views whose frustum cross-sections at max_range (the largest "
+            "patch one view can take in) add up to 90 % of the observable surface's area "
+            "(observable voxels × voxel²); it ignores occlusion, incidence and overlap, so it "
+            "is a lower bound.\n",
+            "| scene | voxel (m) | max_range (m) | seed | coverage after 8 views | views | stop | "
+            f"{head} | observable area (m²) | frustum at max_range (m²) | bound on views to "
+            "90 % |",
+            "|---|---|---|---|---|---|---|" + "---|" * len(levels) + "---|---|---|",
+        ]
+        for r in full["ranges"]:
+            c8 = "n/a" if r["coverage_after_8"] is None else f"{r['coverage_after_8']:.3f}"
+            parts.append(
+                f"| {r['scene']} | {r['resolution']:g} | {r['max_range']:g} | {r['seed']} | "
+                f"{c8} | {r['views']} | {r['stop_reason']} | "
+                + " | ".join("never" if r[k] is None else str(r[k]) for k in levels)
+                + f" | {r['observable_area_m2']:g} | {r['frustum_area_m2']:g} | "
+                f"{r['views_bound_90']} |"
+            )
+    return parts

@@ -21,7 +21,15 @@ from .experiments import (
     draw_figures,
     restart_study,
 )
-from .report import _criterion_summary, _fmt_xy, _plot_delta_sweep, _report
+from .full_size import FULL_SIZE, QUICK_FULL_SIZE, FullSizeConfig, full_size_study
+from .report import (
+    _criterion_summary,
+    _fmt_xy,
+    _full_size_criterion_summary,
+    _plot_delta_sweep,
+    _range_summary,
+    _report,
+)
 
 
 def reproduce(
@@ -32,12 +40,17 @@ def reproduce(
     processes: int | None = 2,
     results: str | os.PathLike[str] | None = None,
     cache: str | os.PathLike[str] | None = None,
+    full_size: FullSizeConfig | bool = True,
 ) -> dict[str, Any]:
     """Runs the experiments and writes the report `out` (Markdown), its figures in
     ``<out's folder>/images/paper/`` and the numbers as JSON (``results``, default
     ``<out>.json`` beside the report). ``config``: default QUICK with ``quick`` else FULL.
     ``cache``: a folder of pickled Fig. 2 / Fig. 3 results (see :func:`cached`; shared with
-    scripts/make_figures.py for the same configuration). Returns the numbers."""
+    scripts/make_figures.py for the same configuration; the full-size runs keep one JSON file
+    per run in its ``full_size/`` folder, so an interrupted reproduction resumes). ``full_size``:
+    the full-size experiments (issue 15 items 2-3: the criteria on the house and the sculpture,
+    the house against the stereo range) — True: FULL_SIZE (QUICK_FULL_SIZE with ``quick``),
+    False: not run, or a FullSizeConfig. Returns the numbers."""
     from .. import studies
     from .._durable import write_text_durably
 
@@ -66,6 +79,16 @@ def reproduce(
     t0 = time.perf_counter()
     criteria = criterion_study(seeds=config.criterion_seeds) if config.criterion_seeds else []
     t_criteria = time.perf_counter() - t0
+
+    if full_size is True:
+        full_size = QUICK_FULL_SIZE if quick else FULL_SIZE
+    t0 = time.perf_counter()
+    full: dict[str, Any] = {}
+    if full_size:
+        full = full_size_study(full_size, None if cache is None else Path(cache) / "full_size")
+        full["configuration"] = dataclasses.asdict(full_size)
+    t_full = time.perf_counter() - t0
+    budgets = dict(full_size.max_views) if full_size else {}
 
     camera_range = float(carved.camera.max_range)
     w, wo = fig2["with"], fig2["without"]
@@ -149,14 +172,33 @@ def reproduce(
             "modeling runs on the small scene (studies' quick preset with the default start "
             "pattern, 1 restart, 60 evaluations a run; up to 16 views, "
             f"{config.criterion_seeds} seeds; table below); λn of the pixel criterion = 1 / "
-            "(pixels per voxel measured on the first view). The house and sculpture at 0.1 / "
-            "0.2 m (issue 15 item 2) are not measured by this command",
+            "(pixels per voxel measured on the first view)",
+        ),
+        (
+            "§III-B: voxel criterion needs up to 40 % fewer poses — the house and the sculpture",
+            "up to 40 % (big objects)",
+            _full_size_criterion_summary(full["criteria"], budgets)
+            if full.get("criteria")
+            else "not run (full_size off)",
+            "modeling runs with the default configuration (house preset), to 90 % of the "
+            "observable surface or the view budget "
+            + (
+                ", ".join(f"{k} {v}" for k, v in budgets.items())
+                + f", {full_size.seeds} seeds; λn of the pixel criterion 1 or 1 / (pixels per "
+                "voxel measured on the first view); table below"
+                if full_size
+                else ""
+            ),
         ),
         (
             "§III-B: the house modelled after 8 poses",
             "8 poses",
-            "not measured by this command yet",
-            "issue 15 item 3 (coverage against stereo range)",
+            _range_summary(full["ranges"], full_size.range_max_views)
+            if full.get("ranges")
+            else "not run (full_size off)",
+            "modeling runs of the house against the stereo camera's max_range (the render far "
+            "plane follows it) and the voxel size; the bound: 90 % of the observable area over "
+            "the frustum's cross-section at max_range (table below)",
         ),
     ]
     record = {
@@ -184,6 +226,8 @@ def reproduce(
         "restarts_seconds": round(t_restarts, 1),
         "criteria": criteria,
         "criteria_seconds": round(t_criteria, 1),
+        "full_size": full,
+        "full_size_seconds": round(t_full, 1),
         "processes": processes,
         "read_from_cache": sorted(figures.read_from_cache),
         "seconds": round(time.perf_counter() - t_start, 1),
