@@ -15,6 +15,7 @@ import dataclasses
 import math
 import os
 from collections.abc import Mapping, Sequence
+from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 from typing import Any
 
@@ -203,21 +204,22 @@ def criterion_rows(
             pixel = first[first["criterion"] == "unknown_pixels"].set_index("seed")
             ppv = {s: _finite(pixel.loc[s, "pixels_per_voxel"]) for s in seeds}
             balanced = [s for s in seeds if ppv[s]]
-            second = (
-                _sweep(
-                    [
-                        {**nbv, "criterion": "unknown_pixels", "lambda_n": 1.0 / float(ppv[s])}
-                        for s in balanced
-                    ],
-                    scene,
-                    balanced,
-                    options,
-                    cache_dir,
-                    executor,
-                )
-                if balanced
-                else None
-            )
+            # One sweep per seed (each seed's λn comes from its own first view), run side by
+            # side from threads so that the executor's processes stay busy.
+            with ThreadPoolExecutor(max(1, len(balanced))) as threads:
+                futures = {
+                    s: threads.submit(
+                        _sweep,
+                        [{**nbv, "criterion": "unknown_pixels", "lambda_n": 1.0 / float(ppv[s])}],
+                        scene,
+                        [s],
+                        options,
+                        cache_dir,
+                        executor,
+                    )
+                    for s in balanced
+                }
+                second = {s: f.result() for s, f in futures.items()}
             for seed in seeds:
                 keys = {"scene": scene, "resolution": resolution, "seed": seed}
                 p = None if ppv[seed] is None else round(float(ppv[seed]), 3)
@@ -234,17 +236,14 @@ def criterion_rows(
                         lambda_n=1.0,
                     )
                 )
-                if second is not None and seed in balanced:
-                    lam = 1.0 / float(ppv[seed])
-                    # The second sweep's parameter sets × seeds: the one with this seed's λn.
-                    mine = second[(second["seed"] == seed) & (second["lambda_n"] == lam)]
+                if seed in second:
                     rows.append(
                         _row(
-                            mine.iloc[0],
+                            second[seed].iloc[0],
                             **keys,
                             criterion=CRITERIA[2],
                             pixels_per_voxel=p,
-                            lambda_n=round(lam, 6),
+                            lambda_n=round(1.0 / float(ppv[seed]), 6),
                         )
                     )
     return rows
