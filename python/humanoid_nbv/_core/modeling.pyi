@@ -6,13 +6,14 @@ import humanoid_nbv._core.core
 import humanoid_nbv._core.grid
 import humanoid_nbv._core.nbv
 import humanoid_nbv._core.posture
+import humanoid_nbv._core.registration
 import humanoid_nbv._core.robot
 import humanoid_nbv._core.scene
 import humanoid_nbv._core.sensor
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ModelingEvent', 'ModelingOptions', 'ModelingSession', 'PostureAttempt', 'PostureStatus', 'SessionState', 'StageTimes', 'StopReason', 'ViewRecord', 'ring_poses', 'view_planner_names', 'view_seed']
+__all__: list[str] = ['ModelingEvent', 'ModelingOptions', 'ModelingSession', 'PostureAttempt', 'PostureStatus', 'SessionState', 'StageTimes', 'StopReason', 'ViewRecord', 'framing_far_plane', 'ring_poses', 'view_planner_names', 'view_seed']
 class ModelingOptions:
     """
     Settings of the modeling loop (paper §III-B): grid, landmarks, stop rules, visibility render and the extra NBV starts around and inside the object.
@@ -235,7 +236,7 @@ class ModelingOptions:
     @property
     def render_far_plane(self) -> float | None:
         """
-        Far clipping distance of the visibility render; None: the stereo camera's max_range (N_uv counts only what the sensor can measure); inf: no limit. Unit: m. Range: > 0 or inf. Default: None.
+        Far clipping distance of the visibility render; None: the stereo camera's max_range (N_uv counts only what the sensor can measure), or for an object too big to frame within 0.6 max_range the distance from the framing ring to its far side when nearer; inf: no limit. Unit: m. Range: > 0 or inf. Default: None.
         """
     @render_far_plane.setter
     def render_far_plane(self, arg1: typing.Any) -> None:
@@ -602,6 +603,11 @@ class ViewRecord:
         (nq,) robot posture
         """
     @property
+    def registration(self) -> humanoid_nbv._core.registration.RegistrationRecord:
+        """
+        registration.RegistrationRecord (active only with drift or registration)
+        """
+    @property
     def revealed(self) -> int:
         """
         unknown voxels made known
@@ -636,6 +642,14 @@ class SessionState:
     stop_reason: StopReason
     def __init__(self) -> None:
         ...
+    @property
+    def registration(self) -> humanoid_nbv._core.registration.RegistrationState:
+        """
+        registration.RegistrationState (odometry error, landmark tracks)
+        """
+    @registration.setter
+    def registration(self, arg0: humanoid_nbv._core.registration.RegistrationState) -> None:
+        ...
 class ModelingEvent:
     """
     Given to the progress callback.
@@ -665,8 +679,10 @@ class ModelingSession:
         """
         (nq,) half-sitting posture on the object's -y side, facing +y.
         """
-    def __init__(self, scene: humanoid_nbv._core.scene.Scene, robot: humanoid_nbv._core.robot.RobotModel, camera: humanoid_nbv._core.sensor.StereoCamera, nbv: humanoid_nbv._core.nbv.NbvParameters, posture: humanoid_nbv._core.posture.PostureOptions, options: ModelingOptions) -> None:
-        ...
+    def __init__(self, scene: humanoid_nbv._core.scene.Scene, robot: humanoid_nbv._core.robot.RobotModel, camera: humanoid_nbv._core.sensor.StereoCamera, nbv: humanoid_nbv._core.nbv.NbvParameters, posture: humanoid_nbv._core.posture.PostureOptions, options: ModelingOptions, registration: humanoid_nbv._core.registration.RegistrationOptions = ...) -> None:
+        """
+        registration: odometry drift and landmark registration (off by default).
+        """
     def restore(self, grid: humanoid_nbv._core.grid.OccupancyGrid, state: SessionState) -> None:
         """
         Continue from a checkpoint (grid after the last completed view, its state).
@@ -747,6 +763,9 @@ class ModelingSession:
     def options(self) -> ModelingOptions:
         ...
     @property
+    def registration_options(self) -> humanoid_nbv._core.registration.RegistrationOptions:
+        ...
+    @property
     def robot(self) -> humanoid_nbv._core.robot.RobotModel:
         ...
     @property
@@ -763,6 +782,10 @@ class ModelingSession:
     @property
     def stop_reason(self) -> StopReason:
         ...
+def framing_far_plane(scene: humanoid_nbv._core.scene.Scene, camera: humanoid_nbv._core.sensor.StereoCamera, nbv: humanoid_nbv._core.nbv.NbvParameters) -> float:
+    """
+    The visibility render's default far plane, m (ModelingOptions.render_far_plane None): the camera's max_range, or for an object too big to frame within 0.6 max_range the framing ring's radius plus half the footprint's larger side when nearer (modeling/view_planner.h).
+    """
 def ring_poses(scene: humanoid_nbv._core.scene.Scene, camera: humanoid_nbv._core.sensor.StereoCamera, nbv: humanoid_nbv._core.nbv.NbvParameters, count: int, azimuth0: float, camera_z: float, aim_z: float) -> list[humanoid_nbv._core.core.CameraPose]:
     """
     The baselines' ring: count poses from azimuth0 (rad) at camera_z (m, clamped to the height range) aimed at aim_z (m) on the object's axis (modeling/view_planner.h).
