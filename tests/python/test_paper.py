@@ -211,7 +211,8 @@ def test_full_size_study_rows_and_tables(tmp_path) -> None:
     assert ranges[1]["views_bound_90"] <= ranges[0]["views_bound_90"]
     text = "\n".join(_full_size_tables(full))
     assert text.count("| small | 0.1 |") == 5 and "bound on views to 90 %" in text
-    assert "small at 0.1 m, views to 90 %" in _full_size_criterion_summary(criteria, {"small": 3})
+    summary = _full_size_criterion_summary(criteria, {"small": 3})
+    assert summary.startswith("small at 0.1 m, views to 30/50/70/90 % — voxels: ")
     assert "Closest to 8 poses" in _range_summary(ranges, 3)
     again = paper.full_size_study(config, cache=tmp_path / "cache")  # read back, not rerun
     assert again["criteria"] == criteria and again["ranges"] == ranges
