@@ -1,25 +1,39 @@
 #!/usr/bin/env bash
-# AddressSanitizer + UndefinedBehaviorSanitizer (preset "asan", build tree build/asan): leaks,
-# out of bounds, use after free, undefined behaviour.
-#   1. the whole C++ suite (ctest); LSan ignores Mesa's own per-context leftovers
-#      (cmake/lsan_mesa.supp);
+# AddressSanitizer + UndefinedBehaviorSanitizer: leaks, out of bounds, use after free, undefined
+# behaviour. A report fails the run: ASan stops at the first error, UBSan is compiled with
+# -fno-sanitize-recover=undefined (cmake/HnbvOptions.cmake) and runs with halt_on_error=1.
+#
+#   scripts/asan.sh --cpp   CI's sanitizer job (.ci/run, after scripts/test.sh): the whole C++
+#                           suite (ctest) built without the bindings (preset "asan-cpp", build
+#                           tree build/asan-cpp). Needs what scripts/setup.sh installs
+#                           (the Debian packages; cmake and ninja in .venv).
+#   scripts/asan.sh         everything (preset "asan", build/asan, bindings on), by hand or
+#                           nightly: the C++ suite, then
 #   2. a quick subset of the Python suite on the instrumented extension (build/asan/python),
 #      the ASan runtime preloaded into the (uninstrumented) interpreter: the tests that drive
 #      the binding boundary hardest — bad input, indices and states (test_safety), the
 #      hypothesis property tests over the constructors and evaluators (test_fuzz), the
 #      checkpoint and durable-write paths of a run (test_run_safety), grids and cores. Leak
-#      detection is off there (CPython and numpy keep their allocations until exit).
-# Run by .ci/run after scripts/test.sh (it needs the set-up and .venv that scripts/test.sh
-# makes). Extra arguments go to ctest (e.g. -R Grid). HNBV_ASAN_PYTEST=0 skips step 2.
+#      detection is off there (CPython and numpy keep their allocations until exit). Needs the
+#      set-up and .venv that scripts/test.sh makes. HNBV_ASAN_PYTEST=0 skips step 2.
+# LSan ignores Mesa's own per-context leftovers (cmake/lsan_mesa.supp). Why CI runs only the C++
+# suite, and what it costs: BENCHMARKS.md "Sanitizers". Extra arguments go to ctest (e.g. -R Grid).
 set -euo pipefail
 repo=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 cd "$repo"
-echo "[asan] configuring and building the C++ suite and the extension with ASan + UBSan (build/asan)"
-cmake --preset asan >/dev/null
-cmake --build --preset asan -j2
+# cmake and ninja: the ones scripts/setup.sh put in .venv (a fresh Debian has no other).
+if [ -x .venv/bin/cmake ]; then PATH="$repo/.venv/bin:$PATH"; fi
+preset=asan
+if [ "${1:-}" = "--cpp" ]; then
+  preset=asan-cpp
+  shift
+fi
+echo "[asan] configuring and building with ASan + UBSan (preset $preset, build/$preset)"
+cmake --preset "$preset" >/dev/null
+cmake --build --preset "$preset" -j2
 echo "[asan] C++ suite (ctest)"
-ctest --preset asan -j2 "$@"
-if [ "${HNBV_ASAN_PYTEST:-1}" != "0" ]; then
+ctest --preset "$preset" -j2 "$@"
+if [ "$preset" = asan ] && [ "${HNBV_ASAN_PYTEST:-1}" != "0" ]; then
   echo "[asan] Python subset (pytest) on the instrumented extension"
   # libstdc++ preloaded with the ASan runtime: python does not link it, and ASan's __cxa_throw
   # interceptor then finds no real __cxa_throw ("CHECK failed: asan_interceptors.cpp:320") at

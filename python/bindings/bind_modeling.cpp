@@ -14,6 +14,7 @@
 
 #include "humanoid_nbv/modeling/session.h"
 #include "humanoid_nbv/modeling/view_planner.h"
+#include "gl_probe.h"
 #include "numpy_convert.h"
 #include "options_binding.h"
 
@@ -190,8 +191,14 @@ The modeling loop of §III-B. step() senses the next view from the achieved came
 picks landmarks, and plans the view after it (NBV search, posture generator; a failed posture
 makes the desired pose forbidden and the search runs again). Deterministic for a seed.
 )doc")
-      .def(py::init<const Scene&, const RobotModel&, const StereoCamera&, const NbvParameters&,
-                    const PostureOptions&, const ModelingOptions&>(),
+      .def(py::init([](const Scene& scene, const RobotModel& robot, const StereoCamera& camera,
+                       const NbvParameters& nbv, const PostureOptions& posture,
+                       const ModelingOptions& options) {
+             // Each step() makes a counter of options.backend in this process.
+             guardGL(options.backend);
+             return std::make_unique<ModelingSession>(scene, robot, camera, nbv, posture,
+                                                      options);
+           }),
            py::arg("scene"), py::arg("robot"), py::arg("camera"), py::arg("nbv"),
            py::arg("posture"), py::arg("options"))
       .def_static("default_initial_posture", &ModelingSession::defaultInitialPosture,

@@ -16,6 +16,7 @@
 #include "humanoid_nbv/nbv/parameters.h"
 #include "humanoid_nbv/nbv/planner.h"
 #include "humanoid_nbv/nbv/search.h"
+#include "gl_probe.h"
 #include "numpy_convert.h"
 #include "options_binding.h"
 
@@ -527,6 +528,7 @@ thread (per process for GL backends).
              auto lms = landmarksFrom(landmarks);
              auto fb = posesFrom(forbidden);
              auto st = worldStartsFrom(starts);
+             guardGL(backend);  // a crashing GL driver found in a child process first
              py::gil_scoped_release release;
              return std::make_unique<NbvPlanner>(snapshot, std::move(lms), parameters, backend,
                                                  intrinsics, render, std::move(fb), std::move(st));
@@ -548,6 +550,7 @@ thread (per process for GL backends).
              const RenderOptions& render, const py::object& forbidden, const py::object& starts) {
             auto fb = posesFrom(forbidden);
             auto st = worldStartsFrom(starts);
+            guardGL(backend);
             py::gil_scoped_release release;
             const CameraIntrinsics k = NbvPlanner::renderIntrinsics(intrinsics, render);
             LandmarkRequest request;
@@ -645,6 +648,9 @@ thread (per process for GL backends).
             intr.fy = k[3].cast<double>();
             intr.cx = k[4].cast<double>();
             intr.cy = k[5].cast<double>();
+            // Unpickled in a worker process: probed there too, unless its parent's probe of the
+            // same GL environment was passed down (render.GL_PROBED_ENV).
+            guardGL(t[3].cast<std::string>());
             return std::make_unique<NbvPlanner>(
                 std::move(snapshot), std::move(lms), t[2].cast<NbvParameters>(),
                 t[3].cast<std::string>(), intr, t[5].cast<RenderOptions>(), posesFrom(t[6]),

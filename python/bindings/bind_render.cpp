@@ -9,6 +9,7 @@
 #include "humanoid_nbv/render/gl_visibility_counter.h"
 #include "humanoid_nbv/render/information_gain.h"
 #include "humanoid_nbv/render/raycast_visibility_counter.h"
+#include "gl_probe.h"
 #include "numpy_convert.h"
 #include "options_binding.h"
 
@@ -167,9 +168,14 @@ Backends: 'osmesa' and 'egl' (GL renders of the faces bordering free space, ids 
   py::enum_<GLBackend>(m, "GLBackend", "Off-screen GL backend.")
       .value("OSMESA", GLBackend::OSMesa)
       .value("EGL", GLBackend::EGL);
-  m.def("default_gl_backend", &defaultGLBackend,
-        "The GL backend named by HNBV_GL ('osmesa' | 'egl'); unset: OSMesa if it starts, else "
-        "EGL. RuntimeError if none starts.");
+  m.def(
+      "default_gl_backend",
+      [] {
+        guardGL("gl");  // it starts a context to choose: the drivers are probed first
+        return defaultGLBackend();
+      },
+      "The GL backend named by HNBV_GL ('osmesa' | 'egl'); unset: OSMesa if it starts, else "
+      "EGL. RuntimeError if none starts.");
   m.def("gl_backend_compiled", &isGLBackendCompiled, py::arg("backend"),
         "Whether the backend was compiled into this build.");
   m.def("disable_gl_backend", &disableGLBackend, py::arg("backend"), py::arg("why"),
@@ -392,6 +398,7 @@ ParallelCounter (processes) for both.
       .def(py::init([](const GridSnapshot& s, const std::vector<Landmark>& l,
                        const CameraIntrinsics& k, const RenderOptions& o,
                        std::optional<GLBackend> backend) {
+             guardGL(backend ? toString(*backend) : std::string("gl"));
              const GLBackend b = backend ? *backend : defaultGLBackend();
              py::gil_scoped_release release;
              return std::make_unique<GLVisibilityCounter>(s, l, k, o, b);
@@ -428,6 +435,7 @@ and corners step x, then y, then z).
       "make_visibility_counter",
       [](const std::string& backend, const GridSnapshot& s, const std::vector<Landmark>& l,
          const CameraIntrinsics& k, const RenderOptions& o) {
+        guardGL(backend);
         py::gil_scoped_release release;
         return makeVisibilityCounter(backend, s, l, k, o);
       },
@@ -472,6 +480,7 @@ fast one (docs/information_gain.md). Make it with make_gain_counter.
                                   ? gainMetricFromString(metric.cast<std::string>())
                                   : metric.cast<GainMetric>();
         const GainImplementation impl = gainImplementationFromString(implementation);
+        guardGL(backend);
         py::gil_scoped_release release;
         return makeGainCounter(mm, backend, s, l, k, o, impl, g);
       },
@@ -487,6 +496,7 @@ fast one (docs/information_gain.md). Make it with make_gain_counter.
   m.def(
       "_counter_from_packed",
       [](const py::bytes& data, const std::string& backend) {
+        guardGL(backend);  // in a worker: its parent's probe, passed down (GL_PROBED_ENV)
         return counterFromPacked(data, backend);
       },
       py::arg("data"), py::arg("backend"), "A counter from _pack_counter_inputs() bytes.");

@@ -8,6 +8,7 @@ on the calling thread and does not scale across contexts of one process) and
 
 from __future__ import annotations
 
+import hashlib as _hashlib
 import multiprocessing as _mp
 import os as _os
 import signal as _signal
@@ -30,8 +31,8 @@ from ._core.render import (
     disable_gl_backend,
     gl_backend_compiled,
     gl_backend_disabled_reason,
-    gl_renderer,
 )
+from ._core.render import gl_renderer as _gl_renderer
 from ._core.render import make_gain_counter as _make_gain_counter
 from ._core.render import make_visibility_counter as _make_visibility_counter
 
@@ -39,6 +40,10 @@ from ._core.render import make_visibility_counter as _make_visibility_counter
 #: Environment variable through which a process passes the GL backends it found unusable
 #: (isolate_gl) to its child processes, which switch them off when this module is imported.
 GL_DISABLED_ENV = "HNBV_GL_DISABLE"
+#: ... and the backends whose probe passed, with the GL environment they passed in
+#: ("osmesa,egl@<hash>"): a worker process (the NBV pool's, ParallelCounter's) of the same
+#: environment then needs no probe of its own (1-4 s each) before it unpickles a planner.
+GL_PROBED_ENV = "HNBV_GL_PROBED"
 
 
 def use_single_threaded_llvmpipe() -> None:
@@ -74,7 +79,7 @@ def gl_available(backend: GLBackend | str | None = None) -> bool:
         if probe_gl(b.name.lower()) is not None:
             continue
         try:
-            gl_renderer(b)
+            _gl_renderer(b)
             return True
         except RuntimeError:
             pass
@@ -104,6 +109,38 @@ _GL_ENV = (
 _probe_cache: dict[tuple[str, tuple[str | None, ...]], str | None] = {}
 
 
+def _gl_env() -> tuple[str | None, ...]:
+    return tuple(_os.environ.get(v) for v in _GL_ENV)
+
+
+def _env_key(env: tuple[str | None, ...]) -> str:
+    return _hashlib.sha256(repr(env).encode()).hexdigest()[:16]
+
+
+def _inherit_probes() -> None:
+    """The probes a parent process passed (GL_PROBED_ENV) for this very GL environment."""
+    names, _, key = _os.environ.get(GL_PROBED_ENV, "").partition("@")
+    env = _gl_env()
+    if key and key == _env_key(env):
+        for name in filter(None, names.split(",")):
+            if name in ("osmesa", "egl"):
+                _probe_cache.setdefault((name, env), None)
+
+
+_inherit_probes()
+
+
+def gl_renderer(backend: GLBackend) -> str:
+    """'vendor / renderer / version' of a 1×1 context of `backend` started in this process,
+    after its probe in a child process (:func:`probe_gl`): RuntimeError saying why when it
+    cannot start, never a crashed process."""
+    name = backend.name.lower()
+    why = probe_gl(name)
+    if why is not None:
+        raise RuntimeError(f"GL backend {name} cannot start: {why}")
+    return _gl_renderer(backend)
+
+
 def probe_gl(backend: str, timeout: float = 60.0) -> str | None:
     """Start a 1×1 context of `backend` ('osmesa' | 'egl') in a child process: None when it
     starts, else why, in words (its error, or the signal that killed it). Cached per backend and
@@ -113,7 +150,7 @@ def probe_gl(backend: str, timeout: float = 60.0) -> str | None:
 
 def _probe_all(backends: Sequence[str], timeout: float = 60.0) -> dict[str, str | None]:
     """probe_gl of several backends, their child processes running at once."""
-    env = tuple(_os.environ.get(v) for v in _GL_ENV)
+    env = _gl_env()
     # The folder this package was imported from, links not followed: in a dev build
     # (build/dev/python) the modules are links into python/, which has no compiled _core.
     package_root = str(_Path(_os.path.abspath(__file__)).parent.parent)
@@ -163,6 +200,9 @@ def _probe_all(backends: Sequence[str], timeout: float = 60.0) -> dict[str, str 
     for name, why in out.items():
         if not (why or "").startswith("disabled: "):  # switched off here: may come back
             _probe_cache[(name, env)] = why
+    passed = sorted(n for (n, e), why in _probe_cache.items() if e == env and why is None)
+    if passed:
+        _os.environ[GL_PROBED_ENV] = f"{','.join(passed)}@{_env_key(env)}"
     return out
 
 
@@ -173,11 +213,18 @@ def isolate_gl(backend: str) -> str | None:
     a one-line warning when some failed and the run goes on without them ('auto': another GL
     backend, else the exact CPU ray cast); raises RuntimeError when the backend named
     ('osmesa', 'egl', or 'gl' = either) cannot start. Other backends: nothing to do, None."""
+    return _isolate(backend)[0]
+
+
+def _isolate(backend: str) -> tuple[str | None, bool]:
+    """isolate_gl's warning, and whether a probe of this call failed (False when every failure
+    was a backend switched off before: its warning was given then)."""
     if backend not in ("auto", "gl", "osmesa", "egl"):
-        return None
+        return None, False
     candidates = [backend] if backend in ("osmesa", "egl") else ["osmesa", "egl"]
     candidates = [b for b in candidates if gl_backend_compiled(GLBackend.__members__[b.upper()])]
     failed = {b: why for b, why in _probe_all(candidates).items() if why is not None}
+    new = any(not why.startswith("disabled: ") for why in failed.values())
     if failed:
         for b, why in failed.items():
             disable_gl_backend(GLBackend.__members__[b.upper()], why)
@@ -187,25 +234,34 @@ def isolate_gl(backend: str) -> str | None:
     working = [b for b in candidates if b not in failed]
     if backend == "auto":
         if not failed:
-            return None
+            return None, False
         instead = working[0] if working else "the CPU ray-cast counter (exact, slower)"
-        return f"GL backend unusable ({reasons}): using {instead}"
+        return f"GL backend unusable ({reasons}): using {instead}", new
     if not working:
         raise RuntimeError(
             f"the visibility backend '{backend}' cannot start ({reasons or 'not compiled in'}): "
             "choose --backend raycast (exact, no GL)"
         )
-    return f"GL backend unusable ({reasons}): using {working[0]}" if failed else None
+    return (f"GL backend unusable ({reasons}): using {working[0]}" if failed else None), new
 
 
-def _isolate_for_python(backend: str) -> None:
+def _isolate_for_python(backend: str, stacklevel: int = 3) -> None:
     """isolate_gl for a counter made from Python: the failure as a RuntimeWarning (auto/gl
-    going on with another backend) or a RuntimeError (the named GL backend cannot start)."""
+    going on with another backend; once per failed probe, not again for a backend switched off
+    before) or a RuntimeError (the named GL backend cannot start)."""
     import warnings
 
-    warning = isolate_gl(str(backend))
-    if warning:
-        warnings.warn(warning, RuntimeWarning, stacklevel=3)
+    warning, new = _isolate(str(backend))
+    if warning and new:
+        warnings.warn(warning, RuntimeWarning, stacklevel=stacklevel)
+
+
+def _guard_gl(backend: str) -> None:
+    """Called by the bindings (python/bindings/gl_probe.h) before they make a GL context in this
+    process: NbvPlanner (built, from_view, unpickled), GLVisibilityCounter, ModelingSession,
+    default_gl_backend, the counter factories. _isolate_for_python with the warning at the line
+    that called the binding (a compiled function has no frame of its own)."""
+    _isolate_for_python(backend, stacklevel=2)
 
 
 def make_visibility_counter(
