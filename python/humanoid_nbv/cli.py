@@ -29,6 +29,7 @@ def _cmd_demo(args: argparse.Namespace) -> int:
 def _cmd_model(args: argparse.Namespace) -> int:
     from . import config as run_config
     from . import modeling
+    from .runner import _isolate_gl
 
     # The preset first, then the parameter file's keys over it (section by section).
     params = run_config.load_preset(args.preset) if args.preset else {}
@@ -60,7 +61,9 @@ def _cmd_model(args: argparse.Namespace) -> int:
             raise CliError(f"--workers must be >= 0 (0: one per core), got {args.workers}")
         config.modeling["workers"] = args.workers
     out = args.out or f"runs/{Path(args.scene).stem}"
-    # Build once up front so that bad input fails before any file is written.
+    # Build once up front so that bad input fails before any file is written (GL probed first:
+    # a crashing driver is one warning line here, not a Python warning from the session).
+    _isolate_gl(str(config.to_dict()["modeling"]["backend"]))
     modeling.build_session(config)
     if config.modeling.get("resolution") == "auto":
         print(f"resolution auto: {config.auto_resolution():g} m (follows the object's size)")

@@ -227,7 +227,8 @@ def _isolate(backend: str) -> tuple[str | None, bool]:
     new = any(not why.startswith("disabled: ") for why in failed.values())
     if failed:
         for b, why in failed.items():
-            disable_gl_backend(GLBackend.__members__[b.upper()], why)
+            if not why.startswith("disabled: "):  # (switched off already: keep its reason)
+                disable_gl_backend(GLBackend.__members__[b.upper()], why)
         disabled = _os.environ.get(GL_DISABLED_ENV, "")
         _os.environ[GL_DISABLED_ENV] = ",".join(filter(None, [disabled, *failed]))
     reasons = "; ".join(f"{b}: {why}" for b, why in failed.items())
@@ -245,23 +246,24 @@ def _isolate(backend: str) -> tuple[str | None, bool]:
     return (f"GL backend unusable ({reasons}): using {working[0]}" if failed else None), new
 
 
-def _isolate_for_python(backend: str, stacklevel: int = 3) -> None:
+def _isolate_for_python(backend: str) -> None:
     """isolate_gl for a counter made from Python: the failure as a RuntimeWarning (auto/gl
     going on with another backend; once per failed probe, not again for a backend switched off
-    before) or a RuntimeError (the named GL backend cannot start)."""
+    before) or a RuntimeError (the named GL backend cannot start). The warning points at the
+    line that called this module's function (stacklevel 3)."""
     import warnings
 
     warning, new = _isolate(str(backend))
     if warning and new:
-        warnings.warn(warning, RuntimeWarning, stacklevel=stacklevel)
+        warnings.warn(warning, RuntimeWarning, stacklevel=3)
 
 
 def _guard_gl(backend: str) -> None:
     """Called by the bindings (python/bindings/gl_probe.h) before they make a GL context in this
     process: NbvPlanner (built, from_view, unpickled), GLVisibilityCounter, ModelingSession,
-    default_gl_backend, the counter factories. _isolate_for_python with the warning at the line
-    that called the binding (a compiled function has no frame of its own)."""
-    _isolate_for_python(backend, stacklevel=2)
+    default_gl_backend, the counter factories. The warning points at the line that called the
+    binding (a compiled function has no frame of its own: stacklevel 3 is that line)."""
+    _isolate_for_python(backend)
 
 
 def make_visibility_counter(

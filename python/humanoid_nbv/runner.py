@@ -100,10 +100,15 @@ def _summary(log: dict[str, Any], state: SessionState, session: ModelingSession)
     }
 
 
+_GL_WARNING_PRINTED: list[str] = []
+
+
 def _isolate_gl(backend: str) -> bool:
     """GL drivers are probed in a child process before this one loads them (render.isolate_gl):
-    a crashing driver becomes a one-line warning and the CPU fallback, never exit 139. Whether
-    it warned."""
+    a crashing driver becomes a one-line warning and the CPU fallback, never exit 139. Called
+    before the first ModelingSession of the process is built (the CLI's up-front check, then
+    run_modeling), so that the session's own probe (python/bindings/gl_probe.h) finds nothing
+    new to warn about; the line is printed once per process. Whether a GL backend is off."""
     from . import _core
 
     if hasattr(_core, "render"):
@@ -111,7 +116,9 @@ def _isolate_gl(backend: str) -> bool:
 
         warning = isolate_gl(backend)
         if warning:
-            print(f"humanoid-nbv: warning: {warning}", file=sys.stderr)
+            if not _GL_WARNING_PRINTED:
+                print(f"humanoid-nbv: warning: {warning}", file=sys.stderr)
+                _GL_WARNING_PRINTED.append(warning)
             return True
     return False
 
@@ -147,9 +154,9 @@ def run_modeling(
     out = Path(out)
     ckpt_dir = out / "checkpoint"
     state_path = ckpt_dir / "state.json"
-    session = build_session(config)
     full = config.to_dict()
-    gl_warned = _isolate_gl(str(full["modeling"]["backend"]))
+    gl_warned = _isolate_gl(str(full["modeling"]["backend"]))  # before the session's own probe
+    session = build_session(config)
     config_key = config_digest(full)
     # Started now (after the GL probe, whose HNBV_GL_DISABLE they inherit), so that their
     # start-up overlaps the observable surface.

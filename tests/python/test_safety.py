@@ -459,3 +459,179 @@ def test_make_visibility_counter_from_python_probes_gl_first() -> None:
         assert "'gl' cannot start" in out[0] and "osmesa" in out[0], out
     # A CPU backend needs no probe and never warns.
     assert render.isolate_gl("raycast") is None
+
+
+# --- C3 from Python: every binding that makes a GL context probes first ---------------------
+# Before: NbvPlanner built directly from Python (and its unpickling in a worker,
+# GLVisibilityCounter, ModelingSession, default_gl_backend, ...) loaded a crashing driver
+# in-process: GALLIUM_DRIVER=bogus killed the process with SIGSEGV (exit 139), nothing printed.
+# One child process under the bogus driver tries each path in turn, as the first GL use of a
+# fresh process (nothing probed, nothing switched off), and prints one line per path; a path
+# that does not probe first kills the child, and its line and those after it are missing.
+
+_GL_PATHS_CHILD = """
+import os, pickle, sys, warnings
+import numpy as np
+from humanoid_nbv import core, grid, modeling, nbv, render, scene, sensor
+from humanoid_nbv._core import render as core_render
+
+snap = grid.GridSnapshot([0.0, 0.0, 0.0], 0.1, np.ones((4, 4, 4), np.uint8))
+k = core.CameraIntrinsics.from_horizontal_fov(60.0, 32, 24)
+opts = render.RenderOptions(32, 24)
+small = scene.builtin_scene("small")
+camera = sensor.StereoCamera.hrp2_default()
+g = grid.OccupancyGrid.for_scene(small, resolution=0.2, margin=0.5)
+pose = core.CameraPose([0.0, -3.0, 1.2], [0.0, 0.2, np.pi / 2])
+cloud = sensor.StereoSensor(small, camera).capture(pose, seed=0)
+g.carve(cloud)
+with open(sys.argv[1], "rb") as f:
+    pickled = f.read()
+OSMESA, EGL = render.GLBackend.OSMESA, render.GLBackend.EGL
+
+PATHS = {
+    "NbvPlanner": lambda: nbv.NbvPlanner(snap, intrinsics=k, render=opts).backend_used,
+    "NbvPlanner.from_view": lambda: nbv.NbvPlanner.from_view(
+        g, cloud, pose, intrinsics=camera.intrinsics, render=opts
+    ).backend_used,
+    "pickle.loads(NbvPlanner)": lambda: pickle.loads(pickled).backend_used,
+    "GLVisibilityCounter": lambda: render.GLVisibilityCounter(snap, [], k, opts).backend_name,
+    "make_visibility_counter": lambda: render.make_visibility_counter(
+        "gl", snap, [], k, opts
+    ).backend_name,
+    "_core.make_visibility_counter": lambda: core_render.make_visibility_counter(
+        "gl", snap, [], k, opts
+    ).backend_name,
+    "make_gain_counter": lambda: render.make_gain_counter(
+        "oa", "gl", snap, [], k, opts
+    ).backend_name,
+    "_counter_from_packed": lambda: render._counter_from_packed(
+        render._pack_counter_inputs(snap, [], k, opts), "gl"
+    ).backend_name,
+    "ParallelCounter": lambda: render.ParallelCounter(snap, [], k, opts, workers=1).backend_name,
+    "default_gl_backend": lambda: render.default_gl_backend().name,
+    "gl_renderer": lambda: render.gl_renderer(OSMESA),
+    "ModelingSession": lambda: modeling.build_session(
+        modeling.RunConfig(scene="small")
+    ).options.backend,  # GL is used only at step(): the probe must come at construction
+}
+for name, make in PATHS.items():
+    render._probe_cache.clear()  # as in a fresh process: nothing probed or switched off
+    os.environ.pop(render.GL_DISABLED_ENV, None)
+    os.environ.pop(render.GL_PROBED_ENV, None)
+    render.enable_gl_backend(OSMESA)
+    render.enable_gl_backend(EGL)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        try:
+            got = "ok " + str(make())
+        except RuntimeError as e:
+            got = "error " + str(e).splitlines()[0]
+    ours = [w for w in caught if issubclass(w.category, RuntimeWarning)]
+    where = ",".join(sorted({os.path.basename(w.filename) for w in ours}))
+    why = render.gl_backend_disabled_reason(OSMESA) or "-"
+    print(f"{name}|{got}|{len(ours)}|{where}|{why}", flush=True)
+"""
+
+
+@pytest.fixture(scope="module")
+def gl_paths_under_a_crashing_driver(tmp_path_factory):
+    """{path: (outcome, RuntimeWarnings, files they point at, why osmesa was switched off)}
+    from the child above, or None when this Mesa survives GALLIUM_DRIVER=bogus."""
+    import pickle
+
+    if render.probe_gl("osmesa") is not None:
+        pytest.skip("OSMesa does not start here even without the bogus driver")
+    saved = os.environ.get("GALLIUM_DRIVER")
+    os.environ["GALLIUM_DRIVER"] = "bogus"
+    try:
+        survives = render.probe_gl("osmesa") is None
+    finally:
+        os.environ.pop("GALLIUM_DRIVER")
+        if saved is not None:
+            os.environ["GALLIUM_DRIVER"] = saved
+    if survives:
+        pytest.skip("this Mesa survives GALLIUM_DRIVER=bogus: GL simply works there")
+    folder = tmp_path_factory.mktemp("gl_paths")
+    snap = grid.GridSnapshot([0.0, 0.0, 0.0], 0.1, np.ones((4, 4, 4), np.uint8))
+    k = hn.core.CameraIntrinsics.from_horizontal_fov(60.0, 32, 24)
+    planner = nbv.NbvPlanner(snap, intrinsics=k, render=render.RenderOptions(32, 24))
+    (folder / "planner.pickle").write_bytes(pickle.dumps(planner))  # made where GL works
+    script = folder / "gl_paths_child.py"
+    script.write_text(_GL_PATHS_CHILD)
+    env = {**os.environ, "GALLIUM_DRIVER": "bogus"}
+    env.pop(render.GL_PROBED_ENV, None)
+    env.pop(render.GL_DISABLED_ENV, None)
+    done = subprocess.run(
+        [sys.executable, str(script), str(folder / "planner.pickle")],
+        capture_output=True,
+        text=True,
+        timeout=600,
+        env=env,
+    )
+    lines = dict(ln.split("|", 1) for ln in done.stdout.splitlines() if "|" in ln)
+    out = {name: tuple(rest.split("|")) for name, rest in lines.items()}
+    return done, out
+
+
+_GL_PATHS = [
+    "NbvPlanner",
+    "NbvPlanner.from_view",
+    "pickle.loads(NbvPlanner)",
+    "GLVisibilityCounter",
+    "make_visibility_counter",
+    "_core.make_visibility_counter",
+    "make_gain_counter",
+    "_counter_from_packed",
+    "ParallelCounter",
+    "default_gl_backend",
+    "gl_renderer",
+    "ModelingSession",
+]
+
+
+@pytest.mark.parametrize("path", _GL_PATHS)
+def test_every_python_path_to_a_gl_context_probes_the_driver_first(
+    gl_paths_under_a_crashing_driver, path
+) -> None:
+    done, out = gl_paths_under_a_crashing_driver
+    assert path in out, (
+        f"the child died (rc {done.returncode}) before or at {path!r}: "
+        f"{done.stdout[-1500:]}{done.stderr[-1500:]}"
+    )
+    outcome, warned, where, why = out[path]
+    # The probe ran in a child and switched the crashing OSMesa off in this process (only
+    # said, for gl_renderer, which starts one named backend) ...
+    said = outcome if path == "gl_renderer" else why
+    assert "crashed the probe process" in said or "OSMesa" in said, out[path]
+    if outcome.startswith("ok "):  # ... and the object was built on what works, with a warning
+        assert outcome.split()[1].lower() in ("raycast", "egl", "auto", "gl"), out[path]
+        assert int(warned) == 1, out[path]
+        # pointing at the line that called the binding (build_session's, for the session)
+        assert where == ("config.py" if path == "ModelingSession" else "gl_paths_child.py")
+    else:  # ... or, with no GL backend left for an object that needs one, one clear error
+        assert "cannot start" in outcome or "no off-screen GL context" in outcome, out[path]
+        assert int(warned) == 0, out[path]
+    if path == "ModelingSession":  # GL is used at step(): the probe at construction switched
+        assert outcome == "ok auto"  # the driver off before any step loads it
+
+
+def test_a_worker_inherits_its_parents_probe_only_for_the_same_gl_environment(
+    monkeypatch,
+) -> None:
+    # A worker process (the NBV pool's, ParallelCounter's) unpickling a planner would otherwise
+    # probe again (1-4 s each); a changed GL environment (GALLIUM_DRIVER) must probe again.
+    monkeypatch.setattr(render, "_probe_cache", {})
+    env = render._gl_env()
+    monkeypatch.setenv(render.GL_PROBED_ENV, f"osmesa,egl,vulkan@{render._env_key(env)}")
+    render._inherit_probes()
+    assert render._probe_cache == {("osmesa", env): None, ("egl", env): None}
+    monkeypatch.setattr(render, "_probe_cache", {})
+    monkeypatch.setenv("GALLIUM_DRIVER", "bogus")
+    render._inherit_probes()
+    assert render._probe_cache == {}
+    # A probe passed here is passed on in the environment, for the children.
+    monkeypatch.delenv("GALLIUM_DRIVER")
+    monkeypatch.delenv(render.GL_PROBED_ENV)
+    if render.probe_gl("osmesa") is None:
+        names, _, key = os.environ[render.GL_PROBED_ENV].partition("@")
+        assert "osmesa" in names.split(",") and key == render._env_key(render._gl_env())
