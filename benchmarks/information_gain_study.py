@@ -159,6 +159,7 @@ def plot(table: Any, path: Path) -> None:
     import matplotlib
 
     matplotlib.use("Agg")
+    from humanoid_nbv.viz._mpl import save_png
     from matplotlib.figure import Figure
 
     scenes = list(dict.fromkeys(table["scene"]))
@@ -182,11 +183,7 @@ def plot(table: Any, path: Path) -> None:
         if n == 0:
             ax.legend(fontsize=7)
     fig.tight_layout()
-    tmp = path.with_suffix(".tmp.png")
-    fig.savefig(tmp, dpi=100)
-    with open(tmp, "rb") as f:
-        os.fsync(f.fileno())
-    tmp.replace(path)
+    save_png(fig, path, dpi=100)
 
 
 def main() -> None:
@@ -230,12 +227,9 @@ def main() -> None:
         "runs": rows,
     }
     out = results / "information_gain_study.json"
-    tmp = out.with_suffix(".tmp")
-    with open(tmp, "w", encoding="utf-8") as f:
-        json.dump(record, f, indent=1)
-        f.flush()
-        os.fsync(f.fileno())
-    tmp.replace(out)
+    from humanoid_nbv._durable import write_text_durably
+
+    write_text_durably(out, json.dumps(record, indent=1))
     plot(table, results / "information_gain_study.png")
     summary = (
         table.groupby(["scene", "criterion"])[

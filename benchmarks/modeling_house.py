@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import argparse
 import datetime
+import io
 import json
 import os
 import resource
@@ -21,6 +22,8 @@ import sys
 import tempfile
 import time
 from pathlib import Path
+
+from humanoid_nbv._durable import write_bytes_durably, write_text_durably
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -103,7 +106,7 @@ def main() -> int:
         f"({cache} cache)"
     )
     summary = summarise(log, wall, cpu, command, (load0, _load_average()))
-    args.result.write_text(json.dumps(summary, indent=1) + "\n")
+    write_text_durably(args.result, json.dumps(summary, indent=1) + "\n")
     r = summary["result"]
     print(
         f"{r['views']} views, {wall:.1f} s wall ({cpu:.1f} s CPU), "
@@ -117,14 +120,15 @@ def main() -> int:
             old.unlink()
         n = len(log["views"])
         for i in sorted({0, n // 3, n - 1}):
-            shutil.copy(out / f"views/view_{i:02d}.png", images / f"house_view_{i:02d}.png")
-        shutil.copy(out / "coverage.png", images / "house_coverage.png")
+            name = f"house_view_{i:02d}.png"
+            write_bytes_durably(images / name, (out / f"views/view_{i:02d}.png").read_bytes())
+        write_bytes_durably(images / "house_coverage.png", (out / "coverage.png").read_bytes())
         from PIL import Image  # matplotlib's dependency
 
         # The montage as JPEG: a fifth of the PNG's bytes in the repository.
-        Image.open(out / "montage.png").convert("RGB").save(
-            images / "house_montage.jpg", quality=85
-        )
+        jpeg = io.BytesIO()
+        Image.open(out / "montage.png").convert("RGB").save(jpeg, format="JPEG", quality=85)
+        write_bytes_durably(images / "house_montage.jpg", jpeg.getvalue())
         print("pictures copied to", images)
     return 0
 

@@ -27,6 +27,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from humanoid_nbv._durable import write_text_durably
+
 ROOT = Path(__file__).resolve().parents[1]
 
 
@@ -173,7 +175,7 @@ def main() -> int:
         result["date"] = datetime.datetime.now(datetime.timezone.utc).isoformat(timespec="minutes")
         print(json.dumps(result, indent=1))
         path = args.result.with_name(args.result.stem + "_step.json")
-        path.write_text(json.dumps(result, indent=1) + "\n")
+        write_text_durably(path, json.dumps(result, indent=1) + "\n")
         return 0
 
     work = Path(tempfile.mkdtemp(prefix="parallel_nbv_"))
@@ -209,7 +211,7 @@ def main() -> int:
         "observable_cache": "warm (filled by a one-view run first)",
         "runs": runs,
     }
-    args.result.write_text(json.dumps(result, indent=1) + "\n")
+    write_text_durably(args.result, json.dumps(result, indent=1) + "\n")
     print("identical views:", all(r["identical_views_to_first"] for r in runs), "->", args.result)
     shutil.rmtree(work, ignore_errors=True)
     return 0

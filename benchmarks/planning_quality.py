@@ -99,12 +99,9 @@ def main() -> None:
             for (s, p, seed), part in frame.groupby(["scene", "planner", "seed"], sort=False)
         },
     }
-    tmp = out.with_suffix(".json.tmp")
-    with open(tmp, "w", encoding="utf-8") as f:
-        json.dump(record, f, indent=1)
-        f.flush()
-        os.fsync(f.fileno())
-    os.replace(tmp, out)
+    from humanoid_nbv._durable import write_text_durably
+
+    write_text_durably(out, json.dumps(record, indent=1))
     viz.plot_planner_comparison(frame, out.with_suffix(".png"))
     for row in record["table"]:
         cells = " ".join(

@@ -25,6 +25,7 @@ import humanoid_nbv as hn
 import numpy as np
 from humanoid_nbv import posture, robot
 from humanoid_nbv import posture_targets as pt
+from humanoid_nbv._durable import write_text_durably
 
 OUT = Path(__file__).resolve().parent / "results" / "posture_generator.json"
 
@@ -138,7 +139,7 @@ def main() -> None:
     results["failures"] = failures
     results["load_average_at_end"] = os.getloadavg()[0]
     OUT.parent.mkdir(parents=True, exist_ok=True)
-    OUT.write_text(json.dumps(results, indent=2) + "\n")
+    write_text_durably(OUT, json.dumps(results, indent=2) + "\n")
     print(json.dumps(results, indent=2))
 
 
@@ -191,7 +192,7 @@ def check_run(path: Path | None, folder: Path) -> None:
         "posture_failures": log["result"].get("posture_failures"),
         "per_view": views,
     }
-    (folder / "posture_check.json").write_text(json.dumps(result, indent=2) + "\n")
+    write_text_durably(folder / "posture_check.json", json.dumps(result, indent=2) + "\n")
     print(json.dumps({k: v for k, v in result.items() if k != "per_view"}, indent=2))
     for v in rejected:
         print("rejected:", v)
@@ -234,7 +235,7 @@ def run_robot_file(path: Path, count: int, seed: int) -> None:
         results["limited_memory"] = run(gen, model, postures, meshes)
     results["load_average_at_end"] = os.getloadavg()[0]
     out = OUT.with_name(f"posture_generator_{path.stem}.json")
-    out.write_text(json.dumps(results, indent=2) + "\n")
+    write_text_durably(out, json.dumps(results, indent=2) + "\n")
     print(json.dumps(results, indent=2))
 
 

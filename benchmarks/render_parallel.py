@@ -14,6 +14,7 @@ from pathlib import Path
 
 import numpy as np
 from humanoid_nbv import core, grid, render, scene, sensor
+from humanoid_nbv._durable import write_text_durably
 
 
 def main() -> None:
@@ -53,7 +54,7 @@ def main() -> None:
     }
     print(json.dumps(result, indent=2))
     out = Path(__file__).parent / "results" / "render_parallel.json"
-    out.write_text(json.dumps(result, indent=2) + "\n")
+    write_text_durably(out, json.dumps(result, indent=2) + "\n")
 
 
 if __name__ == "__main__":

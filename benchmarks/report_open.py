@@ -30,6 +30,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from humanoid_nbv._durable import write_text_durably
+
 ROOT = Path(__file__).resolve().parents[1]
 
 
@@ -122,7 +124,7 @@ def main() -> None:
         "load_average_1min": {"min": min(load), "max": max(load)},
         "runs": runs,
     }
-    Path(args.out).write_text(json.dumps(result, indent=1) + "\n", encoding="utf-8")
+    write_text_durably(args.out, json.dumps(result, indent=1) + "\n")
     for r in runs:
         print(
             f"{r['run']}: {r['report_mb']} MB, written in {r['write_seconds']} s, open "

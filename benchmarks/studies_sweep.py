@@ -21,6 +21,8 @@ import tempfile
 import time
 from pathlib import Path
 
+from humanoid_nbv._durable import write_text_durably
+
 ROOT = Path(__file__).resolve().parents[1]
 
 
@@ -87,7 +89,7 @@ def run(args: argparse.Namespace) -> None:
     record["stop_reason"] = list(table["stop_reason"])
     out = ROOT / "benchmarks" / "results" / "studies_sweep.json"
     out.parent.mkdir(parents=True, exist_ok=True)
-    out.write_text(json.dumps(record, indent=2) + "\n")
+    write_text_durably(out, json.dumps(record, indent=2) + "\n")
     print(json.dumps(record, indent=2))
 
 

@@ -12,9 +12,9 @@
 #include <utility>
 #include <vector>
 
+#include "gl_probe.h"
 #include "humanoid_nbv/modeling/session.h"
 #include "humanoid_nbv/modeling/view_planner.h"
-#include "gl_probe.h"
 #include "numpy_convert.h"
 #include "options_binding.h"
 
@@ -196,8 +196,7 @@ makes the desired pose forbidden and the search runs again). Deterministic for a
                        const ModelingOptions& options) {
              // Each step() makes a counter of options.backend in this process.
              guardGL(options.backend);
-             return std::make_unique<ModelingSession>(scene, robot, camera, nbv, posture,
-                                                      options);
+             return std::make_unique<ModelingSession>(scene, robot, camera, nbv, posture, options);
            }),
            py::arg("scene"), py::arg("robot"), py::arg("camera"), py::arg("nbv"),
            py::arg("posture"), py::arg("options"))

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <memory>
 
+#include "gl_probe.h"
 #include "humanoid_nbv/grid/landmark_picking.h"
 #include "humanoid_nbv/grid/occupancy_grid.h"
 #include "humanoid_nbv/nbv/evaluation.h"
@@ -17,7 +18,6 @@
 #include "humanoid_nbv/nbv/parameters.h"
 #include "humanoid_nbv/nbv/planner.h"
 #include "humanoid_nbv/nbv/search.h"
-#include "gl_probe.h"
 #include "numpy_convert.h"
 #include "options_binding.h"
 

@@ -6,10 +6,10 @@
 
 #include <cstring>
 
+#include "gl_probe.h"
 #include "humanoid_nbv/render/gl_visibility_counter.h"
 #include "humanoid_nbv/render/information_gain.h"
 #include "humanoid_nbv/render/raycast_visibility_counter.h"
-#include "gl_probe.h"
 #include "numpy_convert.h"
 #include "options_binding.h"
 

@@ -635,3 +635,28 @@ def test_a_worker_inherits_its_parents_probe_only_for_the_same_gl_environment(
     if render.probe_gl("osmesa") is None:
         names, _, key = os.environ[render.GL_PROBED_ENV].partition("@")
         assert "osmesa" in names.split(",") and key == render._env_key(render._gl_env())
+
+
+# --- W1 for the benchmark scripts: their results written durably ----------------------------
+
+_OWN_WRITERS = (".write_text(", ".write_bytes(", "json.dump(", "shutil.copy", "os.replace(")
+
+
+def test_benchmark_scripts_write_their_results_through_the_durable_writer() -> None:
+    # Before: benchmarks/*.py wrote their results with their own writers (Path.write_text, an
+    # open/fsync/rename of their own, savefig to a temporary name, shutil.copy into docs/images);
+    # a full disk left a truncated result. Now every write goes through humanoid_nbv._durable
+    # (or viz._mpl.save_png, which does).
+    found = []
+    for script in sorted((REPO / "benchmarks").glob("*.py")):
+        for n, line in enumerate(script.read_text().splitlines(), 1):
+            code = line.split("#", 1)[0]
+            opened_for_writing = "open(" in code and any(
+                f'"{m}' in code or f"'{m}" in code for m in ("w", "a", "x")
+            )
+            savefig_to_a_path = ".savefig(" in code and "buffer" not in code
+            if any(w in code for w in _OWN_WRITERS) or opened_for_writing or savefig_to_a_path:
+                found.append(f"{script.name}:{n}: {line.strip()}")
+    assert not found, "\n".join(found)
+    uses = [s.name for s in (REPO / "benchmarks").glob("*.py") if "durabl" in s.read_text()]
+    assert len(uses) >= 8, uses
