@@ -12,9 +12,11 @@
 #include <ctime>
 #include <fstream>
 #include <iostream>
+#include <sstream>
 #include <string>
 #include <vector>
 
+#include "humanoid_nbv/core/durable_file.h"
 #include "humanoid_nbv/grid/occupancy_grid.h"
 #include "humanoid_nbv/sensor/stereo.h"
 
@@ -74,7 +76,7 @@ int main(int argc, char** argv) {
     tDisp.push_back(ms(t2, t3));
     tCloud.push_back(ms(t3, t4));
   }
-  std::ofstream js(out);
+  std::ostringstream js;  // written durably at the end (core/durable_file)
   std::string load;
   {
     std::ifstream f("/proc/loadavg");
@@ -181,6 +183,7 @@ int main(int argc, char** argv) {
     first = false;
   }
   js << "\n  ]\n}\n";
+  writeFileDurably(out, js.str());
   std::printf("wrote %s\n", out.c_str());
   return 0;
 }

@@ -10,10 +10,12 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "carved_house.h"
+#include "humanoid_nbv/core/durable_file.h"
 #include "humanoid_nbv/grid/distance_field.h"
 #include "humanoid_nbv/nbv/landscape.h"
 #include "humanoid_nbv/render/visibility_counter.h"
@@ -68,7 +70,7 @@ int main(int argc, char** argv) {
         field, landmarks, {}, p, xs, ys, 1.3, o, threads);
     rows.push_back({"raycast", threads, l.seconds, l.totalEvaluations});
   }
-  std::ofstream f(out);
+  std::ostringstream f;  // written durably at the end (core/durable_file)
   f << "{\n  \"benchmark\": \"nbv_landscape\",\n  \"positions\": " << n * n << ",\n  \"render\": \""
     << *render.width << "x" << *render.height << "\",\n  \"rows\": [\n";
   std::printf("%-10s %7s %9s %11s %13s\n", "backend", "threads", "seconds", "evaluations",
@@ -83,5 +85,6 @@ int main(int argc, char** argv) {
       << (i + 1 < rows.size() ? "," : "") << "\n";
   }
   f << "  ]\n}\n";
+  writeFileDurably(out, f.str());
   std::printf("wrote %s\n", out.c_str());
 }

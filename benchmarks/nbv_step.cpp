@@ -12,10 +12,12 @@
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <vector>
 
 #include "carved_house.h"
+#include "humanoid_nbv/core/durable_file.h"
 #include "humanoid_nbv/grid/distance_field.h"
 #include "humanoid_nbv/grid/occupancy_grid.h"
 #include "humanoid_nbv/nbv/search.h"
@@ -164,7 +166,7 @@ int main(int argc, char** argv) {
     std::printf("\n");
   }
 
-  std::ofstream o(out);
+  std::ostringstream o;  // written durably at the end (core/durable_file)
   o << "{\n  \"benchmark\": \"nbv_step\",\n  \"scene\": \"house after one view, 0.1 m\",\n"
     << "  \"backend\": \"" << counter->backendName() << "\",\n  \"render\": \"" << *render.width
     << "x" << *render.height << "\",\n  \"landmarks\": " << landmarks.size()
@@ -189,6 +191,7 @@ int main(int argc, char** argv) {
     o << "}}" << (i + 1 < rows.size() ? "," : "") << "\n";
   }
   o << "  ]\n}\n";
+  writeFileDurably(out, o.str());
   std::printf("\nwrote %s\n", out.c_str());
   return 0;
 }

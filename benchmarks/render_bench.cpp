@@ -32,6 +32,7 @@
 #include "baselines/octomap_visibility_counter.h"
 #include "carved_house.h"
 #include "humanoid_nbv/core/check.h"
+#include "humanoid_nbv/core/durable_file.h"
 #include "humanoid_nbv/grid/occupancy_grid.h"
 #include "humanoid_nbv/render/gl_visibility_counter.h"
 #include "humanoid_nbv/render/raycast_visibility_counter.h"
@@ -188,7 +189,7 @@ std::string num(double v) {
 int million(const std::string& out) {
   const House h = carvedHouse(0.1);
   auto counter = makeVisibilityCounter("gl", h.snapshot, h.landmarks, h.intrinsics, sized(64, 48));
-  std::ofstream json(out);
+  std::ostringstream json;  // written durably at the end (core/durable_file)
   json << "{\n  \"backend\": \"" << counter->backendName()
        << "\",\n  \"resolution_m\": 0.1,\n  \"image\": [64, 48],\n  \"rss_kib\": [";
   const double w0 = now();
@@ -206,6 +207,7 @@ int million(const std::string& out) {
   const long last = rssKiB();
   json << "],\n  \"rss_growth_kib\": " << last - first << ",\n  \"wall_s\": " << num(now() - w0)
        << ",\n  \"load_average\": " << num(loadAverage()) << "\n}\n";
+  writeFileDurably(out, json.str());
   std::printf("RSS %ld -> %ld KiB over a million evaluations\n", first, last);
   return 0;
 }
@@ -329,7 +331,7 @@ int main(int argc, char** argv) {
     }
   }
   json << "\n  ],\n  \"load_average_end\": " << num(loadAverage()) << "\n}\n";
-  std::ofstream(out) << json.str();
+  writeFileDurably(out, json.str());
   std::printf("wrote %s\n", out.c_str());
   return 0;
 }
