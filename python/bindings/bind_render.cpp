@@ -4,6 +4,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <cstdlib>
 #include <cstring>
 
 #include "gl_probe.h"
@@ -171,7 +172,10 @@ Backends: 'osmesa' and 'egl' (GL renders of the faces bordering free space, ids 
   m.def(
       "default_gl_backend",
       [] {
-        guardGL("gl");  // it starts a context to choose: the drivers are probed first
+        // Unless HNBV_GL names the backend, it starts a context to choose: probe the drivers
+        // first.
+        const char* named = std::getenv("HNBV_GL");
+        if (!named || !*named) guardGL("gl");
         return defaultGLBackend();
       },
       "The GL backend named by HNBV_GL ('osmesa' | 'egl'); unset: OSMesa if it starts, else "
