@@ -1,6 +1,7 @@
 """The view planners of the modeling loop (modeling/view_planner.h) through
 studies.compare_planners: every planner runs in the same loop; the ground-truth oracle is at
-least as good as every planner on a small scene; bad names are rejected."""
+least as good as every planner on a small scene (also against the default NBV); bad names are
+rejected; the render's default far plane."""
 
 from __future__ import annotations
 
@@ -53,6 +54,23 @@ def test_the_oracle_is_at_least_as_good_as_every_planner(comparison) -> None:
         assert (oracle >= table[planner] - 1e-9).all(), (planner, table)
 
 
+def test_the_oracle_beats_the_default_nbv_on_a_small_scene() -> None:
+    # The NBV as `humanoid-nbv model` runs it (the quick configuration above stops it after one
+    # view), one worker; 3 views of the small scene (~10 s).
+    with cf.ThreadPoolExecutor(1) as pool:
+        table = studies.compare_planners(
+            "small",
+            ["nbv", "oracle"],
+            seeds=(0,),
+            options={"modeling": {"workers": 1}},
+            max_views=3,
+            executor=pool,
+            progress=False,
+        ).pivot_table(index="views", columns="planner", values="coverage")
+    assert table["nbv"].iloc[-1] > 0.5, table  # a real search, not a stopped run
+    assert (table["oracle"] >= table["nbv"] - 1e-9).all(), table
+
+
 def test_bad_planner_names_are_rejected() -> None:
     with pytest.raises(ValueError, match="unknown planner"):
         studies.compare_planners("small", ["nbv", "spiral"], seeds=1, max_views=2)
@@ -75,6 +93,23 @@ def test_ring_poses_frame_the_object_and_aim_at_it() -> None:
         d = -np.asarray(p.position[:2])
         assert np.dot(np.asarray(p.view_direction()[:2]), d / np.linalg.norm(d)) > 0.99
         assert params.pitch_min <= p.angles[1] <= params.pitch_max
+
+
+def test_default_far_plane_stops_at_the_far_side_of_an_object_too_big_to_frame() -> None:
+    from humanoid_nbv import nbv, scene, sensor
+
+    camera = sensor.StereoCamera.hrp2_default()
+    params = nbv.NbvParameters()
+
+    def far(name: str) -> float:
+        return modeling.framing_far_plane(scene.builtin_scene(name), camera, params)
+
+    # Statues fit the view from their framing ring; the house's ring reaches beyond the range.
+    for name in ("bust", "figure", "small", "house"):
+        assert far(name) == camera.max_range, name
+    # The 3.01 m sculpture needs 9.04 m to fit the 18.9° vertical field of view, more than
+    # 0.6 × 10 m: ring at 1.23 + 6 m, far plane 1.23 m beyond the centre.
+    assert far("sculpture") == pytest.approx(1.23 + 6.0 + 1.23, abs=1e-9)
 
 
 def test_planner_comparison_plot(comparison, tmp_path) -> None:
