@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "gl_probe.h"
 #include "humanoid_nbv/modeling/session.h"
 #include "humanoid_nbv/modeling/view_planner.h"
 #include "numpy_convert.h"
@@ -199,8 +200,14 @@ The modeling loop of §III-B. step() senses the next view from the achieved came
 picks landmarks, and plans the view after it (NBV search, posture generator; a failed posture
 makes the desired pose forbidden and the search runs again). Deterministic for a seed.
 )doc")
-      .def(py::init<const Scene&, const RobotModel&, const StereoCamera&, const NbvParameters&,
-                    const PostureOptions&, const ModelingOptions&, const RegistrationOptions&>(),
+      .def(py::init([](const Scene& scene, const RobotModel& robot, const StereoCamera& camera,
+                       const NbvParameters& nbv, const PostureOptions& posture,
+                       const ModelingOptions& options, const RegistrationOptions& registration) {
+             // Each step() makes a counter of options.backend in this process.
+             guardGL(options.backend);
+             return std::make_unique<ModelingSession>(scene, robot, camera, nbv, posture, options,
+                                                      registration);
+           }),
            py::arg("scene"), py::arg("robot"), py::arg("camera"), py::arg("nbv"),
            py::arg("posture"), py::arg("options"), py::arg("registration") = RegistrationOptions{},
            "registration: odometry drift and landmark registration (off by default).")

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <memory>
 
+#include "gl_probe.h"
 #include "humanoid_nbv/grid/landmark_picking.h"
 #include "humanoid_nbv/grid/occupancy_grid.h"
 #include "humanoid_nbv/nbv/evaluation.h"
@@ -529,6 +530,7 @@ thread (per process for GL backends).
              auto lms = landmarksFrom(landmarks);
              auto fb = posesFrom(forbidden);
              auto st = worldStartsFrom(starts);
+             guardGL(backend);  // a crashing GL driver found in a child process first
              py::gil_scoped_release release;
              return std::make_unique<NbvPlanner>(snapshot, std::move(lms), parameters, backend,
                                                  intrinsics, render, std::move(fb), std::move(st));
@@ -550,6 +552,7 @@ thread (per process for GL backends).
              const RenderOptions& render, const py::object& forbidden, const py::object& starts) {
             auto fb = posesFrom(forbidden);
             auto st = worldStartsFrom(starts);
+            guardGL(backend);
             py::gil_scoped_release release;
             const CameraIntrinsics k = NbvPlanner::renderIntrinsics(intrinsics, render);
             LandmarkRequest request;
@@ -668,6 +671,9 @@ thread (per process for GL backends).
             intr.fy = k[3].cast<double>();
             intr.cx = k[4].cast<double>();
             intr.cy = k[5].cast<double>();
+            // Unpickled in a worker process: probed there too, unless its parent's probe of the
+            // same GL environment was passed down (render.GL_PROBED_ENV).
+            guardGL(t[3].cast<std::string>());
             return std::make_unique<NbvPlanner>(
                 std::move(snapshot), std::move(lms), t[2].cast<NbvParameters>(),
                 t[3].cast<std::string>(), intr, t[5].cast<RenderOptions>(), posesFrom(t[6]),
