@@ -82,6 +82,32 @@ def scene_sections(name: str) -> tuple[dict[str, Any], dict[str, Any]]:
     return options, parameters
 
 
+def cached_seeds(
+    name: str, seeds: list[int], objectives: list[str], lambdas: dict[str, float], cache: str
+) -> dict[str, list[int]]:
+    """Per objective, the seeds whose run on scene `name` is in `cache` (the keys
+    compare_planners' sweep computes for them)."""
+    from humanoid_nbv import gain_study, studies
+
+    options, parameters = scene_sections(name)
+    budget = MAX_VIEWS.get(name, 40)
+    options["modeling"].update(planner="nbv", max_views=budget, coverage_target=0.9)
+    found: dict[str, list[int]] = {}
+    for c in objectives:
+        nbv = {**parameters, "criterion": c, "lambda_n": lambdas[c]}
+        done = [
+            s
+            for s in seeds
+            if (
+                Path(cache)
+                / f"{studies.task_key(gain_study.entropy_task, nbv, name, s, options)}.json"
+            ).is_file()
+        ]
+        if done:
+            found[c] = done
+    return found
+
+
 def summarise(table: Any) -> list[dict[str, Any]]:
     """One row per (scene, criterion): views to 50 / 90 % per seed, coverage after the last
     view, entropy reduction per view sensed (as a fraction of the initial entropy)."""
@@ -127,16 +153,20 @@ def plot(table: Any, path: Path) -> None:
             if rows.empty:
                 continue
             mean = rows.groupby("views")["coverage"].mean()
-            style = "k-" if objective == "unknown_voxels" else "-"
-            label = "N_uv (the paper)" if objective == "unknown_voxels" else objective
-            ax.plot(mean.index, mean.to_numpy(), style, lw=2 if style == "k-" else 1, label=label)
+            paper = objective == "unknown_voxels"
+            ax.plot(
+                mean.index,
+                mean.to_numpy(),
+                color="k" if paper else f"C{OBJECTIVES.index(objective) - 1}",  # one per objective
+                lw=2 if paper else 1,
+                label="N_uv (the paper)" if paper else objective,
+            )
         ax.axhline(0.9, color="grey", lw=0.5)
         ax.set_title(f"{name} (mean of seeds)")
         ax.set_xlabel("views")
         ax.set_ylabel("observable surface covered")
         ax.set_ylim(0, 1)
-        if n == 0:
-            ax.legend(fontsize=7)
+        ax.legend(fontsize=6)
     fig.tight_layout()
     import io
 
@@ -153,6 +183,11 @@ def main() -> None:
     parser.add_argument("--workers", type=int, default=2, help="runs side by side")
     parser.add_argument("--cache", default=str(ROOT / "runs/information_gain_study_cache"))
     parser.add_argument("--no-write", action="store_true", help="run (cache) only")
+    parser.add_argument(
+        "--cached-only",
+        action="store_true",
+        help="per scene and objective, only the seeds whose runs are in the cache (run nothing)",
+    )
     args = parser.parse_args()
     import pandas as pd
     from humanoid_nbv import gain_study, studies
@@ -169,22 +204,32 @@ def main() -> None:
     with studies.default_executor(args.workers) as pool:
         for name in args.scenes:
             options, parameters = scene_sections(name)
-            tables.append(
-                studies.compare_planners(
-                    [name],
-                    ["nbv"],
-                    seeds,
-                    options,
-                    parameters=parameters,
-                    max_views=MAX_VIEWS.get(name, 40),
-                    executor=pool,
-                    cache_dir=args.cache,
-                    progress=False,
-                    criteria={c: lambdas[c] for c in args.objectives},
-                    coverage_target=0.9,
-                    task=gain_study.entropy_task,
+            # Runs: every objective on every seed, or (cached-only) each objective on the
+            # seeds already in the cache.
+            plan = {tuple(seeds): list(args.objectives)}
+            if args.cached_only:
+                plan = {}
+                for c, done in cached_seeds(
+                    name, seeds, args.objectives, lambdas, args.cache
+                ).items():
+                    plan.setdefault(tuple(done), []).append(c)
+            for run_seeds, objectives in plan.items():
+                tables.append(
+                    studies.compare_planners(
+                        [name],
+                        ["nbv"],
+                        list(run_seeds),
+                        options,
+                        parameters=parameters,
+                        max_views=MAX_VIEWS.get(name, 40),
+                        executor=pool,
+                        cache_dir=args.cache,
+                        progress=False,
+                        criteria={c: lambdas[c] for c in objectives},
+                        coverage_target=0.9,
+                        task=gain_study.entropy_task,
+                    )
                 )
-            )
             print(f"{name}: done at {time.perf_counter() - t0:.0f} s", flush=True)
     table = pd.concat(tables, ignore_index=True)
     summary = summarise(table)
