@@ -7,7 +7,9 @@
 //     calls: coarser signatures, fewer steps);
 //   - speed: evaluations per second (wall and the thread's CPU time, one core) of the reference
 //     (all eight metrics in one traversal), the fast engine's all-eight traversal, each metric
-//     through its own layout, cycling through the poses; and of the whole counter that f_e
+//     through its own layout, cycling through the poses — the fast engine as the library runs
+//     it (vectorised where the CPU has AVX-512) and its scalar traversal, both checked against
+//     the reference above; and of the whole counter that f_e
 //     calls (InformationGainCounter: the GL visibility render for N_uv and the landmarks + the
 //     fast OA) beside the plain GL counter.
 //
@@ -114,8 +116,11 @@ int main(int argc, char** argv) {
   double t0 = now();
   ReferenceGainEngine reference(house.snapshot, k, render);
   const double referenceBuild = now() - t0;
-  FastGainEngine fast(house.snapshot, k, render);
+  FastGainEngine fast(house.snapshot, k, render), scalar(house.snapshot, k, render);
+  scalar.setVectorised(false);
   const double fastBuild = fast.prepare(GainMetric::None);  // evaluate()'s full layout
+  std::printf("fast engine: %s traversal\n",
+              fast.vectorised() ? "vectorised (AVX-512, 8 rays per register)" : "scalar only");
   std::printf(
       "house %.2f m: %lld voxels; full layout: %zu signatures, mean forward-cube reach %.2f "
       "voxels (edge - 1, over the 8 octants), built in %.1f ms\n",
@@ -127,9 +132,10 @@ int main(int argc, char** argv) {
   const double rays = double(*render.width) * *render.height;
   double maxRel[8] = {0, 0, 0, 0, 0, 0, 0, 0}, maxRelOwn[8] = {0, 0, 0, 0, 0, 0, 0, 0};
   double mean[8] = {0, 0, 0, 0, 0, 0, 0, 0}, ownSteps[8] = {0, 0, 0, 0, 0, 0, 0, 0};
-  double ownBuild[8] = {0, 0, 0, 0, 0, 0, 0, 0};
+  double ownBuild[8] = {0, 0, 0, 0, 0, 0, 0, 0}, maxRelScalar[8] = {0, 0, 0, 0, 0, 0, 0, 0};
   bool countsIdentical = true;
   for (int m = 0; m < 8; ++m) ownBuild[m] = fast.prepare(static_cast<GainMetric>(m));
+  for (int m = -1; m < 8; ++m) scalar.prepare(static_cast<GainMetric>(m));
   double referenceSteps = 0, fastSteps = 0;  // per ray, mean over the poses
   auto relative = [](double a, double b) {
     return a == b ? 0.0 : std::abs(a - b) / std::max(std::abs(a), 1e-300);
@@ -138,29 +144,36 @@ int main(int argc, char** argv) {
     const GainValues a = reference.evaluate(pose), b = fast.evaluate(pose);
     referenceSteps += a.traversalSteps / rays / double(poses.size());
     fastSteps += b.traversalSteps / rays / double(poses.size());
+    const GainValues c = scalar.evaluate(pose);
+    countsIdentical = countsIdentical && c.vgOccupied == a.vgOccupied &&
+                      c.vgOccplane == a.vgOccplane && c.vgUnobserved == a.vgUnobserved &&
+                      c.voxelVisits == a.voxelVisits && c.traversalSteps == b.traversalSteps;
     for (int m = 0; m < 8; ++m) {
       const GainMetric metric = static_cast<GainMetric>(m);
-      const double own = fast.value(pose, metric);
+      const double own = fast.value(pose, metric), ownScalar = scalar.value(pose, metric);
       maxRel[m] = std::max(maxRel[m], relative(a.value[m], b.value[m]));
       maxRelOwn[m] = std::max(maxRelOwn[m], relative(a.value[m], own));
+      maxRelScalar[m] = std::max(
+          {maxRelScalar[m], relative(a.value[m], c.value[m]), relative(a.value[m], ownScalar)});
       mean[m] += a.value[m] / double(poses.size());
       ownSteps[m] += fast.steps(pose, metric) / rays / double(poses.size());
       // Counts are identical: RSV (a count of rays) through its own layout too.
       if (metric == GainMetric::RearSideVoxel)
-        countsIdentical = countsIdentical && own == a[metric];
+        countsIdentical = countsIdentical && own == a[metric] && ownScalar == a[metric];
     }
     countsIdentical = countsIdentical && a.vgOccupied == b.vgOccupied &&
                       a.vgOccplane == b.vgOccplane && a.vgUnobserved == b.vgUnobserved &&
                       a.voxelVisits == b.voxelVisits &&
                       a[GainMetric::RearSideVoxel] == b[GainMetric::RearSideVoxel];
   }
-  std::printf("  %-18s %12s  %-22s %-22s %s\n", "metric", "mean", "max rel. diff (all 8)",
-              "max rel. diff (own)", "own layout: signatures, steps/ray, build ms");
+  std::printf("  %-18s %12s  %-22s %-22s %-22s %s\n", "metric", "mean", "max rel. diff (all 8)",
+              "max rel. diff (own)", "scalar (all 8, own)",
+              "own layout: signatures, steps/ray, build ms");
   for (int m = 0; m < 8; ++m) {
     const GainMetric metric = static_cast<GainMetric>(m);
-    std::printf("  %-18s %12.4f  %-22.2e %-22.2e %zu, %.1f, %.1f\n", toString(metric), mean[m],
-                maxRel[m], maxRelOwn[m], fast.signatureCount(metric), ownSteps[m],
-                1e3 * ownBuild[m]);
+    std::printf("  %-18s %12.4f  %-22.2e %-22.2e %-22.2e %zu, %.1f, %.1f\n", toString(metric),
+                mean[m], maxRel[m], maxRelOwn[m], maxRelScalar[m], fast.signatureCount(metric),
+                ownSteps[m], 1e3 * ownBuild[m]);
   }
   std::printf("  counts (RSV, VG classes, voxel visits) identical on %zu poses: %s\n", poses.size(),
               countsIdentical ? "yes" : "NO");
@@ -175,13 +188,23 @@ int main(int argc, char** argv) {
               refRate.perCpu());
   std::printf("fast, all eight in one traversal: %.1f /s wall, %.1f /s CPU (x%.1f the reference)\n",
               fastRate.perWall(), fastRate.perCpu(), fastRate.perCpu() / refRate.perCpu());
-  Rate ownRate[8];
+  Rate ownRate[8], scalarRate[8];
   for (int m = 0; m < 8; ++m) {
     const GainMetric metric = static_cast<GainMetric>(m);
     ownRate[m] = timeIt(poses, seconds, [&](const CameraPose& p) { fast.value(p, metric); });
     std::printf("fast, %-18s (own layout): %.1f /s wall, %.1f /s CPU (x%.1f the reference)\n",
                 toString(metric), ownRate[m].perWall(), ownRate[m].perCpu(),
                 ownRate[m].perCpu() / refRate.perCpu());
+  }
+  const Rate scalarAll = timeIt(poses, seconds, [&](const CameraPose& p) { scalar.evaluate(p); });
+  std::printf("scalar traversal, all eight: %.1f /s CPU (x%.1f the reference)\n",
+              scalarAll.perCpu(), scalarAll.perCpu() / refRate.perCpu());
+  for (int m = 0; m < 8; ++m) {
+    const GainMetric metric = static_cast<GainMetric>(m);
+    scalarRate[m] = timeIt(poses, seconds, [&](const CameraPose& p) { scalar.value(p, metric); });
+    std::printf("scalar traversal, %-18s (own layout): %.1f /s CPU (x%.1f the reference)\n",
+                toString(metric), scalarRate[m].perCpu(),
+                scalarRate[m].perCpu() / refRate.perCpu());
   }
 
   std::string glJson = "null", counterJson = "null", innerName = "none";
@@ -216,7 +239,8 @@ int main(int argc, char** argv) {
     for (int m = 0; m < 8; ++m)
       j << (m ? ", " : "") << "\"" << toString(static_cast<GainMetric>(m))
         << "\": {\"mean\": " << mean[m] << ", \"max_relative_difference\": " << maxRel[m]
-        << ", \"max_relative_difference_own_layout\": " << maxRelOwn[m] << "}";
+        << ", \"max_relative_difference_own_layout\": " << maxRelOwn[m]
+        << ", \"max_relative_difference_scalar\": " << maxRelScalar[m] << "}";
     j << "},\n  \"own_layout\": {";
     for (int m = 0; m < 8; ++m) {
       const GainMetric metric = static_cast<GainMetric>(m);
@@ -225,13 +249,17 @@ int main(int argc, char** argv) {
         << ", \"mean_forward_cube_reach\": " << fast.meanReach(metric)
         << ", \"steps_per_ray\": " << ownSteps[m] << ", \"build_s\": " << ownBuild[m]
         << ", \"rate\": " << rateJson(ownRate[m])
-        << ", \"over_reference_cpu\": " << ownRate[m].perCpu() / refRate.perCpu() << "}";
+        << ", \"over_reference_cpu\": " << ownRate[m].perCpu() / refRate.perCpu()
+        << ", \"scalar_rate\": " << rateJson(scalarRate[m])
+        << ", \"scalar_over_reference_cpu\": " << scalarRate[m].perCpu() / refRate.perCpu() << "}";
     }
     j << "},\n  \"counts_identical\": " << (countsIdentical ? "true" : "false")
       << ",\n  \"reference\": " << rateJson(refRate) << ",\n  \"fast\": " << rateJson(fastRate)
       << ",\n  \"fast_over_reference_cpu\": " << fastRate.perCpu() / refRate.perCpu()
-      << ",\n  \"gl_counter\": " << glJson << ",\n  \"gain_counter\": {\"backend\": \"" << innerName
-      << "\", \"rate\": " << counterJson << "}\n}\n";
+      << ",\n  \"vectorised\": " << (fast.vectorised() ? "true" : "false")
+      << ",\n  \"scalar\": " << rateJson(scalarAll) << ",\n  \"gl_counter\": " << glJson
+      << ",\n  \"gain_counter\": {\"backend\": \"" << innerName << "\", \"rate\": " << counterJson
+      << "}\n}\n";
     // Durable write: temporary file, write, fsync, rename.
     const std::string tmp = out + ".tmp", text = j.str();
     const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);

@@ -9,3 +9,8 @@ foreach(_suite test_render test_nbv)
     target_link_libraries(${_suite} PRIVATE hnbv::octomap_baseline)
   endif()
 endforeach()
+# The gain engines' check on the benchmarks' carved house (benchmarks/carved_house.h).
+if(TARGET test_render AND TARGET hnbv::scene AND TARGET hnbv::sensor)
+  target_link_libraries(test_render PRIVATE hnbv::sensor hnbv::scene)
+  target_include_directories(test_render PRIVATE ${PROJECT_SOURCE_DIR}/benchmarks)
+endif()

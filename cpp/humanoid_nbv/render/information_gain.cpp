@@ -9,6 +9,7 @@
 #include <unordered_map>
 
 #include "humanoid_nbv/core/check.h"
+#include "humanoid_nbv/render/information_gain_simd.h"
 #include "humanoid_nbv/render/view_geometry.h"
 
 namespace hnbv {
@@ -58,13 +59,30 @@ struct RayWalk {
 };
 
 /// Starts the ray eye + t·d (lattice units, t = depth in m) in the box of `n` voxels: clipped to
-/// t ∈ [tNear, tFar] and to the box; false when nothing of it is inside (same start voxel as the
-/// exact visibility counter).
+/// t ∈ [tNear, tFar] and to the box; false when nothing of it is inside. The exact visibility
+/// counter's clipping and start voxel (detail::clipToBox), with one division per axis: every
+/// crossing parameter is a product with the reciprocal 1 / d_a (the vectorised set-up,
+/// information_gain_avx512.cpp, computes the same products).
 bool startRay(const Eigen::Vector3d& eye, const Eigen::Vector3d& d, const Eigen::Vector3i& n,
               double tNear, double tFar, RayWalk& r) {
-  double tEnter, tExit;
-  int enterAxis;
-  if (!detail::clipToBox(eye, d, n, tEnter, tExit, enterAxis)) return false;
+  double inv[3] = {0.0, 0.0, 0.0};
+  double tEnter = -kInf, tExit = kInf;
+  int enterAxis = -1;
+  for (int a = 0; a < 3; ++a) {
+    if (d[a] == 0.0) {
+      if (eye[a] < 0.0 || eye[a] > n[a]) return false;
+      continue;
+    }
+    inv[a] = 1.0 / d[a];
+    double t1 = (0.0 - eye[a]) * inv[a], t2 = (n[a] - eye[a]) * inv[a];
+    if (t1 > t2) std::swap(t1, t2);
+    if (t1 > tEnter) {
+      tEnter = t1;
+      enterAxis = a;
+    }
+    tExit = std::min(tExit, t2);
+  }
+  if (!(tEnter <= tExit)) return false;
   const double t0 = std::max(tNear, tEnter);
   r.t1 = std::min(tFar, tExit);
   if (!(t0 < r.t1)) return false;
@@ -79,9 +97,9 @@ bool startRay(const Eigen::Vector3d& eye, const Eigen::Vector3d& d, const Eigen:
       r.tFirst[a] = r.tDelta[a] = kInf;
       r.perUnit[a] = 0.0;
     } else {
-      r.tDelta[a] = 1.0 / std::abs(d[a]);
+      r.tDelta[a] = std::abs(inv[a]);
       r.perUnit[a] = std::abs(d[a]);
-      r.tFirst[a] = ((r.step[a] > 0 ? r.v[a] + 1 : r.v[a]) - eye[a]) / d[a];
+      r.tFirst[a] = ((r.step[a] > 0 ? r.v[a] + 1 : r.v[a]) - eye[a]) * inv[a];
     }
     r.j[a] = 0;
   }
@@ -308,22 +326,35 @@ GainValues ReferenceGainEngine::evaluate(const CameraPose& pose) {
 
 struct FastGainEngine::Layout {
   std::vector<Signature> table;
-  std::vector<std::uint16_t> id16;  // per voxel (C-order): signature id, when < 2^16 of them
+  // Per voxel (C-order): signature id, when < 2^16 of them (2 elements of padding after the
+  // voxels: the vectorised traversal gathers 4 bytes at a time) ...
+  std::vector<std::uint16_t> id16;
   std::vector<std::uint32_t> id32;  // ... otherwise
   /// Per direction octant o (bit 2: the ray steps −x, bit 1: −y, bit 0: −z; an axis it does
-  /// not move on counts as +) and voxel v: the edge s ≤ 255 of the largest cube of one
-  /// signature with v as its corner extending along the octant (its voxels v + (a·sx, b·sy,
-  /// c·sz), 0 ≤ a, b, c < s; voxels outside the box do not limit it).
-  std::array<std::vector<std::uint8_t>, 8> forward;
+  /// not move on counts as +) and voxel v, at forward[o · voxels + v]: the edge s ≤ 255 of the
+  /// largest cube of one signature with v as its corner extending along the octant (its voxels
+  /// v + (a·sx, b·sy, c·sz), 0 ≤ a, b, c < s; voxels outside the box do not limit it). 4 bytes
+  /// of padding after the 8 octants.
+  std::vector<std::uint8_t> forward;
+  /// For the vectorised traversal, when there are ≤ 256 signatures: edge | signature << 8 at
+  /// [o · voxels + v] (one gather per step instead of two), 2 elements of padding; else empty.
+  std::vector<std::uint16_t> packed;
+  std::int64_t voxels = 0;
   static constexpr std::size_t kMaxRun = 3 * 255 + 2;  // a run has at most 1 + 3·254 voxels
   std::vector<double> powers;  // τ^k per signature (row) and run length k (column); or empty
+  // The table as the vectorised traversal reads it (one array per field; cls: 0 free,
+  // 1 unknown, 5 unknown occplane, 2 occupied).
+  std::vector<double> cls, entropy, invP, proximity;
   double buildSeconds = 0.0;
+  const std::uint8_t* forwardOf(int octant) const {
+    return forward.data() + static_cast<std::size_t>(octant) * static_cast<std::size_t>(voxels);
+  }
 };
 
 namespace {
 
 /// Which layout a metric reads (FastGainEngine's comment): 0 the full one, 1 (state, P),
-/// 2 the state, 3 (state, proximity weight), 4 (state, occplane).
+/// 2 the state, 3 (occupied, proximity weight of the unknown voxels), 4 (state, occplane).
 int layoutKind(GainMetric metric) {
   switch (metric) {
     case GainMetric::None:
@@ -368,11 +399,8 @@ GainValues traverse(const FastGainEngine::Layout& layout, const Id* ids,
         bool prevUnknown = false, prevFree = true, registered = false;
         std::int64_t index = w.v.x() * stride[0] + w.v.y() * stride[1] + w.v.z();
         // The cube edges of the ray's direction octant.
-        const std::uint8_t* forward =
-            layout
-                .forward[(w.step[0] < 0 ? 4 : 0) | (w.step[1] < 0 ? 2 : 0) |
-                         (w.step[2] < 0 ? 1 : 0)]
-                .data();
+        const std::uint8_t* forward = layout.forwardOf(
+            (w.step[0] < 0 ? 4 : 0) | (w.step[1] < 0 ? 2 : 0) | (w.step[2] < 0 ? 1 : 0));
         // tn[a] = w.tAt(a, w.j[a]): the next crossing on each axis (the same expression,
         // kept instead of recomputed).
         double tn[3] = {w.tAt(0, 0), w.tAt(1, 0), w.tAt(2, 0)};
@@ -513,7 +541,7 @@ GainValues traverse(const FastGainEngine::Layout& layout, const Id* ids,
 
 FastGainEngine::FastGainEngine(const GridSnapshot& snapshot, const CameraIntrinsics& intrinsics,
                                const RenderOptions& options, const GainOptions& gain)
-    : snapshot_(snapshot), options_(options), gain_(gain) {
+    : snapshot_(snapshot), options_(options), gain_(gain), vectorised_(vectorisedAvailable()) {
   options.validate();
   gain.validate();
   intrinsics_ = options.renderIntrinsics(intrinsics);
@@ -587,6 +615,9 @@ const FastGainEngine::Layout& FastGainEngine::layout(int kind) {
         if (states[q] == VoxelState::Unknown) {
           key.cls = 1 | (readsOccplane && occplane_[q] ? 4 : 0);
           if (readsProximity) key.w = proximityWeight(nearest2_[q], s.resolution(), dMax);
+          // PC's own layout: an unknown voxel of weight 0 adds nothing and, like a free one,
+          // does not stop the ray, so the two share a signature (longer runs).
+          if (kind == 3 && key.w == 0.0) key.cls = 0;
         } else if (states[q] == VoxelState::Occupied) {
           key.cls = 2;
         }
@@ -613,10 +644,11 @@ const FastGainEngine::Layout& FastGainEngine::layout(int kind) {
   // {0, 1}³ \ 0, of s, when all of them have v's signature (a neighbour outside the box does not
   // limit it: the ray's range ends at the box exit), else 1; capped at 255. Exact: the cube of
   // edge m at v is v and the 7 neighbours' cubes of edge m − 1 (docs/information_gain.md).
+  L.voxels = static_cast<std::int64_t>(count);
+  L.forward.assign(8 * count + 4, 1);
   for (int o = 0; o < 8; ++o) {
     const int sx = (o & 4) ? -1 : 1, sy = (o & 2) ? -1 : 1, sz = (o & 1) ? -1 : 1;
-    std::vector<std::uint8_t>& edge = L.forward[o];
-    edge.assign(count, 1);
+    std::uint8_t* edge = L.forward.data() + static_cast<std::size_t>(o) * count;
     for (int ii = 0; ii < n.x(); ++ii) {
       const int i = sx > 0 ? n.x() - 1 - ii : ii;
       for (int jj = 0; jj < n.y(); ++jj) {
@@ -641,10 +673,25 @@ const FastGainEngine::Layout& FastGainEngine::layout(int kind) {
       }
     }
   }
-  if (L.table.size() <= 65536)
+  if (L.table.size() <= 65536) {
     L.id16.assign(signature.begin(), signature.end());
-  else
+    L.id16.resize(count + 2, 0);
+  } else {
     L.id32 = std::move(signature);
+  }
+  if (L.table.size() <= 256) {
+    L.packed.assign(8 * count + 2, 0);
+    for (std::size_t o = 0; o < 8; ++o)
+      for (std::size_t q = 0; q < count; ++q)
+        L.packed[o * count + q] =
+            static_cast<std::uint16_t>(L.forward[o * count + q] | (L.id16[q] << 8));
+  }
+  for (const Signature& sig : L.table) {
+    L.cls.push_back((sig.cls & 2) ? 2.0 : (sig.cls & 1) ? ((sig.cls & 4) ? 5.0 : 1.0) : 0.0);
+    L.entropy.push_back(sig.entropy);
+    L.invP.push_back(sig.invP);
+    L.proximity.push_back(sig.proximity);
+  }
 
   // τ^k for every signature and run length k < kMaxRun, by repeated multiplication; skipped
   // (exp per run instead) for many signatures.
@@ -673,14 +720,119 @@ std::size_t FastGainEngine::signatureCount(GainMetric metric) {
 double FastGainEngine::meanReach(GainMetric metric) {
   const Layout& L = layout(layoutKind(metric));
   double sum = 0.0;
-  for (const auto& edge : L.forward)
-    for (std::uint8_t e : edge) sum += e - 1;
-  const std::size_t count = L.forward[0].size();
+  const std::size_t count = static_cast<std::size_t>(L.voxels);
+  for (std::size_t q = 0; q < 8 * count; ++q) sum += L.forward[q] - 1;
   return count == 0 ? 0.0 : sum / (8.0 * static_cast<double>(count));
 }
 
-GainValues FastGainEngine::run(int kind, const CameraPose& pose) {
+bool FastGainEngine::vectorisedAvailable() {
+#if defined(HNBV_HAVE_AVX512_GAIN)
+  static const bool available = detail::gainAvx512Available();
+  return available;
+#else
+  return false;
+#endif
+}
+
+void FastGainEngine::setVectorised(bool on) { vectorised_ = on && vectorisedAvailable(); }
+
+bool FastGainEngine::vectorisedFor(GainMetric metric) {
+  const Layout& L = layout(layoutKind(metric));
+  return vectorised_ && !L.packed.empty() && !L.powers.empty();
+}
+
+namespace {
+
+/// What the vectorised traversal computes for `metric` (None: all eight).
+unsigned simdNeeds(GainMetric metric) {
+  switch (metric) {
+    case GainMetric::OcclusionAware:
+      return detail::kGainNeedVisibility | detail::kGainNeedEntropy;
+    case GainMetric::UnobservedVoxel:
+      return detail::kGainNeedVisibility;
+    case GainMetric::RearSideVoxel:
+      return detail::kGainNeedRear;
+    case GainMetric::RearSideEntropy:
+      return detail::kGainNeedVisibility | detail::kGainNeedEntropy | detail::kGainNeedRear;
+    case GainMetric::ProximityCount:
+      return detail::kGainNeedProximity;
+    case GainMetric::AverageEntropy:
+    case GainMetric::Kriegel:
+      return detail::kGainNeedEntropy;
+    case GainMetric::VasquezGomez:
+      return detail::kGainNeedClasses;
+    default:
+      return detail::kGainNeedAll;
+  }
+}
+
+}  // namespace
+
+GainValues FastGainEngine::run(int kind, const CameraPose& pose, GainMetric metric) {
   const Layout& L = layout(kind);
+  if (vectorised_ && !L.packed.empty() && !L.powers.empty()) {
+    // The vectorised traversal (information_gain_simd.h): the same rays, eight at a time.
+    const GridSnapshot& s = snapshot_;
+    const detail::ViewGeometry view =
+        detail::makeViewGeometry(s.origin(), s.resolution(), s.dims(), pose, options_);
+    Sums sum;
+    const CameraIntrinsics& k = intrinsics_;
+    if (view.empty) {
+      sum.vgUn = std::int64_t(k.width) * k.height;
+      return sum.values(gain_);
+    }
+    const std::size_t pixels = std::size_t(k.width) * std::size_t(k.height);
+    if (pixelA_.size() != pixels) {
+      // forEachPixelRay's pixel-centre coordinates, per pixel, once per intrinsics.
+      pixelA_.resize(pixels);
+      pixelB_.resize(pixels);
+      for (int v = 0; v < k.height; ++v)
+        for (int u = 0; u < k.width; ++u) {
+          const std::size_t p = std::size_t(v) * std::size_t(k.width) + std::size_t(u);
+          pixelA_[p] = -(u + 0.5 - k.cx) / k.fx;
+          pixelB_[p] = -(v + 0.5 - k.cy) / k.fy;
+        }
+    }
+    detail::GainSimdView w;
+    for (int a = 0; a < 3; ++a) {
+      w.eye[a] = view.eye[a];
+      w.dims[a] = s.dims()[a];
+      for (int b = 0; b < 3; ++b) w.rotation[3 * a + b] = view.rotation(a, b);
+    }
+    w.invResolution = 1.0 / s.resolution();
+    w.nearPlane = view.nearPlane;
+    w.farPlane = view.farPlane;
+    w.width = k.width;
+    w.height = k.height;
+    w.pixelA = pixelA_.data();
+    w.pixelB = pixelB_.data();
+    detail::GainSimdLayout g;
+    g.packed = L.packed.data();
+    g.voxels = L.voxels;
+    g.signatures = static_cast<int>(L.table.size());
+    g.cls = L.cls.data();
+    g.entropy = L.entropy.data();
+    g.invP = L.invP.data();
+    g.proximity = L.proximity.data();
+    g.powers = L.powers.data();
+    g.maxRun = static_cast<int>(Layout::kMaxRun);
+    detail::GainSimdSums v{};
+#if defined(HNBV_HAVE_AVX512_GAIN)
+    detail::gainTraverseAvx512(w, g, simdNeeds(metric), v);
+#endif
+    sum.oa = v.oa;
+    sum.uv = v.uv;
+    sum.rse = v.rse;
+    sum.pc = v.pc;
+    sum.kr = v.kr;
+    sum.rsv = std::llround(v.rsv);
+    sum.visits = std::llround(v.visits);
+    sum.vgOcc = std::llround(v.vgOcc);
+    sum.vgOp = std::llround(v.vgOp);
+    sum.vgUn = std::llround(v.vgUn);
+    sum.runs = std::llround(v.runs);
+    return sum.values(gain_);
+  }
   return L.id16.empty() && !L.id32.empty()
              ? traverse(L, L.id32.data(), snapshot_, intrinsics_, options_, gain_, pose)
              : traverse(L, L.id16.data(), snapshot_, intrinsics_, options_, gain_, pose);
@@ -690,11 +842,11 @@ GainValues FastGainEngine::evaluate(const CameraPose& pose) { return run(0, pose
 
 double FastGainEngine::value(const CameraPose& pose, GainMetric metric) {
   requireArg(metric != GainMetric::None, "FastGainEngine::value needs a metric, got none");
-  return run(layoutKind(metric), pose)[metric];
+  return run(layoutKind(metric), pose, metric)[metric];
 }
 
 std::int64_t FastGainEngine::steps(const CameraPose& pose, GainMetric metric) {
-  return run(layoutKind(metric), pose).traversalSteps;
+  return run(layoutKind(metric), pose, metric).traversalSteps;
 }
 
 // --- counter ----------------------------------------------------------------------------------

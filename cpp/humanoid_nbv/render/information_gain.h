@@ -45,8 +45,11 @@
 //   corner, by the 3-D largest-square recurrence) tells how far the ray may go, and the run's
 //   terms are added in closed form (geometric series: Σ_{n<k} V τ^n = V (1 − τ^k) / (1 − τ),
 //   τ = 1 − P). evaluate() gives all eight metrics from one traversal, value() one metric on
-//   its own coarser layout. Agrees with the reference within rounding (tests: 1e-9 relative;
-//   identical counts).
+//   its own coarser layout. Where the CPU has AVX-512 (runtime dispatch; the library targets
+//   baseline x86-64) the traversal runs eight rays per register (information_gain_simd.h),
+//   with the scalar traversal's rays and decisions; setVectorised(false) gives the scalar one.
+//   Agrees with the reference within rounding (tests: 1e-9 relative on the benchmark's 100
+//   house poses, both traversals; identical counts).
 //
 // Thread model: an engine is immutable after construction except for scratch buffers, so one
 // instance is used by one thread at a time (like every VisibilityCounter).
@@ -131,9 +134,10 @@ class ReferenceGainEngine : public GainEngine {
 /// homogeneous radius per voxel) are built on first use, one layout per set of quantities a
 /// metric reads: evaluate() uses the full one (state, P, proximity weight, occplane: every
 /// metric exact); value(pose, metric) a coarser one with only what that metric reads —
-/// (state, P) for OA, UV, RSE, AE and KR, the state for RSV, (state, proximity weight) for PC,
-/// (state, occplane) for VG — so its homogeneous regions are larger and its rays take fewer
-/// steps, for the same value up to rounding. The snapshot is copied.
+/// (state, P) for OA, UV, RSE, AE and KR, the state for RSV, (occupied, proximity weight of the
+/// unknown voxels: free and zero-weight unknown voxels share a signature) for PC, (state,
+/// occplane) for VG — so its homogeneous regions are larger and its rays take fewer steps, for
+/// the same value up to rounding. The snapshot is copied.
 class FastGainEngine : public GainEngine {
  public:
   FastGainEngine(const GridSnapshot& snapshot, const CameraIntrinsics& intrinsics,
@@ -154,6 +158,17 @@ class FastGainEngine : public GainEngine {
   /// Traversal steps of value(pose, metric) (one per run; builds the layout): for benchmarks.
   std::int64_t steps(const CameraPose& pose, GainMetric metric);
 
+  /// Whether this build and CPU have the vectorised traversal (AVX-512 F/DQ/VL: eight rays per
+  /// register, information_gain_simd.h). Runtime dispatch: the library targets baseline x86-64.
+  static bool vectorisedAvailable();
+  /// On by default where available; off: the scalar traversal (the same rays and decisions;
+  /// sums equal up to the order of summation, counts identical; tests compare them).
+  void setVectorised(bool on);
+  bool vectorised() const { return vectorised_; }
+  /// Whether value(pose, metric) runs vectorised: on, and that layout has ≤ 256 signatures
+  /// (the scalar traversal otherwise). Builds it.
+  bool vectorisedFor(GainMetric metric = GainMetric::None);
+
   /// Per-signature constants (public for the .cpp's traversal helper).
   struct Signature {
     std::uint8_t cls = 0;  // bit 0 unknown, bit 1 occupied, bit 2 occplane
@@ -172,8 +187,12 @@ class FastGainEngine : public GainEngine {
   std::vector<std::uint8_t> occplane_;
   std::vector<long> nearest2_;
   std::array<std::unique_ptr<Layout>, 5> layouts_;
+  bool vectorised_ = false;
+  std::vector<double> pixelA_, pixelB_;  // pixel-centre ray coordinates (vectorised set-up)
   const Layout& layout(int kind);
-  GainValues run(int kind, const CameraPose& pose);
+  // Every metric of the pose through layout `kind`; the vectorised traversal computes only
+  // `metric`'s sums (and the counts) unless it is None.
+  GainValues run(int kind, const CameraPose& pose, GainMetric metric = GainMetric::None);
   void stampNeighbourhood();
 };
 

@@ -22,9 +22,14 @@ struct ViewGeometry {
   bool empty = false;        ///< the whole box is behind the near plane or beyond the far one
 
   /// Lattice-unit direction whose parameter t is the head-frame depth x (m): the point at t is
-  /// eye + t·direction(a, b) for the head ray (1, a, b).
+  /// eye + t·direction(a, b) for the head ray (1, a, b). Written out term by term,
+  /// (R(i,0) + R(i,1)·a + R(i,2)·b) / r, so that the gain engine's vectorised set-up
+  /// (information_gain_avx512.cpp) computes the same rays bit for bit.
   Eigen::Vector3d direction(double a, double b, double invResolution) const {
-    return rotation * Eigen::Vector3d(1.0, a, b) * invResolution;
+    const Eigen::Matrix3d& R = rotation;
+    return Eigen::Vector3d((R(0, 0) + R(0, 1) * a + R(0, 2) * b) * invResolution,
+                           (R(1, 0) + R(1, 1) * a + R(1, 2) * b) * invResolution,
+                           (R(2, 0) + R(2, 1) * a + R(2, 2) * b) * invResolution);
   }
 };
 

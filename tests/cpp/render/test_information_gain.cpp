@@ -2,9 +2,12 @@
 // engine against the exact reference.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <random>
 
+#include "carved_house.h"
 #include "humanoid_nbv/render/information_gain.h"
 #include "test_support.h"
 
@@ -185,10 +188,15 @@ TEST(InformationGain, FastAgreesWithTheReferenceOnTheHouseLikeGrid) {
   EXPECT_LT(fast.signatureCount(GainMetric::RearSideVoxel), fast.signatureCount());
   EXPECT_GE(fast.meanReach(GainMetric::OcclusionAware), fast.meanReach());
   EXPECT_THROW(fast.value(test::randomPoses(s, 1, 3)[0], GainMetric::None), std::invalid_argument);
+  FastGainEngine scalar(s, k, o);
+  scalar.setVectorised(false);
+  EXPECT_FALSE(scalar.vectorised());
   int withRearSide = 0;
   for (const CameraPose& pose : test::randomPoses(s, 6, 3)) {
     const GainValues a = reference.evaluate(pose), b = fast.evaluate(pose);
     expectAllEqual(a, b, 1e-9);
+    expectAllEqual(a, scalar.evaluate(pose), 1e-9);
+    EXPECT_EQ(b.traversalSteps, scalar.evaluate(pose).traversalSteps);
     // Each metric through its own (coarser) layout, as the planner's counter asks for it.
     for (int m = 0; m < 8; ++m) {
       const GainMetric metric = static_cast<GainMetric>(m);
@@ -199,6 +207,41 @@ TEST(InformationGain, FastAgreesWithTheReferenceOnTheHouseLikeGrid) {
     withRearSide += a[GainMetric::RearSideVoxel] > 0;
   }
   EXPECT_GT(withRearSide, 0);
+}
+
+// The check: on the benchmark's problem (the built-in house at 0.1 m after one view,
+// 160×120, far plane at the stereo range; benchmarks/carved_house.h) and its 100 seeded poses,
+// the fast engine — vectorised where the CPU allows, and scalar — equals the exact reference
+// within 1e-9 relative for every metric, through the full layout and each metric's own, with
+// identical counts (RSV, VG's ray classes, voxel visits).
+TEST(InformationGain, FastEqualsTheReferenceOn100HousePoses) {
+  const bench::CarvedHouse house(0.1);
+  const std::vector<CameraPose> poses = bench::posesAroundBox(house.snapshot, 100, 11);
+  const CameraIntrinsics& k = house.camera.intrinsics;
+  ReferenceGainEngine reference(house.snapshot, k, house.render);
+  FastGainEngine fast(house.snapshot, k, house.render), scalar(house.snapshot, k, house.render);
+  scalar.setVectorised(false);
+  EXPECT_EQ(fast.vectorised(), FastGainEngine::vectorisedAvailable());
+  std::printf("vectorised traversal: %s\n", fast.vectorised() ? "yes (AVX-512)" : "no (scalar)");
+  double worst = 0.0;
+  auto relative = [](double a, double b) {
+    return a == b ? 0.0 : std::abs(a - b) / std::max(std::abs(a), 1e-300);
+  };
+  for (const CameraPose& pose : poses) {
+    const GainValues a = reference.evaluate(pose);
+    for (FastGainEngine* e : {&fast, &scalar}) {
+      const GainValues b = e->evaluate(pose);
+      for (int m = 0; m < 8; ++m) {
+        const GainMetric metric = static_cast<GainMetric>(m);
+        const double own = e->value(pose, metric);
+        worst = std::max({worst, relative(a.value[m], b.value[m]), relative(a.value[m], own)});
+        EXPECT_LE(relative(a.value[m], own), 1e-9) << toString(metric);
+      }
+      expectAllEqual(a, b, 1e-9);
+      EXPECT_EQ(e->value(pose, GainMetric::RearSideVoxel), a[GainMetric::RearSideVoxel]);
+    }
+  }
+  std::printf("largest relative difference over 100 poses, 8 metrics, 2 paths: %.2e\n", worst);
 }
 
 TEST(InformationGain, CounterCarriesTheMetricAndTheInnerCounts) {
