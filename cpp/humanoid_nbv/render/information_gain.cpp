@@ -727,7 +727,12 @@ double FastGainEngine::meanReach(GainMetric metric) {
 
 bool FastGainEngine::vectorisedAvailable() {
 #if defined(HNBV_HAVE_AVX512_GAIN)
-  static const bool available = detail::gainAvx512Available();
+  // In this (baseline x86-64) translation unit: the check itself must run on any CPU.
+  static const bool available = [] {
+    __builtin_cpu_init();
+    return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
+           __builtin_cpu_supports("avx512vl");
+  }();
   return available;
 #else
   return false;

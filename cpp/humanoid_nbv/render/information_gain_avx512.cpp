@@ -401,12 +401,6 @@ struct Stepper {
 
 }  // namespace
 
-bool gainAvx512Available() {
-  __builtin_cpu_init();
-  return __builtin_cpu_supports("avx512f") && __builtin_cpu_supports("avx512dq") &&
-         __builtin_cpu_supports("avx512vl");
-}
-
 namespace {
 
 template <unsigned Needs>
@@ -468,10 +462,9 @@ void gainTraverseAvx512(const GainSimdView& w, const GainSimdLayout& L, unsigned
 
 }  // namespace hnbv::detail
 
-#else  // built without the AVX-512 flags: never called (gainAvx512Available() is false)
+#else  // built without the AVX-512 flags: never called (HNBV_HAVE_AVX512_GAIN is not defined)
 
 namespace hnbv::detail {
-bool gainAvx512Available() { return false; }
 void gainTraverseAvx512(const GainSimdView&, const GainSimdLayout&, unsigned, GainSimdSums&) {}
 }  // namespace hnbv::detail
 

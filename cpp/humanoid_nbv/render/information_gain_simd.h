@@ -2,7 +2,8 @@
 // Internal: the fast gain engine's vectorised traversal (FastGainEngine, issue 16): eight rays
 // at a time in the lanes of AVX-512 registers, compiled in its own translation unit
 // (information_gain_avx512.cpp, built with -mavx512f -mavx512dq -mavx512vl -ffp-contract=off)
-// and called only where the CPU has those instructions (gainAvx512Available()); everywhere
+// and called only where the CPU has those instructions (FastGainEngine::vectorisedAvailable(),
+// itself compiled for baseline x86-64, so that the check runs anywhere); everywhere
 // else, and when it is switched off, the scalar traversal of information_gain.cpp runs.
 //
 // Plain data only (no inline function, no standard-library template): nothing compiled with
@@ -63,10 +64,9 @@ enum : unsigned {
   kGainNeedAll = 31
 };
 
-/// Whether this CPU runs gainTraverseAvx512 (AVX-512 F, DQ and VL), and this build has it.
-bool gainAvx512Available();
 /// Every pixel ray of `view` through `layout`; adds into `sums` those that `needs` asks for
-/// (the others stay 0). Only where gainAvx512Available().
+/// (the others stay 0). Only where the build has it (HNBV_HAVE_AVX512_GAIN) and the CPU has
+/// AVX-512 F, DQ and VL (FastGainEngine::vectorisedAvailable, checked in baseline code).
 void gainTraverseAvx512(const GainSimdView& view, const GainSimdLayout& layout, unsigned needs,
                         GainSimdSums& sums);
 
