@@ -209,6 +209,41 @@ TEST(InformationGain, FastAgreesWithTheReferenceOnTheHouseLikeGrid) {
   EXPECT_GT(withRearSide, 0);
 }
 
+// Tables of every size the vectorised traversal looks signatures up in (register permutations
+// up to 8, 16 and 32 entries, gathers above): free voxels with 10 or 100 distinct P.
+TEST(InformationGain, VectorisedAndScalarAgreeForManySignatures) {
+  for (int levels : {10, 100}) {
+    GridSnapshot s = test::houseLikeSnapshot(0.2);
+    std::vector<float> p = s.probabilities();
+    for (std::size_t q = 0; q < p.size(); ++q)
+      if (s.states()[q] == VoxelState::Free)
+        p[q] = 0.05f + 0.3f * static_cast<float>(q % levels) / static_cast<float>(levels);
+    s.setProbabilities(p);
+    RenderOptions o;
+    o.width = 40;
+    o.height = 30;
+    const CameraIntrinsics k = test::testIntrinsics();
+    ReferenceGainEngine reference(s, k, o);
+    FastGainEngine fast(s, k, o), scalar(s, k, o);
+    scalar.setVectorised(false);
+    EXPECT_EQ(fast.signatureCount(GainMetric::OcclusionAware), std::size_t(levels) + 2);
+    EXPECT_GT(fast.signatureCount(), std::size_t(levels) + 2);
+    EXPECT_EQ(fast.vectorisedFor(GainMetric::OcclusionAware),
+              FastGainEngine::vectorisedAvailable());
+    EXPECT_FALSE(scalar.vectorisedFor(GainMetric::OcclusionAware));
+    for (const CameraPose& pose : test::randomPoses(s, 4, 9)) {
+      const GainValues a = reference.evaluate(pose);
+      expectAllEqual(a, fast.evaluate(pose), 1e-9);
+      expectAllEqual(a, scalar.evaluate(pose), 1e-9);
+      for (int m = 0; m < 8; ++m) {
+        const GainMetric metric = static_cast<GainMetric>(m);
+        EXPECT_NEAR(fast.value(pose, metric), a[metric], 1e-9 * std::max(1.0, std::abs(a[metric])))
+            << toString(metric) << ", " << levels << " levels";
+      }
+    }
+  }
+}
+
 // The check: on the benchmark's problem (the built-in house at 0.1 m after one view,
 // 160×120, far plane at the stereo range; benchmarks/carved_house.h) and its 100 seeded poses,
 // the fast engine — vectorised where the CPU allows, and scalar — equals the exact reference
