@@ -26,6 +26,11 @@ def _table(rows: list[tuple[str, str, str, str]]) -> str:
     return "\n".join(lines)
 
 
+def _views_cells(row: dict[str, Any], levels: Sequence[str]) -> str:
+    """The "views to c %" cells of a table row ("never" where the run did not get there)."""
+    return " | ".join("never" if row[k] is None else str(row[k]) for k in levels)
+
+
 def _criterion_summary(rows: list[dict[str, Any]]) -> str:
     """Per criterion: mean views to each coverage level over the seeds that reach it."""
     if not rows:
@@ -116,7 +121,7 @@ def _report(config, quick, rows, record, sweep, restarts, criteria, images: Path
             parts.append(
                 f"| {r['seed']} | {r['criterion']} | {r['pixels_per_voxel']:g} | {r['views']} | "
                 f"{r['stop_reason']} | {r['final_coverage']:.3f} | "
-                + " | ".join("never" if r[k] is None else str(r[k]) for k in levels)
+                + _views_cells(r, levels)
                 + " |"
             )
     parts += _full_size_tables(record.get("full_size") or {})
@@ -237,9 +242,7 @@ def _full_size_tables(full: dict[str, list[dict[str, Any]]]) -> list[str]:
             parts.append(
                 f"| {r['scene']} | {r['resolution']:g} | {r['seed']} | {r['criterion']} | "
                 f"{ppv} | {r['lambda_n']:.4g} | {r['views']} | {r['stop_reason']} | "
-                f"{r['final_coverage']:.3f} | "
-                + " | ".join("never" if r[k] is None else str(r[k]) for k in levels)
-                + f" | {r['seconds']:g} |"
+                f"{r['final_coverage']:.3f} | " + _views_cells(r, levels) + f" | {r['seconds']:g} |"
             )
     if full.get("ranges"):
         parts += [
@@ -259,7 +262,7 @@ def _full_size_tables(full: dict[str, list[dict[str, Any]]]) -> list[str]:
             parts.append(
                 f"| {r['scene']} | {r['resolution']:g} | {r['max_range']:g} | {r['seed']} | "
                 f"{c8} | {r['views']} | {r['stop_reason']} | "
-                + " | ".join("never" if r[k] is None else str(r[k]) for k in levels)
+                + _views_cells(r, levels)
                 + f" | {r['observable_area_m2']:g} | {r['frustum_area_m2']:g} | "
                 f"{r['views_bound_90']} |"
             )
