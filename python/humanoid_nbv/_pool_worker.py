@@ -77,7 +77,9 @@ def main(argv: list[str]) -> int:
                 state = list(pickle.loads(rest))
                 origin, resolution, dims = state[0][:3]
                 state[0] = (origin, resolution, dims, *_read_block(shm_name, shape, offset))
-                planner = None  # free the previous counter's GL context first
+                # Free the previous planner first: its counter leaves its GL context (and
+                # compiled program) to the new one (GLVisibilityCounter's context cache).
+                planner = None
                 planner = NbvPlanner.__new__(NbvPlanner)
                 planner.__setstate__(tuple(state))
                 generation = gen

@@ -417,6 +417,14 @@ GLContext::~GLContext() {
   if (tCurrentSerial == serial_) tCurrentSerial = 0;
 }
 
+bool GLContext::currentOnThisThread() const {
+  if (tCurrentSerial != serial_) return false;
+#ifdef HNBV_HAVE_EGL
+  if (impl_->context != EGL_NO_CONTEXT) return eglGetCurrentContext() == impl_->context;
+#endif
+  return true;
+}
+
 void GLContext::makeCurrent() {
   if (tCurrentSerial == serial_) return;
 #ifdef HNBV_HAVE_OSMESA

@@ -96,6 +96,10 @@ class GLContext {
   /// GL_VENDOR / GL_RENDERER / GL_VERSION strings of the context.
   const std::string& renderer() const { return renderer_; }
 
+  /// Whether this context is current on the calling thread (made current here last, and for
+  /// EGL still EGL's current context here): only then may this thread reuse it without another
+  /// thread holding it (GLVisibilityCounter's per-thread context cache).
+  bool currentOnThisThread() const;
   /// Makes this context current on the calling thread (no-op when it already is). Throws
   /// std::runtime_error if the backend refuses (e.g. EGL context current in another thread).
   void makeCurrent();

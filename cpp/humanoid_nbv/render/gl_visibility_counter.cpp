@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <string>
+#include <utility>
 
 #include "humanoid_nbv/core/check.h"
 #include "humanoid_nbv/render/view_geometry.h"
@@ -143,6 +144,57 @@ bool exactFromEnv() {
 
 }  // namespace
 
+namespace {
+
+/// A GL context of one backend and size with the counter's program compiled and its state set
+/// up, kept by a thread between counters (GLVisibilityCounter's context cache).
+struct CachedTarget {
+  std::unique_ptr<GLContext> context;
+  unsigned program = 0;
+  int uLatticeToClip = -1, uEye = -1, uMargin = -1, uLinearStride = -1;
+
+  CachedTarget() = default;
+  CachedTarget(CachedTarget&&) = default;
+  CachedTarget& operator=(CachedTarget&&) = default;
+  ~CachedTarget() {
+    if (!context || !program) return;
+    try {
+      context->makeCurrent();
+      context->gl().glDeleteProgram(program);
+    } catch (...) {  // the context goes away anyway
+    }
+  }
+};
+
+/// Contexts left by the counters destroyed on this thread, for the next counters built here
+/// (at most kCachedTargets; destroyed with the thread). A planner is rebuilt for every view
+/// (NbvPlanner): a fresh OSMesa context, its framebuffer and the shaders' compilation and
+/// first JIT cost about 25 ms per build (BENCHMARKS.md "NBV worker pool").
+constexpr std::size_t kCachedTargets = 2;
+thread_local std::vector<CachedTarget> tCachedTargets;
+
+/// HNBV_GL_REUSE=0: every counter starts its own context (to measure what the cache saves).
+bool reuseFromEnv() {
+  const char* env = std::getenv("HNBV_GL_REUSE");
+  return !(env && std::string(env) == "0");
+}
+
+/// A cached target of this thread for `backend` at width × height, or an empty one.
+CachedTarget takeCachedTarget(GLBackend backend, int width, int height) {
+  if (!reuseFromEnv() || !glBackendDisabledReason(backend).empty()) return {};
+  for (auto it = tCachedTargets.begin(); it != tCachedTargets.end(); ++it) {
+    if (it->context->backend() == backend && it->context->width() == width &&
+        it->context->height() == height && it->context->currentOnThisThread()) {
+      CachedTarget target = std::move(*it);
+      tCachedTargets.erase(it);
+      return target;
+    }
+  }
+  return {};
+}
+
+}  // namespace
+
 GLVisibilityCounter::GLVisibilityCounter(const GridSnapshot& snapshot,
                                          const std::vector<Landmark>& landmarks,
                                          const CameraIntrinsics& intrinsics, RenderOptions options,
@@ -150,33 +202,51 @@ GLVisibilityCounter::GLVisibilityCounter(const GridSnapshot& snapshot,
     : intrinsics_(options.renderIntrinsics(intrinsics)),
       options_(options),
       mesh_(snapshot, landmarks) {
-  context_ = std::make_unique<GLContext>(backend, intrinsics_.width, intrinsics_.height);
-  tally_.reset(&mesh_.ids);
-  context_->makeCurrent();
-  const GLFunctions& gl = context_->gl();
-  gl.glViewport(0, 0, intrinsics_.width, intrinsics_.height);
-  gl.glClearColor(0.f, 0.f, 0.f, 0.f);
-  gl.glClearDepth(1.0);
-  gl.glEnable(GL_DEPTH_TEST);
-  gl.glDepthFunc(GL_LESS);
-  gl.glDepthMask(GL_TRUE);
-  // No GL_CULL_FACE: the vertex stage drops back faces exactly; the rasteriser would decide
-  // from snapped positions and could drop an almost edge-on front face.
-  gl.glDisable(GL_CULL_FACE);
-  gl.glDisable(GL_DITHER);
-  gl.glDisable(GL_BLEND);
-  gl.glDisable(GL_MULTISAMPLE);
-  gl.glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-  program_ = compileProgram(gl, toString(backend));
-  gl.glUseProgram(program_);
-  uLatticeToClip_ = gl.glGetUniformLocation(program_, "latticeToClip");
-  uEye_ = gl.glGetUniformLocation(program_, "eye");
+  CachedTarget cached = takeCachedTarget(backend, intrinsics_.width, intrinsics_.height);
   exact_ = exactFromEnv();
   frontToBack_ =
       !(std::getenv("HNBV_GL_ORDER") && std::string(std::getenv("HNBV_GL_ORDER")) == "0");
-  gl.glUniform1f(gl.glGetUniformLocation(program_, "margin"), exact_ ? kMargin : 0.0f);
-  gl.glUniform3i(gl.glGetUniformLocation(program_, "linearStride"), mesh_.dims.y() * mesh_.dims.z(),
-                 mesh_.dims.z(), 1);
+  int uMargin = -1, uLinearStride = -1;
+  if (cached.context) {
+    // A context of this thread, left by an earlier counter: its state below is as set up then,
+    // its program compiled; only the mesh and the per-mesh uniforms are new.
+    context_ = std::move(cached.context);
+    program_ = std::exchange(cached.program, 0u);
+    uLatticeToClip_ = cached.uLatticeToClip;
+    uEye_ = cached.uEye;
+    uMargin = cached.uMargin;
+    uLinearStride = cached.uLinearStride;
+    context_->makeCurrent();
+  } else {
+    context_ = std::make_unique<GLContext>(backend, intrinsics_.width, intrinsics_.height);
+    context_->makeCurrent();
+    const GLFunctions& gl = context_->gl();
+    gl.glViewport(0, 0, intrinsics_.width, intrinsics_.height);
+    gl.glClearColor(0.f, 0.f, 0.f, 0.f);
+    gl.glClearDepth(1.0);
+    gl.glEnable(GL_DEPTH_TEST);
+    gl.glDepthFunc(GL_LESS);
+    gl.glDepthMask(GL_TRUE);
+    // No GL_CULL_FACE: the vertex stage drops back faces exactly; the rasteriser would decide
+    // from snapped positions and could drop an almost edge-on front face.
+    gl.glDisable(GL_CULL_FACE);
+    gl.glDisable(GL_DITHER);
+    gl.glDisable(GL_BLEND);
+    gl.glDisable(GL_MULTISAMPLE);
+    gl.glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    program_ = compileProgram(gl, toString(backend));
+    gl.glUseProgram(program_);
+    uLatticeToClip_ = gl.glGetUniformLocation(program_, "latticeToClip");
+    uEye_ = gl.glGetUniformLocation(program_, "eye");
+    uMargin = gl.glGetUniformLocation(program_, "margin");
+    uLinearStride = gl.glGetUniformLocation(program_, "linearStride");
+  }
+  uMargin_ = uMargin;
+  uLinearStride_ = uLinearStride;
+  tally_.reset(&mesh_.ids);
+  const GLFunctions& gl = context_->gl();
+  gl.glUniform1f(uMargin, exact_ ? kMargin : 0.0f);
+  gl.glUniform3i(uLinearStride, mesh_.dims.y() * mesh_.dims.z(), mesh_.dims.z(), 1);
   gl.glGenVertexArrays(1, &vertexArray_);
   gl.glBindVertexArray(vertexArray_);
   gl.glGenBuffers(1, &vertexBuffer_);
@@ -197,15 +267,35 @@ GLVisibilityCounter::GLVisibilityCounter(const GridSnapshot& snapshot,
   counts_.reserve(mesh_.blocks.size() * VoxelFaceMesh::kDirections);
 }
 
+std::size_t GLVisibilityCounter::cachedContextsOnThisThread() { return tCachedTargets.size(); }
+
 GLVisibilityCounter::~GLVisibilityCounter() {
-  if (context_ && vertexBuffer_) {
-    try {
-      context_->makeCurrent();
-      context_->gl().glDeleteBuffers(1, &vertexBuffer_);
-      context_->gl().glDeleteVertexArrays(1, &vertexArray_);
-      context_->gl().glDeleteProgram(program_);
-    } catch (...) {  // the context goes away anyway
+  if (!context_) return;
+  try {
+    context_->makeCurrent();
+    const GLFunctions& gl = context_->gl();
+    if (vertexBuffer_) gl.glDeleteBuffers(1, &vertexBuffer_);
+    if (vertexArray_) {
+      gl.glBindVertexArray(0);
+      gl.glDeleteVertexArrays(1, &vertexArray_);
     }
+    // Kept for the next counter of this thread when it is current here (and so in no other
+    // thread) and nothing went wrong with it; otherwise it goes away with its program.
+    if (program_ && reuseFromEnv() && gl.glGetError() == GL_NO_ERROR &&
+        context_->currentOnThisThread() && glBackendDisabledReason(context_->backend()).empty()) {
+      if (tCachedTargets.size() >= kCachedTargets) tCachedTargets.erase(tCachedTargets.begin());
+      CachedTarget target;
+      target.context = std::move(context_);
+      target.program = std::exchange(program_, 0u);
+      target.uLatticeToClip = uLatticeToClip_;
+      target.uEye = uEye_;
+      target.uMargin = uMargin_;
+      target.uLinearStride = uLinearStride_;
+      tCachedTargets.push_back(std::move(target));
+      return;
+    }
+    if (program_) gl.glDeleteProgram(program_);
+  } catch (...) {  // the context goes away anyway
   }
 }
 

@@ -13,6 +13,10 @@ namespace hnbv {
 
 /// GL backend of VisibilityCounter. Builds the face mesh of `snapshot` once (snapshot and
 /// landmarks are not kept), owns one GL context of the render size and uploads the mesh to it.
+/// Its context (with the compiled program) outlives it: a counter destroyed on the thread where
+/// its context is current leaves it to the next counter of the same backend and size built on
+/// that thread (at most two per thread, destroyed with the thread; HNBV_GL_REUSE=0 turns this
+/// off), so a planner rebuilt for every view does not start a context each time.
 ///
 /// Rendering (GLSL 3.30, compatibility context): lattice-unit short vertices, 24-bit depth test
 /// with per-pose near/far planes (RenderOptions; far clamped to the box). Exactness: llvmpipe
@@ -52,6 +56,8 @@ class GLVisibilityCounter : public VisibilityCounter {
   const std::string& renderer() const { return context_->renderer(); }
   /// Faces submitted to GL by the last render (after block culling).
   std::int64_t lastSubmittedFaces() const { return lastSubmittedFaces_; }
+  /// GL contexts that counters destroyed on this thread left for the next ones (0 … 2).
+  static std::size_t cachedContextsOnThisThread();
 
  private:
   /// Renders `pose`; returns the colour buffer (GLContext::readPixels layout) or nullptr when
@@ -66,7 +72,7 @@ class GLVisibilityCounter : public VisibilityCounter {
   /// Lattice units each quad grows by in its plane (the exact fragment test trims it back).
   static constexpr float kMargin = 0.1f;
   unsigned int vertexBuffer_ = 0, vertexArray_ = 0, program_ = 0;
-  int uLatticeToClip_ = -1, uEye_ = -1, uWindowToRay_ = -1;
+  int uLatticeToClip_ = -1, uEye_ = -1, uMargin_ = -1, uLinearStride_ = -1;
   bool exact_ = true;
   bool frontToBack_ = true;
   std::vector<std::pair<float, int>> order_;  // (squared distance, block) of visible blocks

@@ -320,6 +320,65 @@ TEST(RenderErrors, BadArguments) {
   EXPECT_THROW(parseGLBackend("gl2"), std::invalid_argument);
 }
 
+TEST(RenderContextCache, AReusedContextCountsLikeAFreshOne) {
+  // A planner is rebuilt for every view: its counter takes the GL context (and compiled
+  // program) that the previous counter of this thread left. Another snapshot, of other
+  // dimensions (the shader's id strides) and other landmarks, must count exactly as on a
+  // fresh context.
+  const GridSnapshot first = test::houseLikeSnapshot(0.2);
+  const test::CarvedHouse h = test::carvedHouse(0.1);
+  ASSERT_NE(first.dims(), h.snapshot.dims());
+  RenderOptions o;
+  o.width = 80;
+  o.height = 60;
+  const auto poses = test::posesAroundBox(h.snapshot, 30, 7);
+  for (GLBackend b : {GLBackend::OSMesa, GLBackend::EGL}) {
+    std::vector<std::vector<std::int64_t>> ids;
+    std::vector<VisibilityCounts> counts;
+    {
+      const EnvVar fresh("HNBV_GL_REUSE", "0");
+      auto reference = tryGL(b, h.snapshot, h.landmarks, h.intrinsics, o);
+      if (!reference) continue;
+      for (const CameraPose& p : poses) {
+        ids.push_back(reference->visibleUnknownIds(p));
+        counts.push_back(reference->count(p));
+      }
+    }
+    const std::size_t before = GLVisibilityCounter::cachedContextsOnThisThread();
+    {
+      auto earlier = tryGL(b, first, test::houseLandmarks(first), test::testIntrinsics(), o);
+      ASSERT_TRUE(earlier);
+      EXPECT_GT(earlier->count(test::randomPoses(first, 1, 3)[0]).unknownPixels, -1);
+    }
+    EXPECT_EQ(GLVisibilityCounter::cachedContextsOnThisThread(),
+              std::min<std::size_t>(before + 1, 2))
+        << toString(b) << ": the destroyed counter's context should be kept";
+    const std::size_t kept = GLVisibilityCounter::cachedContextsOnThisThread();
+    {
+      auto reused = tryGL(b, h.snapshot, h.landmarks, h.intrinsics, o);
+      ASSERT_TRUE(reused);
+      EXPECT_EQ(GLVisibilityCounter::cachedContextsOnThisThread(), kept - 1)
+          << toString(b) << ": the new counter should take the kept context";
+      std::int64_t seen = 0;
+      for (std::size_t n = 0; n < poses.size(); ++n) {
+        EXPECT_EQ(reused->visibleUnknownIds(poses[n]), ids[n]) << toString(b) << " pose " << n;
+        const VisibilityCounts c = reused->count(poses[n]);
+        EXPECT_EQ(c.unknownVoxels, counts[n].unknownVoxels);
+        EXPECT_EQ(c.unknownPixels, counts[n].unknownPixels);
+        EXPECT_EQ(c.landmarkPixels, counts[n].landmarkPixels);
+        seen += c.unknownVoxels;
+      }
+      EXPECT_GT(seen, 30 * 20) << "the poses should see the house";
+    }
+    // A backend switched off meanwhile: no kept context of it is handed out.
+    ASSERT_GT(GLVisibilityCounter::cachedContextsOnThisThread(), 0u);
+    disableGLBackend(b, "switched off by the test");
+    EXPECT_THROW(GLVisibilityCounter(h.snapshot, h.landmarks, h.intrinsics, o, b),
+                 std::runtime_error);
+    enableGLBackend(b);
+  }
+}
+
 long rssKiB() {
   std::ifstream status("/proc/self/status");
   std::string line;
