@@ -116,6 +116,45 @@ def test_view_picture_has_equal_axes(tmp_path: Path) -> None:
     assert (tmp_path / "v.png").stat().st_size > 1000
 
 
+def test_view_pictures_on_the_reused_figure_equal_fresh_ones(tmp_path: Path) -> None:
+    """render_view_picture draws every view on one figure per process: each picture must be
+    the one a fresh figure gives, pixel for pixel, whatever was drawn before."""
+    from PIL import Image
+
+    snap, _ = _house_like()
+    occupied, unknown = run_plots.grid_points(snap)
+
+    def data(x: float, failed: int) -> dict:
+        camera = np.eye(4)
+        camera[:3, 3] = [x, 0.0, 1.4]
+        return {
+            "occupied": occupied[:: 1 + failed],
+            "unknown": unknown,
+            "resolution": 0.5,
+            "box": (np.asarray(snap.origin), np.asarray(snap.upper_corner)),
+            "capsules": np.array([[[x - 0.5, 0.0, 0.0], [x - 0.5, 0.0, 1.2]]]),
+            "radii": np.array([0.1]),
+            "camera": camera,
+            "intrinsics": (320, 240, 700.0, 700.0, 160.0, 120.0),
+            "failed": [camera] * failed,
+            "title": f"view at x = {x}",
+        }
+
+    views = [data(-8.0, 0), data(-16.0, 2)]  # the second widens the box, draws failed poses
+    fresh = []
+    for n, d in enumerate(views):
+        run_plots._VIEW_FIGURE.clear()  # a new figure for this one
+        run_plots.render_view_picture(d, str(tmp_path / f"fresh{n}.png"))
+        fresh.append(np.asarray(Image.open(tmp_path / f"fresh{n}.png")))
+    assert not np.array_equal(fresh[0], fresh[1])
+    for n, d in enumerate(views + views[::-1]):
+        run_plots.render_view_picture(d, str(tmp_path / f"reused{n}.png"))
+        reused = np.asarray(Image.open(tmp_path / f"reused{n}.png"))
+        expected = fresh[n if n < 2 else 3 - n]
+        assert reused.shape == expected.shape
+        assert np.array_equal(reused, expected), f"picture {n} differs from a fresh figure's"
+
+
 def test_grid_3d_and_scene_have_equal_axes() -> None:
     snap, _ = _house_like()
     fig = viz.plot_grid(snap, mode="3d")

@@ -7,6 +7,7 @@ dependency (plotly). Equal axes: one metre is the same length along x, y and z."
 from __future__ import annotations
 
 import os
+import threading
 from collections.abc import Mapping
 from pathlib import Path
 from typing import Any
@@ -102,15 +103,37 @@ def draw_view(ax: Any, data: dict[str, Any]) -> None:
     ax.set_title(data["title"], fontsize=9)
 
 
+#: The figure that render_view_picture draws every view on in this process (the run's picture
+#: worker draws one per view): a new 3-D figure builds its axes, ticks and panes afresh, which
+#: is about 40 % of a picture's CPU; only the view's artists are replaced. Its lock: one
+#: picture at a time per process.
+_VIEW_FIGURE: list[Any] = []
+_VIEW_FIGURE_LOCK = threading.Lock()
+
+
+def _view_axes() -> tuple[Any, Any]:
+    """The reusable (figure, 3-D axes) of render_view_picture, emptied of the last view's
+    artists (call with _VIEW_FIGURE_LOCK held)."""
+    if not _VIEW_FIGURE:
+        fig = new_figure((6, 5.5), dpi=90)
+        ax = fig.add_subplot(projection="3d")
+        ax.view_init(elev=28, azim=-115)
+        fig.subplots_adjust(left=0.0, right=1.0, bottom=0.02, top=0.95)
+        _VIEW_FIGURE.append((fig, ax))
+        return fig, ax
+    fig, ax = _VIEW_FIGURE[0]
+    for artist in [*ax.collections, *ax.lines, *ax.patches, *ax.texts]:
+        artist.remove()
+    return fig, ax
+
+
 def render_view_picture(data: dict[str, Any], path: str) -> str:
     """Write one view's PNG from view_picture_data() (durably); returns the path."""
-    fig = new_figure((6, 5.5), dpi=90)
-    ax = fig.add_subplot(projection="3d")
-    ax.view_init(elev=28, azim=-115)
-    draw_view(ax, data)
-    fig.subplots_adjust(left=0.0, right=1.0, bottom=0.02, top=0.95)
     Path(path).parent.mkdir(parents=True, exist_ok=True)
-    save_png(fig, path)
+    with _VIEW_FIGURE_LOCK:
+        fig, ax = _view_axes()
+        draw_view(ax, data)
+        save_png(fig, path)
     return str(path)
 
 
