@@ -73,6 +73,15 @@ _log = logging.getLogger(__name__)
 _STATE_CRITERIA = ("unknown_voxels", "unknown_pixels")
 
 
+def longest_first(costs: Sequence[int], count: int) -> list[int] | None:
+    """The order to hand out `count` tasks in: by `costs` (one per task, e.g. the evaluations
+    each start of the last search took) from the largest down, equal costs in task order; None
+    (task order) when there is no cost per task."""
+    if len(costs) != count:
+        return None
+    return sorted(range(count), key=lambda i: -costs[i])
+
+
 class PlanningPool(StartExecutor):
     """NBV starts and landscapes on ``workers`` processes (0 or None: one per core): this one
     and ``workers`` − 1 worker processes (PlanningPool(1) starts none).
@@ -100,6 +109,9 @@ class PlanningPool(StartExecutor):
         self._message: tuple | None = None  # the current problem's message to the workers
         self._busy = threading.Lock()
         self._closed = False
+        #: Evaluations of each start of the last search (index = start): the next search of as
+        #: many starts hands them out longest first (see run_starts).
+        self._start_costs: list[int] = []
         self._start_workers()
 
     # --- lifetime -------------------------------------------------------------------------
@@ -232,9 +244,10 @@ class PlanningPool(StartExecutor):
         planner: NbvPlanner,
         tasks: Sequence[tuple],
         on_result: Callable[[int, Any], None] | None = None,
+        order: Sequence[int] | None = None,
     ) -> list[Any]:
         """Runs every task (a message without its index) on the workers, one in flight per
-        worker; the replies in task order."""
+        worker, handed out in `order` (default: task order); the replies in task order."""
         if self._closed:
             raise RuntimeError("PlanningPool is closed")
         if not self._busy.acquire(blocking=False):
@@ -248,7 +261,7 @@ class PlanningPool(StartExecutor):
                 self._start_workers()
             generation = self._publish(planner)
             try:
-                return self._dispatch(generation, planner, tasks, on_result)
+                return self._dispatch(generation, planner, tasks, on_result, order)
             except BaseException:
                 # Replies of tasks still in flight would confuse the next call: start afresh.
                 self._kill_workers()
@@ -263,11 +276,12 @@ class PlanningPool(StartExecutor):
         planner: NbvPlanner,
         tasks: Sequence[tuple],
         on_result: Callable[[int, Any], None] | None,
+        order: Sequence[int] | None = None,
     ) -> list[Any]:
         """Hands out the tasks one at a time to each worker process and to a thread of this
-        process (on `planner` itself, GIL released), as each becomes free."""
+        process (on `planner` itself, GIL released), as each becomes free, in `order`."""
         results: list[Any] = [None] * len(tasks)
-        todo = collections.deque(range(len(tasks)))
+        todo = collections.deque(range(len(tasks)) if order is None else order)
         lock = threading.Lock()  # todo is shared with the local thread
         inflight: dict[int, int] = {}  # worker index → task index
         local_results: queue.SimpleQueue = queue.SimpleQueue()
@@ -373,9 +387,17 @@ class PlanningPool(StartExecutor):
         starts: Sequence[CameraPose],
         done: Callable[[int, StartOutcome], None] | None,
     ) -> list[StartOutcome]:
-        """Every start on the workers (see :class:`~humanoid_nbv.nbv.StartExecutor`)."""
+        """Every start on the workers (see :class:`~humanoid_nbv.nbv.StartExecutor`).
+
+        The starts are handed out longest first, by the evaluations each start of the last
+        search took (a modeling run's starts keep their index from view to view: the local
+        pattern, the rings), so that the last start to finish is a short one and the
+        processes wait less for each other at the end of the search; the outcomes are in start
+        order whatever the order of work, so the result does not change."""
         tasks = [("start", parameters, np.asarray(s.vector(), dtype=np.float64)) for s in starts]
-        return self._run(planner, tasks, done)
+        outcomes = self._run(planner, tasks, done, longest_first(self._start_costs, len(tasks)))
+        self._start_costs = [int(o.result.evaluations) for o in outcomes]
+        return outcomes
 
     def plan(self, planner: NbvPlanner, current: CameraPose, **kwargs: Any) -> Any:
         """``planner.plan(current)`` with the starts on the workers (same result)."""

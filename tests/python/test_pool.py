@@ -22,7 +22,12 @@ import pytest
 
 hn = pytest.importorskip("humanoid_nbv")
 from humanoid_nbv import grid, nbv, render, scene, sensor  # noqa: E402
-from humanoid_nbv.pool import PlanningPool, WorkerError, resolve_workers  # noqa: E402
+from humanoid_nbv.pool import (  # noqa: E402
+    PlanningPool,
+    WorkerError,
+    longest_first,
+    resolve_workers,
+)
 from humanoid_nbv.sweeps import sweep_schedule, task_key  # noqa: E402
 
 REPO = Path(__file__).resolve().parents[2]
@@ -95,6 +100,21 @@ def test_same_best_pose_for_1_and_2_workers(problem, pool3):
     assert not np.array_equal(after.best.vector(), reference.best.vector()) or (
         after.breakdown.f_e > reference.breakdown.f_e
     )
+
+
+def test_longest_start_first_same_result(problem):
+    assert longest_first([5, 9, 5, 12], 4) == [3, 1, 0, 2]
+    assert longest_first([5, 9], 3) is None  # another search: task order
+    assert longest_first([], 0) == []
+    planner, pose = problem
+    reference = planner.plan(pose)
+    with PlanningPool(2) as pool:
+        first = pool.plan(planner, pose)  # in start order
+        assert pool._start_costs == [s.evaluations for s in first.starts]
+        assert longest_first(pool._start_costs, len(first.starts)) != list(range(len(STARTS) + 1))
+        second = pool.plan(planner, pose)  # longest first: the same search
+    _same_search(first, reference)
+    _same_search(second, reference)
 
 
 def test_progress_once_per_start(problem, pool3):
