@@ -387,7 +387,17 @@ void GLVisibilityCounter::tally(const std::uint32_t* pixels) {
   tally_.begin();
   if (!pixels) return;
   const std::size_t n = static_cast<std::size_t>(intrinsics_.width) * intrinsics_.height;
-  for (std::size_t i = 0; i < n; ++i) tally_.add(pixels[i]);
+  // Runs of equal ids (a face covers neighbouring pixels, the background is 0): one stamp
+  // check per run; the same counts as add() per pixel.
+  std::uint32_t id = n > 0 ? pixels[0] : 0u;
+  std::size_t start = 0;
+  for (std::size_t i = 1; i < n; ++i) {
+    if (pixels[i] == id) continue;
+    tally_.addRun(id, static_cast<std::int64_t>(i - start));
+    id = pixels[i];
+    start = i;
+  }
+  tally_.addRun(id, static_cast<std::int64_t>(n - start));
 }
 
 VisibilityCounts GLVisibilityCounter::count(const CameraPose& pose) {

@@ -151,6 +151,20 @@ class IdTally {
       seen_.push_back(id);
     }
   }
+  /// add(id) `n` times (a run of equal pixels: one stamp check).
+  void addRun(std::uint32_t id, std::int64_t n) {
+    if (id == 0 || n <= 0) return;
+    if (id <= landmarkIdCount_) {
+      landmarkIdPixels_[id] += static_cast<std::int32_t>(n);
+      return;
+    }
+    if (id >= stamps_.size()) return;  // cannot happen with a consistent renderer; ignore
+    unknownPixels_ += n;
+    if (stamps_[id] != generation_) {
+      stamps_[id] = generation_;
+      seen_.push_back(id);
+    }
+  }
   /// Ends the view.
   VisibilityCounts result() const;
   /// Distinct unknown ids of the view, sorted.

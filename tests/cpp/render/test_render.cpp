@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cstdlib>
 #include <fstream>
+#include <random>
 #include <set>
 #include <string>
 
@@ -376,6 +377,40 @@ TEST(RenderContextCache, AReusedContextCountsLikeAFreshOne) {
     EXPECT_THROW(GLVisibilityCounter(h.snapshot, h.landmarks, h.intrinsics, o, b),
                  std::runtime_error);
     enableGLBackend(b);
+  }
+}
+
+TEST(RenderIds, TallyOfRunsEqualsPixelByPixel) {
+  // The GL counter tallies runs of equal ids (IdTally::addRun): the same counts as add() per
+  // pixel, for landmark, unknown, zero and out-of-range ids.
+  const GridSnapshot s = test::houseLikeSnapshot(0.2);
+  const VoxelIds ids(s, test::houseLandmarks(s));
+  ASSERT_GT(ids.landmarkIdCount(), 0u);
+  std::mt19937 rng(7);
+  std::vector<std::uint32_t> pixels;
+  const std::uint32_t some[] = {
+      0u, 1u, ids.landmarkIdCount(), ids.unknownIdBase(), ids.idCount() - 1, ids.idCount() + 5};
+  while (pixels.size() < 5000) {
+    const std::uint32_t id = rng() % 3 == 0 ? some[rng() % 6] : rng() % ids.idCount();
+    pixels.insert(pixels.end(), 1 + rng() % 12, id);
+  }
+  IdTally single(&ids), runs(&ids);
+  for (int view = 0; view < 2; ++view) {  // a second view: the stamps' generation advances
+    single.begin();
+    runs.begin();
+    for (std::uint32_t id : pixels) single.add(id);
+    for (std::size_t i = 0, j; i < pixels.size(); i = j) {
+      for (j = i; j < pixels.size() && pixels[j] == pixels[i]; ++j) {
+      }
+      runs.addRun(pixels[i], static_cast<std::int64_t>(j - i));
+    }
+    const VisibilityCounts a = single.result(), b = runs.result();
+    EXPECT_GT(a.unknownVoxels, 100);
+    EXPECT_EQ(a.unknownVoxels, b.unknownVoxels);
+    EXPECT_EQ(a.unknownPixels, b.unknownPixels);
+    EXPECT_EQ(a.landmarkPixels, b.landmarkPixels);
+    EXPECT_EQ(single.visibleUnknownIds(), runs.visibleUnknownIds());
+    std::reverse(pixels.begin(), pixels.end());
   }
 }
 
