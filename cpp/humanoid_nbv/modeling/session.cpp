@@ -364,7 +364,12 @@ ViewRecord ModelingSession::step(const ModelingCallback& callback) {
     sensedPose = beginRegistrationView(registration_, state_.registration, v, rec.achieved, seeds,
                                        rec.registration);
   }
-  PointCloud cloud = sensor_->capture(sensedPose, viewSeed(options_.seed, v, 0));
+  // sensor_->capture(sensedPose, seed) with its ray cast on two threads (RayCaster::render: the
+  // same image as on one): the NBV workers are idle while the robot senses (issue 20).
+  PointCloud cloud =
+      toPointCloud(toDisparity(sensor_->rayCaster().render(sensedPose, camera_.intrinsics, 2),
+                               camera_, viewSeed(options_.seed, v, 0)),
+                   sensedPose, camera_, &scene_.object);
   rec.points = cloud.size();
   CameraPose mapPose = rec.achieved;
   PointCloud trueCloud;  // the capture in the true world frame (registering only)

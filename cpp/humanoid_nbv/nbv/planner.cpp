@@ -1,5 +1,6 @@
 #include "humanoid_nbv/nbv/planner.h"
 
+#include <future>
 #include <stdexcept>
 
 #include "humanoid_nbv/core/check.h"
@@ -55,9 +56,19 @@ NbvPlanner::NbvPlanner(GridSnapshot snapshot, std::vector<Landmark> landmarks,
   parameters_.validate();
   render_.validate();
   sensorIntrinsics_.validate();
-  field_ = std::make_shared<const DistanceField>(snapshot_);
-  counter_ = makePlanningCounter(backend_, snapshot_, landmarks, sensorIntrinsics_, render_,
-                                 parameters_.criterion, &backendFallback_);
+  // The distance field on a second thread while this one builds the counter (face mesh, GL
+  // upload): both only read the snapshot, and a planner is built for every view on the
+  // critical path of the modeling loop (issue 20). Its exceptions come out of get().
+  std::future<std::shared_ptr<const DistanceField>> field = std::async(
+      std::launch::async, [this] { return std::make_shared<const DistanceField>(snapshot_); });
+  try {
+    counter_ = makePlanningCounter(backend_, snapshot_, landmarks, sensorIntrinsics_, render_,
+                                   parameters_.criterion, &backendFallback_);
+  } catch (...) {
+    field.wait();  // it reads snapshot_: done before the members go
+    throw;
+  }
+  field_ = field.get();
   const std::string name = counter_->backendName();  // "<inner>+<metric>/<engine>" when wrapped
   backendUsed_ = name.substr(0, name.find('+'));
   f_ = std::make_unique<EvaluationFunction>(*counter_, *field_, std::move(landmarks),
