@@ -9,6 +9,11 @@ preset on the house), one NBV worker, no pictures; the view budget is --views.
     .venv/bin/python benchmarks/registration.py [--scenes house sculpture] [--seeds 1 2 3]
         [--views 15] [--sweep-scene sculpture] [--sweep-lambda 0 10 100 1000]
         [--sweep-nlm 1 3 10] [--processes 1] [--out benchmarks/results/registration.json]
+        [--set landmarks='"features"' ...]
+
+(--set landmarks='"features"' runs the registering configurations on the feature path: textured
+stereo renders, ORB, triangulation, descriptor matching; --sweep-lambda and --sweep-nlm with no
+values skip the sweep.)
 
 Writes the per-run outcomes and the tables to --out (durably) and prints the tables (markdown).
 Keep --processes ≤ 2 on a shared machine.
@@ -21,6 +26,7 @@ import concurrent.futures as cf
 import datetime
 import json
 import os
+import resource
 import statistics
 import tempfile
 import time
@@ -51,9 +57,12 @@ def run_one(scene: str, seed: int, views: int, reg: dict, nbv: dict) -> dict:
     sections["registration"] = dict(reg)
     config = modeling.RunConfig(scene=scene, seed=seed, pictures=False, **sections)
     t0 = time.perf_counter()
+    r0 = resource.getrusage(resource.RUSAGE_SELF)
     with tempfile.TemporaryDirectory() as tmp:
         log = modeling.run_modeling(config, tmp, progress=False).log
         seconds = time.perf_counter() - t0
+        r1 = resource.getrusage(resource.RUSAGE_SELF)
+        cpu = (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime)
         quality = _quality(config, Path(tmp), log)
     views_log = log["views"]
     last = views_log[-1]
@@ -68,6 +77,7 @@ def run_one(scene: str, seed: int, views: int, reg: dict, nbv: dict) -> dict:
         "surface_covered": last["surface_covered"],
         "occupied_voxels": last["occupied_voxels"],
         "seconds": round(seconds, 1),
+        "cpu_seconds": round(cpu, 1),  # this process (the run is single-threaded here)
     }
     out.update(quality)
     recs = [v["registration"] for v in views_log if v["registration"] is not None]
@@ -82,6 +92,13 @@ def run_one(scene: str, seed: int, views: int, reg: dict, nbv: dict) -> dict:
         out["mean_matches"] = statistics.fmean(r["matches"] for r in attempted) if attempted else 0
         out["mean_inliers"] = statistics.fmean(r["inliers"] for r in attempted) if attempted else 0
         out["false_inliers"] = sum(r["false_inliers"] for r in attempted)
+        # The feature path's counts (0 with synthetic landmarks) and the registration stage's
+        # own wall time per view (timings.views[].registration).
+        for key in ("keypoints", "stereo_features", "map_features", "false_matches"):
+            out[f"mean_{key}"] = statistics.fmean(r[key] for r in attempted) if attempted else 0
+        out["registration_seconds_per_view"] = statistics.fmean(
+            t["registration"] for t in log["timings"]["views"]
+        )
         out["landmarks_visible_mean"] = statistics.fmean(v["landmarks_visible"] for v in views_log)
     else:
         out.update(attempted=0, failed=0, failure_share=None, final_position_error=0.0)
@@ -144,6 +161,12 @@ def table(rows: list[dict], group: tuple[str, ...]) -> list[dict]:
             "failure_share",
             "mean_matches",
             "mean_inliers",
+            "mean_keypoints",
+            "mean_stereo_features",
+            "mean_map_features",
+            "mean_false_matches",
+            "registration_seconds_per_view",
+            "cpu_seconds",
             "landmarks_visible_mean",
         ):
             v = _mean(part, key)
@@ -152,6 +175,7 @@ def table(rows: list[dict], group: tuple[str, ...]) -> list[dict]:
             sum(r["failed"] for r in part),
             sum(r["attempted"] for r in part),
         ]
+        t["false_inliers"] = sum(r.get("false_inliers", 0) for r in part)
         out.append(t)
     return out
 
@@ -235,7 +259,10 @@ def main() -> None:
         "final_position_error",
         "max_position_error",
         "failed_of_attempted",
+        "mean_matches",
         "mean_inliers",
+        "false_inliers",
+        "registration_seconds_per_view",
     ]
     print(markdown(result["table"], cols))
     print()

@@ -68,6 +68,47 @@ if(NOT HNBV_HAVE_OSMESA AND NOT HNBV_WITH_EGL)
                       "'libosmesa6-dev' (OSMesa) or 'libegl-dev' (EGL, with -DHNBV_WITH_EGL=ON)")
 endif()
 
+# OpenCV's feature detectors (issue 17, the registration stage's real-image path: ORB / SIFT
+# from features2d on images from imgproc / core). Debian's per-module packages
+# (libopencv-core-dev, libopencv-imgproc-dev, libopencv-features2d-dev, Debian 12 and 13) ship
+# headers and libraries but no CMake config or pkg-config file (those come with the much larger
+# libopencv-dev): its CMake config is used where it is installed, else the three libraries are
+# found directly.
+find_package(OpenCV 4 CONFIG QUIET COMPONENTS core imgproc features2d)
+if(OpenCV_FOUND)
+  add_library(hnbv::dep::opencv INTERFACE IMPORTED GLOBAL)
+  target_link_libraries(hnbv::dep::opencv INTERFACE opencv_core opencv_imgproc opencv_features2d)
+  message(STATUS "humanoid_nbv: OpenCV ${OpenCV_VERSION} (CMake config)")
+else()
+  find_path(HNBV_OPENCV_INCLUDE_DIR opencv2/features2d.hpp PATH_SUFFIXES opencv4)
+  set(_hnbv_opencv_libs)
+  set(_hnbv_opencv_missing)
+  foreach(_module core imgproc features2d)
+    find_library(HNBV_OPENCV_${_module}_LIBRARY opencv_${_module})
+    if(HNBV_OPENCV_${_module}_LIBRARY)
+      list(APPEND _hnbv_opencv_libs ${HNBV_OPENCV_${_module}_LIBRARY})
+    else()
+      list(APPEND _hnbv_opencv_missing "libopencv-${_module}-dev")
+    endif()
+  endforeach()
+  if(NOT HNBV_OPENCV_INCLUDE_DIR)
+    list(APPEND _hnbv_opencv_missing "libopencv-features2d-dev (opencv2/features2d.hpp)")
+  endif()
+  if(_hnbv_opencv_missing)
+    list(REMOVE_DUPLICATES _hnbv_opencv_missing)
+    list(JOIN _hnbv_opencv_missing ", " _hnbv_opencv_missing)
+    message(FATAL_ERROR "humanoid_nbv needs OpenCV's core, imgproc and features2d modules (the "
+                        "registration stage's feature path), which were not found: install the "
+                        "Debian packages libopencv-core-dev libopencv-imgproc-dev "
+                        "libopencv-features2d-dev (missing: ${_hnbv_opencv_missing}; or run "
+                        "scripts/setup.sh)")
+  endif()
+  add_library(hnbv::dep::opencv INTERFACE IMPORTED GLOBAL)
+  target_include_directories(hnbv::dep::opencv INTERFACE ${HNBV_OPENCV_INCLUDE_DIR})
+  target_link_libraries(hnbv::dep::opencv INTERFACE ${_hnbv_opencv_libs})
+  message(STATUS "humanoid_nbv: OpenCV (core, imgproc, features2d) in ${HNBV_OPENCV_INCLUDE_DIR}")
+endif()
+
 if(HNBV_BUILD_TESTS)
   find_package(GTest CONFIG QUIET)
   if(NOT GTest_FOUND)

@@ -17,6 +17,7 @@ debian_packages=(
   libeigen3-dev pybind11-dev libnlopt-dev libnlopt-cxx-dev liboctomap-dev
   coinor-libipopt-dev liburdfdom-dev liburdfdom-headers-dev libassimp-dev
   libgl-dev libegl-dev libegl-mesa0 libgles-dev libgtest-dev libgmock-dev
+  libopencv-core-dev libopencv-imgproc-dev libopencv-features2d-dev
   clang-format
 )
 # OSMesa is gone from Mesa 25.1 on: take it where the distribution still has it, else the

@@ -128,6 +128,8 @@ void bind_modeling(py::module_ m) {
       .def_readonly("snapshot", &StageTimes::snapshot, "snapshot, distance field and counter")
       .def_readonly("nbv", &StageTimes::nbv)
       .def_readonly("posture", &StageTimes::posture)
+      .def_readonly("registration", &StageTimes::registration,
+                    "drift, landmark measurements, RANSAC, tracks, model quality (0 when off)")
       .def_readonly("total", &StageTimes::total);
 
   py::class_<ViewRecord>(m, "ViewRecord", "Everything logged about one view.")

@@ -117,6 +117,38 @@ void bind_registration(py::module_ m) {
       .def_readonly("true_normal", &LandmarkTrack::trueNormal, "(3,) unit, true world frame")
       .def_readonly("min_pixels", &LandmarkTrack::minPixels, "pmin_i");
 
+  py::class_<FeatureLandmark>(m, "FeatureLandmark",
+                              "A feature kept at a landmark (the feature path): its map point, "
+                              "true point (simulation) and descriptor "
+                              "(registration/view_registration.h).")
+      .def(py::init([](int track, const ArrayLike& mapPoint, const ArrayLike& truePoint,
+                       const py::bytes& descriptor) {
+             FeatureLandmark f;
+             f.track = track;
+             f.mapPoint = toFixed<3, 1>(mapPoint, "map_point");
+             f.truePoint = toFixed<3, 1>(truePoint, "true_point");
+             const std::string bytes = descriptor;
+             requireArg(f.mapPoint.allFinite() && f.truePoint.allFinite(),
+                        "feature landmark points must be finite");
+             requireArg(track >= 0, "feature landmark track must be ≥ 0, got ", track);
+             requireArg(bytes.size() == 32 || bytes.size() == 128,
+                        "feature landmark descriptor must be 32 (ORB) or 128 (SIFT) bytes, got ",
+                        bytes.size());
+             f.descriptor.assign(bytes.begin(), bytes.end());
+             return f;
+           }),
+           py::arg("track"), py::arg("map_point"), py::arg("true_point"), py::arg("descriptor"))
+      .def_readonly("track", &FeatureLandmark::track, "index of its landmark's track")
+      .def_readonly("map_point", &FeatureLandmark::mapPoint, "(3,) map frame, m")
+      .def_readonly("true_point", &FeatureLandmark::truePoint, "(3,) true world frame, m")
+      .def_property_readonly(
+          "descriptor",
+          [](const FeatureLandmark& f) {
+            return py::bytes(reinterpret_cast<const char*>(f.descriptor.data()),
+                             f.descriptor.size());
+          },
+          "32 (ORB) or 128 (SIFT) bytes");
+
   py::class_<RegistrationState>(m, "RegistrationState",
                                 "What the registration stage carries between views.")
       .def(py::init<>())
@@ -128,7 +160,9 @@ void bind_registration(py::module_ m) {
           "(4, 4) E: true world → map (registration/odometry.h)")
       .def_readwrite("last_believed", &RegistrationState::lastBelieved,
                      "the last view's believed (or registered) camera pose; None before view 0")
-      .def_readwrite("tracks", &RegistrationState::tracks, "LandmarkTrack per landmark");
+      .def_readwrite("tracks", &RegistrationState::tracks, "LandmarkTrack per landmark")
+      .def_readwrite("features", &RegistrationState::features,
+                     "FeatureLandmark list (the feature path; empty otherwise)");
 
   py::class_<RegistrationRecord>(m, "RegistrationRecord",
                                  "One view's drift and registration (the run log's "
@@ -146,6 +180,12 @@ void bind_registration(py::module_ m) {
       .def_readonly("success", &RegistrationRecord::success)
       .def_readonly("reason", &RegistrationRecord::reason)
       .def_readonly("candidates", &RegistrationRecord::candidates, "landmark tracks before it")
+      .def_readonly("keypoints", &RegistrationRecord::keypoints,
+                    "feature path: features detected in the left image")
+      .def_readonly("stereo_features", &RegistrationRecord::stereoFeatures,
+                    "feature path: features matched left/right and triangulated")
+      .def_readonly("map_features", &RegistrationRecord::mapFeatures,
+                    "feature path: features kept at the map's landmarks before this view")
       .def_readonly("matches", &RegistrationRecord::matches)
       .def_readonly("false_matches", &RegistrationRecord::falseMatches)
       .def_readonly("inliers", &RegistrationRecord::inliers)

@@ -40,6 +40,7 @@ from typing import Any
 import numpy as np
 
 from ._durable import write_text_durably
+from .records import SCHEMA_VERSION
 
 #: Version of the checkpoint layout (state.json's "manifest"."version"). 2: the log stored as
 #: one file per view under log/ (version 1, a manifest over an embedded log, never shipped).
@@ -208,6 +209,17 @@ def read_checkpoint(
         raise CheckpointError(
             f"{what}: checkpoint format version {m.get('version')!r} is not supported (this "
             f"humanoid_nbv reads version {MANIFEST_VERSION}); start afresh without --resume"
+        )
+    header = saved.get("log_header")
+    written = header.get("schema_version") if isinstance(header, dict) else None
+    if written != SCHEMA_VERSION:
+        # Before the configuration check: an older version's configuration differs anyway (a
+        # section or key added since), and "another configuration" would send the user looking
+        # for an option they never changed.
+        raise CheckpointError(
+            f"{what} was written by another humanoid_nbv version (run log schema {written!r}; "
+            f"this one writes and resumes schema {SCHEMA_VERSION}): it cannot be resumed, start "
+            "afresh without --resume (or with another --out)"
         )
     if m.get("config_sha256") != config_key or saved.get("config_key") != config_key:
         raise CheckpointError(

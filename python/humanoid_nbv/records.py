@@ -19,7 +19,9 @@ SCHEMA = "humanoid_nbv.run_log"
 #: 2: posture attempts carry posture_status (issue 14); version-1 logs lack it.
 #: 3: the config's "registration" section and each view's "registration" record (issue 17:
 #: odometry drift and landmark registration; null when both are off); version-2 logs lack them.
-SCHEMA_VERSION = 3
+#: 4: the registration record's feature counts (keypoints, stereo_features, map_features) and
+#: the registration stage's own timing (timings.views[].registration; issue 17, session 6).
+SCHEMA_VERSION = 4
 
 #: How "observable" is defined (copied into every run log).
 OBSERVABLE_DEFINITION = (
@@ -78,6 +80,9 @@ def registration_dict(g) -> dict[str, Any] | None:
         "success": bool(g.success),
         "reason": g.reason,
         "candidates": int(g.candidates),
+        "keypoints": int(g.keypoints),
+        "stereo_features": int(g.stereo_features),
+        "map_features": int(g.map_features),
         "matches": int(g.matches),
         "false_matches": int(g.false_matches),
         "inliers": int(g.inliers),
@@ -136,6 +141,7 @@ def timing_dict(r: ViewRecord) -> dict[str, Any]:
         "snapshot": s.snapshot,
         "nbv": s.nbv,
         "posture": s.posture,
+        "registration": s.registration,
         "loop_total": s.total,
         "attempts": [{"nbv": a.nbv_seconds, "posture": a.posture_seconds} for a in r.attempts],
     }
@@ -184,11 +190,20 @@ def registration_state_dict(g) -> dict[str, Any]:
             }
             for t in g.tracks
         ],
+        "features": [
+            {
+                "track": int(f.track),
+                "map_point": [float(x) for x in f.map_point],
+                "true_point": [float(x) for x in f.true_point],
+                "descriptor": f.descriptor.hex(),
+            }
+            for f in g.features
+        ],
     }
 
 
 def registration_state_from_dict(d: Mapping[str, Any] | None):
-    from ._core.registration import LandmarkTrack, RegistrationState
+    from ._core.registration import FeatureLandmark, LandmarkTrack, RegistrationState
 
     g = RegistrationState()
     if d is None:  # a state written before issue 17, or without its stage
@@ -198,6 +213,10 @@ def registration_state_from_dict(d: Mapping[str, Any] | None):
     g.tracks = [
         LandmarkTrack(t["id"], t["map_point"], t["true_point"], t["true_normal"], t["min_pixels"])
         for t in d["tracks"]
+    ]
+    g.features = [
+        FeatureLandmark(f["track"], f["map_point"], f["true_point"], bytes.fromhex(f["descriptor"]))
+        for f in d.get("features", [])
     ]
     return g
 

@@ -25,7 +25,7 @@ OUTCOME_COLUMNS = (
 
 #: The sections of a RunConfig that a sweep's `options` may set (the "nbv" section comes from
 #: the parameter set, the scene and the seed from the sweep's axes).
-OPTION_SECTIONS = ("modeling", "posture", "observable", "camera", "obstacles")
+OPTION_SECTIONS = ("modeling", "posture", "observable", "camera", "registration", "obstacles")
 
 
 #: Serializes run_task within a process (see its docstring).
@@ -55,6 +55,7 @@ def task_config(
         posture=dict(sections.get("posture", {})),
         observable=dict(sections.get("observable", {})),
         camera=dict(sections.get("camera", {})),
+        registration=dict(sections.get("registration", {})),
         obstacles=[dict(o) for o in sections.get("obstacles", [])],
         pictures=False,
     )
@@ -77,7 +78,8 @@ def run_task(
         seed: RunConfig.seed (sensor noise, landmark choice).
         options: the config's other sections by name, each merged over the modeling stage's
             defaults: "modeling" (ModelingOptions: max_views, coverage_target, render_width, ...),
-            "posture", "observable", "camera" (dicts) and "obstacles" (a list of boxes).
+            "posture", "observable", "camera", "registration" (dicts) and "obstacles" (a list
+            of boxes).
 
     Returns:
         OUTCOME_COLUMNS from the run log: ``views`` (views sensed), ``views_to_coverage`` (the

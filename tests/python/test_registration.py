@@ -87,7 +87,7 @@ def test_ransac_rejects_false_matches() -> None:
 def test_drift_run_logs_true_believed_corrected(drift_run) -> None:
     jsonschema = pytest.importorskip("jsonschema")
     log = drift_run.log
-    assert log["schema_version"] == 3
+    assert log["schema_version"] == 4
     schema = json.loads((REPO / "docs" / "run_log.schema.json").read_text(encoding="utf-8"))
     errors = [e.message for e in jsonschema.Draft202012Validator(schema).iter_errors(log)]
     assert not errors, errors
@@ -130,3 +130,107 @@ def test_default_run_has_no_registration_records(tmp_path) -> None:
     config_off.modeling["max_views"] = 1
     log = modeling.run_modeling(config_off, tmp_path, progress=False).log
     assert [v["registration"] for v in log["views"]] == [None]
+
+
+FEATURES = {"register_views": True, "landmarks": "features", "drift": True}
+
+
+def _feature_config() -> modeling.RunConfig:
+    c = _config(FEATURES)
+    c.camera = {}  # the 320×240 sensor: enough pixels for the features
+    return c
+
+
+@pytest.fixture(scope="module")
+def feature_run(tmp_path_factory):
+    out = tmp_path_factory.mktemp("features")
+    try:
+        return modeling.run_modeling(_feature_config(), out, progress=False)
+    except RuntimeError as e:  # no GL context on this machine
+        pytest.skip(f"the feature path needs GL: {e}")
+
+
+def test_feature_options_are_checked() -> None:
+    o = registration.RegistrationOptions()
+    assert o.landmarks == "synthetic" and o.feature_detector == "orb"
+    assert registration.RegistrationOptions(landmarks="FEATURES").landmarks == "features"
+    with pytest.raises(
+        ValueError, match=r"registration\.landmarks 'orb' \(choose synthetic, features\)"
+    ):
+        registration.RegistrationOptions(landmarks="orb")
+    with pytest.raises(ValueError, match=r"registration\.feature_detector 'surf'"):
+        registration.RegistrationOptions(feature_detector="surf")
+    with pytest.raises(ValueError, match=r"registration\.max_features must be in \[1, 100000\]"):
+        registration.RegistrationOptions(max_features=0)
+    with pytest.raises(ValueError, match=r"registration\.texture_cell"):
+        _config({"texture_cell": -1.0}).options("registration")
+
+
+def test_sweep_tasks_set_registration_keys() -> None:
+    from humanoid_nbv import run_tasks
+
+    assert "registration" in run_tasks.OPTION_SECTIONS
+    c = run_tasks.task_config({}, "small", 1, {"registration": {"drift": True, "min_inliers": 4}})
+    assert c.registration == {"drift": True, "min_inliers": 4}
+    assert c.options("registration").min_inliers == 4
+    with pytest.raises(ValueError, match=r"registration\.min_inliers"):
+        run_tasks.task_config({}, "small", 1, {"registration": {"min_inliers": 1}}).options(
+            "registration"
+        )
+
+
+def test_feature_run_logs_features_and_resumes_bit_for_bit(feature_run, tmp_path) -> None:
+    jsonschema = pytest.importorskip("jsonschema")
+    log = feature_run.log
+    schema = json.loads((REPO / "docs" / "run_log.schema.json").read_text(encoding="utf-8"))
+    errors = [e.message for e in jsonschema.Draft202012Validator(schema).iter_errors(log)]
+    assert not errors, errors
+    records = [v["registration"] for v in log["views"]]
+    assert all(r["keypoints"] > 0 and r["stereo_features"] > 0 for r in records)
+    assert all(r["map_features"] > 0 for r in records[1:])
+    assert all(t["registration"] > 0 for t in log["timings"]["views"])
+
+    class Stop(Exception):
+        pass
+
+    def stop(view):
+        raise Stop
+
+    with pytest.raises(Stop):
+        modeling.run_modeling(_feature_config(), tmp_path, progress=False, after_view=stop)
+    state = json.loads((tmp_path / "checkpoint" / "state.json").read_text(encoding="utf-8"))
+    features = state["state"]["registration"]["features"]
+    assert features and len(bytes.fromhex(features[0]["descriptor"])) == 32
+    resumed = modeling.run_modeling(_feature_config(), tmp_path, resume=True, progress=False)
+    assert json.dumps(modeling.strip_timings(resumed.log)) == json.dumps(
+        modeling.strip_timings(log)
+    )
+
+
+def test_checkpoint_of_another_schema_is_refused_clearly(tmp_path) -> None:
+    from humanoid_nbv.checkpoint import CheckpointError
+
+    c = _config()
+    c.modeling["max_views"] = 2
+
+    class Stop(Exception):
+        pass
+
+    def stop(view):
+        raise Stop
+
+    with pytest.raises(Stop):
+        modeling.run_modeling(c, tmp_path, progress=False, after_view=stop)
+    path = tmp_path / "checkpoint" / "state.json"
+    saved = json.loads(path.read_text(encoding="utf-8"))
+    # What a checkpoint of the previous version looks like: run log schema 2, no registration
+    # section in its configuration (so its configuration key differs too).
+    saved["log_header"]["schema_version"] = 2
+    del saved["log_header"]["config"]["registration"]
+    path.write_text(json.dumps(saved), encoding="utf-8")
+    with pytest.raises(
+        CheckpointError, match=r"another humanoid_nbv version \(run log schema 2; this one"
+    ) as e:
+        modeling.run_modeling(c, tmp_path, resume=True, progress=False)
+    assert "start afresh without --resume" in str(e.value)
+    assert "another configuration" not in str(e.value)

@@ -16,6 +16,7 @@
 #include "humanoid_nbv/nbv/evaluation.h"
 #include "humanoid_nbv/nbv/planner.h"
 #include "humanoid_nbv/registration/model_quality.h"
+#include "humanoid_nbv/render/textured_stereo.h"
 #include "humanoid_nbv/render/visibility_counter.h"
 
 namespace hnbv {
@@ -364,12 +365,17 @@ ViewRecord ModelingSession::step(const ModelingCallback& callback) {
     sensedPose = beginRegistrationView(registration_, state_.registration, v, rec.achieved, seeds,
                                        rec.registration);
   }
+  double registrationSeconds = secondsSince(t0);  // the registration stage's own time
+  const auto tCapture = Clock::now();
   PointCloud cloud = sensor_->capture(sensedPose, viewSeed(options_.seed, v, 0));
   rec.points = cloud.size();
+  rec.seconds.sense = secondsSince(tCapture);
   CameraPose mapPose = rec.achieved;
   PointCloud trueCloud;  // the capture in the true world frame (registering only)
   Eigen::Isometry3d mapFromTrue = Eigen::Isometry3d::Identity();
+  StereoFeatures features;  // the feature path's, at the true pose
   if (registering) {
+    t0 = Clock::now();
     DetectionModel model;
     model.camera = camera_;
     model.renderIntrinsics = renderOptions().renderIntrinsics(camera_.intrinsics);
@@ -379,13 +385,20 @@ ViewRecord ModelingSession::step(const ModelingCallback& callback) {
     model.disparitySigma = registration_.disparitySigma;
     model.pixelSigma = registration_.pixelSigma;
     model.falseMatchFraction = registration_.falseMatchFraction;
-    mapPose = registerView(registration_, state_.registration, v, sensedPose, rec.achieved,
-                           sensor_->rayCaster(), model, seeds, rec.registration);
+    if (registration_.usesFeatures()) {
+      features = viewFeatures(sensedPose);
+      mapPose =
+          registerViewFeatures(registration_, state_.registration, v, sensedPose, rec.achieved,
+                               features, grid_.resolution(), seeds, rec.registration);
+    } else {
+      mapPose = registerView(registration_, state_.registration, v, sensedPose, rec.achieved,
+                             sensor_->rayCaster(), model, seeds, rec.registration);
+    }
     mapFromTrue = mapPose.isometry() * sensedPose.isometry().inverse();
     trueCloud = std::move(cloud);
     cloud = transformCloud(trueCloud, mapFromTrue);
+    registrationSeconds += secondsSince(t0);
   }
-  rec.seconds.sense = secondsSince(t0);
 
   // Landmarks seen again: earlier landmarks whose voxel holds an object point of this view.
   rec.landmarksVisible = landmarksHit(grid_, cloud, state_.landmarks);
@@ -416,15 +429,21 @@ ViewRecord ModelingSession::step(const ModelingCallback& callback) {
   const std::vector<Landmark> picked = pickLandmarks(
       grid_, cloud, mapPose, renderOptions().renderIntrinsics(camera_.intrinsics), request);
   state_.landmarks.insert(state_.landmarks.end(), picked.begin(), picked.end());
-  if (registering) {
-    const std::vector<LandmarkTrack> tracks =
-        trackLandmarks(grid_, cloud, trueCloud, picked, mapFromTrue);
-    state_.registration.tracks.insert(state_.registration.tracks.end(), tracks.begin(),
-                                      tracks.end());
-  }
   rec.landmarksPicked = static_cast<int>(picked.size());
   rec.landmarksTotal = static_cast<int>(state_.landmarks.size());
   rec.seconds.landmarks = secondsSince(t0);
+  if (registering) {
+    t0 = Clock::now();
+    const std::vector<LandmarkTrack> tracks =
+        trackLandmarks(grid_, cloud, trueCloud, picked, mapFromTrue);
+    const std::size_t firstTrack = state_.registration.tracks.size();
+    state_.registration.tracks.insert(state_.registration.tracks.end(), tracks.begin(),
+                                      tracks.end());
+    if (registration_.usesFeatures())
+      keepLandmarkFeatures(registration_, state_.registration, firstTrack, features, mapPose,
+                           sensedPose);
+    registrationSeconds += secondsSince(t0);
+  }
 
   // Snapshot and coverage.
   report("snapshot");
@@ -445,11 +464,14 @@ ViewRecord ModelingSession::step(const ModelingCallback& callback) {
     rec.coverageObservable = rec.coverageAll;
   }
   if (registering) {
+    const auto tQuality = Clock::now();
     const ModelQuality quality = modelQuality(*truth_, snapshot);
     rec.registration.surfaceOccupied = quality.surfaceOccupied;
     rec.registration.occupiedOffSurface = quality.occupiedOffSurface;
     rec.registration.occupiedFarFromSurface = quality.occupiedFarFromSurface;
+    registrationSeconds += secondsSince(tQuality);
   }
+  rec.seconds.registration = registrationSeconds;
 
   state_.nextView = v + 1;
   auto finish = [&](StopReason reason) {
@@ -602,6 +624,26 @@ ViewRecord ModelingSession::step(const ModelingCallback& callback) {
 void ModelingSession::setStartExecutor(std::shared_ptr<StartExecutor> executor) {
   const UseGuard::Exclusive busy(use_);
   executor_ = std::move(executor);
+}
+
+StereoFeatures ModelingSession::viewFeatures(const CameraPose& truePose) const {
+  // The GL backend of the visibility counter when modeling.backend names one, else the default
+  // (HNBV_GL, or the first that starts): the feature path needs GL even with backend "raycast".
+  const GLBackend backend = options_.backend == "osmesa" || options_.backend == "egl"
+                                ? parseGLBackend(options_.backend)
+                                : defaultGLBackend();
+  SurfaceTexture texture;
+  texture.seed = std::uint64_t(registration_.textureSeed);
+  texture.cell = registration_.textureCell;
+  // One renderer (one GL context) per view, as the visibility counter: no context outlives the
+  // step, so that step() may run on any thread (an EGL context is bound to its thread).
+  TexturedStereoRenderer renderer(scene_, camera_.intrinsics, texture, backend);
+  StereoFeatureOptions fo;
+  fo.detector = registration_.featureDetector;
+  fo.maxFeatures = registration_.maxFeatures;
+  fo.epipolarTolerance = registration_.epipolarTolerance;
+  fo.matchRatio = registration_.matchRatio;
+  return detectStereoFeatures(renderer.renderStereo(truePose, camera_.baseline), camera_, fo);
 }
 
 RenderOptions ModelingSession::renderOptions() const {

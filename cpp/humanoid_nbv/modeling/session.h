@@ -194,6 +194,9 @@ struct PostureAttempt {
 /// Wall-clock seconds per stage of one view (not deterministic; kept apart in the log).
 struct StageTimes {
   double sense = 0.0, carve = 0.0, landmarks = 0.0, snapshot = 0.0, nbv = 0.0, posture = 0.0;
+  /// The registration stage (issue 17; 0 when it is off): drift, re-detection or the feature
+  /// path's renders and features, RANSAC, landmark tracks and model quality.
+  double registration = 0.0;
   double total = 0.0;
 };
 
@@ -224,7 +227,7 @@ struct ViewRecord {
   /// Set on the last view (records.h); None before.
   StopReason stopReason = StopReason::None;
   /// Odometry drift and registration of this view (issue 17); active only when
-  /// RegistrationOptions::active() (the sense time includes it).
+  /// RegistrationOptions::active() (its time: seconds.registration).
   RegistrationRecord registration;
   StageTimes seconds;
 };
@@ -332,6 +335,12 @@ class ModelingSession {
   /// The visibility counter's render size and far plane (ModelingOptions.render_*); landmarks
   /// are picked in the same pixels (pmin_i and pv_i of eq. 7 in one unit).
   RenderOptions renderOptions() const;
+  /// The feature path's stereo features of a view captured at `truePose` (issue 17): the
+  /// textured stereo pair rendered there (a GL context of its own, made and freed here; the GL
+  /// backend of modeling.backend when it names one, else defaultGLBackend()) and
+  /// detectStereoFeatures with [registration]'s feature settings. Throws std::runtime_error
+  /// when no GL context starts.
+  StereoFeatures viewFeatures(const CameraPose& truePose) const;
   /// Name of the visibility backend that ran ("" before the first planning step).
   const std::string& backendUsed() const { return backendUsed_; }
   /// Why backend "auto" did not use GL, and what it used instead ("" when it did, or for any

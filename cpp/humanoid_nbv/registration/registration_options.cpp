@@ -2,6 +2,10 @@
 
 namespace hnbv {
 
+const char* toString(FeatureDetector detector) {
+  return detector == FeatureDetector::ORB ? "orb" : "sift";
+}
+
 const OptionTable<RegistrationOptions>& RegistrationOptions::table() {
   using O = RegistrationOptions;
   using R = OptionRange;
@@ -40,7 +44,34 @@ const OptionTable<RegistrationOptions>& RegistrationOptions::table() {
               "A match is an inlier when its landmark lies within this of the fitted pose's "
               "measurement.")
         .integer("min_inliers", &O::minInliers, "", R::closed(3, 100000),
-                 "Inliers needed for a registration to succeed (minimum sample: 3).");
+                 "Inliers needed for a registration to succeed (minimum sample: 3).")
+        .choice("landmarks", &O::landmarks,
+                {{LandmarkSource::Synthetic, "synthetic"}, {LandmarkSource::Features, "features"}},
+                "Landmark measurements: the synthetic re-detection (fast), or features (ORB / "
+                "SIFT) found in textured stereo renders of the object, triangulated and matched "
+                "by descriptor to the features kept at the map's landmarks.")
+        .choice("feature_detector", &O::featureDetector,
+                {{FeatureDetector::ORB, "orb"}, {FeatureDetector::SIFT, "sift"}},
+                "Feature path: OpenCV's detector and descriptor (ORB: Hamming distance; SIFT: "
+                "Euclidean).")
+        .integer("max_features", &O::maxFeatures, "", R::closed(1, 100000),
+                 "Feature path: features detected per image at most.")
+        .real("epipolar_tolerance", &O::epipolarTolerance, "px", R::atLeast(0),
+              "Feature path: row difference allowed between a left and a right feature (the "
+              "renders are a rectified pair).")
+        .real("match_ratio", &O::matchRatio, "", R::closed(0.01, 1),
+              "Feature path: Lowe's ratio test (best distance < ratio · second best), left/right "
+              "and against the map's features.")
+        .real("landmark_feature_radius", &O::landmarkFeatureRadius, "m", R::above(0),
+              "Feature path: a feature of the view that picks a landmark is kept for it when its "
+              "map point lies within this distance of the landmark's point.")
+        .integer("features_per_landmark", &O::featuresPerLandmark, "", R::closed(1, 1000),
+                 "Feature path: features kept per landmark at most (the nearest to its point).")
+        .integer("texture_seed", &O::textureSeed, "", R::closed(0, 2147483647),
+                 "Feature path: seed of the object's procedural texture.")
+        .real("texture_cell", &O::textureCell, "m", R::closed(0.001, 10),
+              "Feature path: edge of the procedural texture's coarse cubes (fine ones: 0.4 of "
+              "it).");
     return t;
   }();
   return t;

@@ -8,6 +8,17 @@
 
 namespace hnbv {
 
+/// Where a view's landmark measurements come from (RegistrationOptions::landmarks).
+enum class LandmarkSource {
+  Synthetic,  ///< the simulated re-detection of registration/landmark_tracks.h (fast)
+  Features,   ///< ORB / SIFT on textured stereo renders (registration/stereo_features.h)
+};
+
+/// The feature detector of the feature path.
+enum class FeatureDetector { ORB, SIFT };
+
+const char* toString(FeatureDetector detector);
+
 /// Field docs, units and ranges: table() and docs/configuration.md. The drift model
 /// (registration/odometry.h): between two views the robot walks a distance d (m, horizontal, of
 /// its believed camera position) and turns by |Δψ| (rad, believed yaw); the odometry error gains
@@ -42,9 +53,27 @@ struct RegistrationOptions {
   int ransacIterations = 200;
   double inlierThreshold = 0.1;
   int minInliers = 6;
+  /// The landmarks' measurements: the synthetic re-detection (the default: fast), or the
+  /// real-image path — the object rendered with a procedural texture as the sensor's stereo pair
+  /// (render/textured_stereo.h), features detected and matched left/right and triangulated,
+  /// matched by descriptor to the features kept at the map's landmarks
+  /// (registration/stereo_features.h), then the same RANSAC + Umeyama.
+  LandmarkSource landmarks = LandmarkSource::Synthetic;
+  FeatureDetector featureDetector = FeatureDetector::ORB;
+  int maxFeatures = 1000;          ///< per image
+  double epipolarTolerance = 1.5;  ///< px, |v_left − v_right| of a left/right match
+  double matchRatio = 0.8;         ///< Lowe's ratio test (left/right and against the map)
+  /// m: a feature of the view that picks a landmark is kept for that landmark (its map point and
+  /// descriptor) when its map point lies within this distance of the landmark's point.
+  double landmarkFeatureRadius = 0.15;
+  int featuresPerLandmark = 8;  ///< at most, the nearest to the landmark's point
+  int textureSeed = 1;          ///< the procedural texture's seed (render/textured_stereo.h)
+  double textureCell = 0.03;    ///< m, the texture's coarse cube edge
 
   /// Drift or registration on: the session runs the registration stage at all.
   bool active() const { return drift || registerViews; }
+  /// Registration on with the feature path: the session renders and detects every view.
+  bool usesFeatures() const { return registerViews && landmarks == LandmarkSource::Features; }
 
   /// The field table (core/options.h); defaults are the member initialisers above.
   static const OptionTable<RegistrationOptions>& table();

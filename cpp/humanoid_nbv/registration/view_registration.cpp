@@ -1,5 +1,8 @@
 #include "humanoid_nbv/registration/view_registration.h"
 
+#include <algorithm>
+
+#include "humanoid_nbv/core/check.h"
 #include "humanoid_nbv/registration/odometry.h"
 #include "humanoid_nbv/registration/rigid_ransac.h"
 
@@ -51,21 +54,17 @@ CameraPose beginRegistrationView(const RegistrationOptions& o, RegistrationState
   return truth;
 }
 
-CameraPose registerView(const RegistrationOptions& o, RegistrationState& s, int view,
-                        const CameraPose& truePose, const CameraPose& believed,
-                        const RayCaster& caster, const DetectionModel& model,
-                        const RegistrationSeeds& seeds, RegistrationRecord& rec) {
-  if (!o.registerViews || view == 0) return believed;
-  rec.attempted = true;
-  const std::vector<LandmarkDetection> found =
-      redetectLandmarks(s.tracks, truePose, caster, model, seeds.detection);
-  Eigen::Matrix3Xd src(3, Eigen::Index(found.size())), dst(3, Eigen::Index(found.size()));
-  for (std::size_t i = 0; i < found.size(); ++i) {
-    src.col(Eigen::Index(i)) = found[i].cameraPoint;
-    dst.col(Eigen::Index(i)) = s.tracks[std::size_t(found[i].matched)].mapPoint;
-    rec.falseMatches += found[i].falseMatch() ? 1 : 0;
-  }
-  rec.matches = int(found.size());
+namespace {
+
+/// RANSAC + Umeyama from the measured camera-frame points `src` to their matched map points
+/// `dst` (isFalse: which matches the simulation knows to be wrong), and the pose to carve at.
+CameraPose registerMatches(const RegistrationOptions& o, RegistrationState& s,
+                           const CameraPose& truePose, const CameraPose& believed,
+                           const Eigen::Matrix3Xd& src, const Eigen::Matrix3Xd& dst,
+                           const std::vector<bool>& isFalse, const RegistrationSeeds& seeds,
+                           RegistrationRecord& rec) {
+  rec.matches = int(src.cols());
+  rec.falseMatches = int(std::count(isFalse.begin(), isFalse.end(), true));
   RigidRansacOptions ro;
   ro.iterations = o.ransacIterations;
   ro.inlierThreshold = o.inlierThreshold;
@@ -74,8 +73,8 @@ CameraPose registerView(const RegistrationOptions& o, RegistrationState& s, int 
   const RigidFit fit = ransacRigid(src, dst, ro);
   rec.inliers = fit.inliers;
   rec.residual = fit.rms;
-  for (std::size_t i = 0; i < found.size(); ++i)
-    if (fit.inlier[i] && found[i].falseMatch()) ++rec.falseInliers;
+  for (std::size_t i = 0; i < isFalse.size(); ++i)
+    if (fit.inlier[i] && isFalse[i]) ++rec.falseInliers;
   rec.success = fit.success;
   rec.reason = fit.reason;
   if (!fit.success) return believed;
@@ -87,6 +86,105 @@ CameraPose registerView(const RegistrationOptions& o, RegistrationState& s, int 
   rec.positionError = positionError(corrected, truePose);
   rec.angleError = angleError(corrected, truePose);
   return corrected;
+}
+
+}  // namespace
+
+CameraPose registerView(const RegistrationOptions& o, RegistrationState& s, int view,
+                        const CameraPose& truePose, const CameraPose& believed,
+                        const RayCaster& caster, const DetectionModel& model,
+                        const RegistrationSeeds& seeds, RegistrationRecord& rec) {
+  if (!o.registerViews || view == 0) return believed;
+  rec.attempted = true;
+  const std::vector<LandmarkDetection> found =
+      redetectLandmarks(s.tracks, truePose, caster, model, seeds.detection);
+  Eigen::Matrix3Xd src(3, Eigen::Index(found.size())), dst(3, Eigen::Index(found.size()));
+  std::vector<bool> isFalse(found.size());
+  for (std::size_t i = 0; i < found.size(); ++i) {
+    src.col(Eigen::Index(i)) = found[i].cameraPoint;
+    dst.col(Eigen::Index(i)) = s.tracks[std::size_t(found[i].matched)].mapPoint;
+    isFalse[i] = found[i].falseMatch();
+  }
+  return registerMatches(o, s, truePose, believed, src, dst, isFalse, seeds, rec);
+}
+
+CameraPose registerViewFeatures(const RegistrationOptions& o, RegistrationState& s, int view,
+                                const CameraPose& truePose, const CameraPose& believed,
+                                const StereoFeatures& features, double voxelSize,
+                                const RegistrationSeeds& seeds, RegistrationRecord& rec) {
+  rec.keypoints = features.leftKeypoints;
+  rec.stereoFeatures = features.size();
+  rec.mapFeatures = int(s.features.size());
+  if (!o.registerViews || view == 0) return believed;
+  rec.attempted = true;
+  std::vector<std::uint8_t> train;
+  for (const FeatureLandmark& f : s.features) {
+    requireArg(int(f.descriptor.size()) == features.descriptorBytes,
+               "registerViewFeatures: a map feature's descriptor has ", f.descriptor.size(),
+               " bytes, the view's ", features.descriptorBytes,
+               " (features of another detector in the state)");
+    train.insert(train.end(), f.descriptor.begin(), f.descriptor.end());
+  }
+  const std::vector<DescriptorMatch> matches =
+      features.size() > 0 && !s.features.empty()
+          ? matchDescriptors(features.detector, features.descriptors, train,
+                             features.descriptorBytes, o.matchRatio)
+          : std::vector<DescriptorMatch>{};
+  Eigen::Matrix3Xd src(3, Eigen::Index(matches.size())), dst(3, Eigen::Index(matches.size()));
+  std::vector<bool> isFalse(matches.size());
+  const Eigen::Isometry3d trueFromHead = truePose.isometry();
+  for (std::size_t i = 0; i < matches.size(); ++i) {
+    const FeatureLandmark& f = s.features[std::size_t(matches[i].train)];
+    src.col(Eigen::Index(i)) = features.points.col(matches[i].query);
+    dst.col(Eigen::Index(i)) = f.mapPoint;
+    isFalse[i] =
+        (trueFromHead * features.points.col(matches[i].query) - f.truePoint).norm() > voxelSize;
+  }
+  return registerMatches(o, s, truePose, believed, src, dst, isFalse, seeds, rec);
+}
+
+int keepLandmarkFeatures(const RegistrationOptions& o, RegistrationState& s, std::size_t firstTrack,
+                         const StereoFeatures& features, const CameraPose& mapPose,
+                         const CameraPose& truePose) {
+  requireArg(firstTrack <= s.tracks.size(), "keepLandmarkFeatures: first track ", firstTrack,
+             " beyond the ", s.tracks.size(), " tracks");
+  const std::size_t nTracks = s.tracks.size() - firstTrack;
+  if (nTracks == 0 || features.size() == 0) return 0;
+  const Eigen::Isometry3d mapFromHead = mapPose.isometry(), trueFromHead = truePose.isometry();
+  // (distance, feature) per new track.
+  std::vector<std::vector<std::pair<double, int>>> near(nTracks);
+  for (int n = 0; n < features.size(); ++n) {
+    const Eigen::Vector3d m = mapFromHead * features.points.col(n);
+    double best = o.landmarkFeatureRadius;
+    int bestTrack = -1;
+    for (std::size_t t = 0; t < nTracks; ++t) {
+      const double d = (m - s.tracks[firstTrack + t].mapPoint).norm();
+      if (d <= best) {
+        best = d;
+        bestTrack = int(t);
+      }
+    }
+    if (bestTrack >= 0) near[std::size_t(bestTrack)].emplace_back(best, n);
+  }
+  int kept = 0;
+  for (std::size_t t = 0; t < nTracks; ++t) {
+    std::vector<std::pair<double, int>>& list = near[t];
+    std::stable_sort(list.begin(), list.end(),
+                     [](const auto& a, const auto& b) { return a.first < b.first; });
+    if (list.size() > std::size_t(o.featuresPerLandmark))
+      list.resize(std::size_t(o.featuresPerLandmark));
+    for (const auto& [d, n] : list) {
+      FeatureLandmark f;
+      f.track = int(firstTrack + t);
+      f.mapPoint = mapFromHead * features.points.col(n);
+      f.truePoint = trueFromHead * features.points.col(n);
+      f.descriptor.assign(features.descriptor(n),
+                          features.descriptor(n) + features.descriptorBytes);
+      s.features.push_back(std::move(f));
+      ++kept;
+    }
+  }
+  return kept;
 }
 
 }  // namespace hnbv

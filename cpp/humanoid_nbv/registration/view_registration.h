@@ -15,10 +15,20 @@
 #include "humanoid_nbv/core/pose.h"
 #include "humanoid_nbv/registration/landmark_tracks.h"
 #include "humanoid_nbv/registration/registration_options.h"
+#include "humanoid_nbv/registration/stereo_features.h"
 #include "humanoid_nbv/sensor/ray_caster.h"
 #include "humanoid_nbv/sensor/stereo.h"
 
 namespace hnbv {
+
+/// A feature kept at a landmark (the feature path): where the view that picked the landmark
+/// placed it in the map, its descriptor, and (simulation only) where it truly is.
+struct FeatureLandmark {
+  int track = 0;                                        ///< index of its landmark's track
+  Eigen::Vector3d mapPoint = Eigen::Vector3d::Zero();   ///< map frame, m (what registration uses)
+  Eigen::Vector3d truePoint = Eigen::Vector3d::Zero();  ///< true world frame, m (simulation)
+  std::vector<std::uint8_t> descriptor;                 ///< 32 (ORB) or 128 (SIFT) bytes
+};
 
 /// What the registration stage carries from view to view (checkpointed with the session).
 struct RegistrationState {
@@ -26,7 +36,8 @@ struct RegistrationState {
   Eigen::Matrix4d odometryError = Eigen::Matrix4d::Identity();
   /// The last view's believed camera pose (the drift increment's start); empty before view 0.
   std::optional<CameraPose> lastBelieved;
-  std::vector<LandmarkTrack> tracks;  ///< one per landmark of the session, in id order
+  std::vector<LandmarkTrack> tracks;      ///< one per landmark of the session, in id order
+  std::vector<FeatureLandmark> features;  ///< the feature path's, by track then distance
 };
 
 /// Everything logged about one view's registration (run_log.json "registration").
@@ -39,10 +50,15 @@ struct RegistrationRecord {
   double turned = 0.0;       ///< rad, |yaw change| between them
   bool attempted = false;    ///< registration on and a view after the first
   bool success = false;
-  std::string reason;    ///< why it failed ("" on success or when not attempted)
-  int candidates = 0;    ///< landmark tracks before this view
-  int matches = 0;       ///< detections matched to a landmark
-  int falseMatches = 0;  ///< of them matched to a wrong landmark (known to the simulation)
+  std::string reason;  ///< why it failed ("" on success or when not attempted)
+  int candidates = 0;  ///< landmark tracks before this view
+  /// Feature path: features detected in the left image, stereo features triangulated, and
+  /// features kept at the map's landmarks before this view (0 with synthetic landmarks).
+  int keypoints = 0, stereoFeatures = 0, mapFeatures = 0;
+  int matches = 0;  ///< detections matched to a landmark
+  /// Of them matched to a wrong landmark (known to the simulation). Feature path: a match whose
+  /// two measurements, both in the true world frame, lie more than one voxel apart.
+  int falseMatches = 0;
   int inliers = 0;
   int falseInliers = 0;                                          ///< false matches RANSAC kept
   double residual = 0.0;                                         ///< m, RMS over the inliers
@@ -79,5 +95,25 @@ CameraPose registerView(const RegistrationOptions& options, RegistrationState& s
                         const CameraPose& truePose, const CameraPose& believed,
                         const RayCaster& caster, const DetectionModel& model,
                         const RegistrationSeeds& seeds, RegistrationRecord& record);
+
+/// The same with the feature path's measurements: the view's stereo features (camera frame,
+/// captured at `truePose`) matched by descriptor (matchDescriptors, options.matchRatio) to
+/// state.features, then RANSAC + Umeyama from the features' points to their matched map points
+/// as registerView. `voxelSize` (m) defines a false match for the record. Fills keypoints,
+/// stereo and map feature counts too.
+CameraPose registerViewFeatures(const RegistrationOptions& options, RegistrationState& state,
+                                int view, const CameraPose& truePose, const CameraPose& believed,
+                                const StereoFeatures& features, double voxelSize,
+                                const RegistrationSeeds& seeds, RegistrationRecord& record);
+
+/// Keeps the features of the view for the landmarks it just picked (state.tracks from
+/// `firstTrack` on): each stereo feature (camera frame) is placed in the map at `mapPose` and in
+/// the true world at `truePose`, and goes to the nearest of those tracks' map points when within
+/// options.landmarkFeatureRadius; each track keeps its options.featuresPerLandmark nearest.
+/// Appended to state.features by track, then by distance (ties: feature order). Returns how
+/// many were kept.
+int keepLandmarkFeatures(const RegistrationOptions& options, RegistrationState& state,
+                         std::size_t firstTrack, const StereoFeatures& features,
+                         const CameraPose& mapPose, const CameraPose& truePose);
 
 }  // namespace hnbv

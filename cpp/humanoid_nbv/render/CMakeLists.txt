@@ -13,6 +13,7 @@ if(HNBV_WITH_EGL)
 endif()
 hnbv_add_stage(render
   SOURCES visibility_counter.cpp gl_context.cpp voxel_face_mesh.cpp gl_visibility_counter.cpp
-          raycast_visibility_counter.cpp factory.cpp information_gain.cpp
+          raycast_visibility_counter.cpp factory.cpp information_gain.cpp gl_program.cpp
+          textured_stereo.cpp
   DEPS ${_render_deps})
 target_compile_definitions(hnbv_render PRIVATE ${_render_defs})

@@ -63,6 +63,7 @@ GLBackend defaultGLBackend();
   X(glDeleteProgram) X(glGetUniformLocation) X(glUniform1f) X(glUniform1i) X(glUniform3i) X(glUniform3f)                 \
   X(glUniformMatrix3fv) X(glUniformMatrix4fv) X(glVertexAttribIPointer)                      \
   X(glEnableVertexAttribArray) X(glGenVertexArrays) X(glBindVertexArray)                     \
+  X(glVertexAttribPointer)                                                                   \
   X(glDeleteVertexArrays) X(glClearBufferuiv)
 // clang-format on
 

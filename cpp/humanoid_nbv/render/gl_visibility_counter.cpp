@@ -6,38 +6,14 @@
 #include <string>
 
 #include "humanoid_nbv/core/check.h"
+#include "humanoid_nbv/render/gl_program.h"
 #include "humanoid_nbv/render/view_geometry.h"
 
 namespace hnbv {
 
 namespace {
 
-using Matrix4dCol = Eigen::Matrix<double, 4, 4, Eigen::ColMajor>;
-
-/// Head frame (x optical axis, y left, z up) → GL eye frame (x right, y up, looking along −z).
-Eigen::Matrix3d headToEye() {
-  Eigen::Matrix3d e;
-  e << 0, -1, 0,  //
-      0, 0, 1,    //
-      -1, 0, 0;
-  return e;
-}
-
-/// Projection such that NDC x = 2u/W − 1 and NDC y = 1 − 2v/H for the image point (u, v) of
-/// CameraIntrinsics::project: GL window pixel (i, j) has its centre at image point
-/// (i + 0.5, H − j − 0.5), i.e. the window's row j is image row H − 1 − j.
-Matrix4dCol projection(const CameraIntrinsics& k, double n, double f) {
-  const double W = k.width, H = k.height;
-  Matrix4dCol p = Matrix4dCol::Zero();
-  p(0, 0) = 2.0 * k.fx / W;
-  p(0, 2) = 1.0 - 2.0 * k.cx / W;
-  p(1, 1) = 2.0 * k.fy / H;
-  p(1, 2) = 2.0 * k.cy / H - 1.0;
-  p(2, 2) = -(f + n) / (f - n);
-  p(2, 3) = -2.0 * f * n / (f - n);
-  p(3, 2) = -1.0;
-  return p;
-}
+using detail::Matrix4dCol;
 
 // Vertex stage: drops back faces exactly (the eye must lie on the free side of the quad's
 // plane), grows each quad by `margin` lattice units in its plane, so that the rasteriser's
@@ -100,40 +76,6 @@ void main() {
 }
 )glsl";
 
-unsigned compileProgram(const GLFunctions& gl, const char* backend) {
-  auto compile = [&](GLenum type, const char* source, const char* what) {
-    const GLuint shader = gl.glCreateShader(type);
-    gl.glShaderSource(shader, 1, &source, nullptr);
-    gl.glCompileShader(shader);
-    GLint ok = 0;
-    gl.glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
-    if (!ok) {
-      char log[2048] = {0};
-      gl.glGetShaderInfoLog(shader, sizeof(log) - 1, nullptr, log);
-      gl.glDeleteShader(shader);
-      throw std::runtime_error(concat(backend, ": the ", what, " shader does not compile: ", log));
-    }
-    return shader;
-  };
-  const GLuint vs = compile(GL_VERTEX_SHADER, kVertexShader, "vertex");
-  const GLuint fs = compile(GL_FRAGMENT_SHADER, kFragmentShader, "fragment");
-  const GLuint program = gl.glCreateProgram();
-  gl.glAttachShader(program, vs);
-  gl.glAttachShader(program, fs);
-  gl.glLinkProgram(program);
-  gl.glDeleteShader(vs);
-  gl.glDeleteShader(fs);
-  GLint ok = 0;
-  gl.glGetProgramiv(program, GL_LINK_STATUS, &ok);
-  if (!ok) {
-    char log[2048] = {0};
-    gl.glGetProgramInfoLog(program, sizeof(log) - 1, nullptr, log);
-    gl.glDeleteProgram(program);
-    throw std::runtime_error(concat(backend, ": the shader program does not link: ", log));
-  }
-  return program;
-}
-
 /// HNBV_GL_EXACT=0 turns the exact per-fragment test off (plain rasterisation), to measure its
 /// cost; default on.
 bool exactFromEnv() {
@@ -167,7 +109,7 @@ GLVisibilityCounter::GLVisibilityCounter(const GridSnapshot& snapshot,
   gl.glDisable(GL_BLEND);
   gl.glDisable(GL_MULTISAMPLE);
   gl.glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-  program_ = compileProgram(gl, toString(backend));
+  program_ = detail::compileProgram(gl, toString(backend), kVertexShader, kFragmentShader);
   gl.glUseProgram(program_);
   uLatticeToClip_ = gl.glGetUniformLocation(program_, "latticeToClip");
   uEye_ = gl.glGetUniformLocation(program_, "eye");
@@ -220,11 +162,11 @@ const std::uint32_t* GLVisibilityCounter::render(const CameraPose& pose) {
   const GLFunctions& gl = context_->gl();
 
   // Lattice → eye: p_eye = E·Rᵀ·(origin + r·g − C).
-  const Eigen::Matrix3d er = headToEye() * view.rotation.transpose();
+  const Eigen::Matrix3d er = detail::headToEye() * view.rotation.transpose();
   Matrix4dCol modelView = Matrix4dCol::Identity();
   modelView.topLeftCorner<3, 3>() = mesh_.resolution * er;
   modelView.topRightCorner<3, 1>() = er * (mesh_.origin - pose.position());
-  const Matrix4dCol proj = projection(intrinsics_, view.nearPlane, view.farPlane);
+  const Matrix4dCol proj = detail::glProjection(intrinsics_, view.nearPlane, view.farPlane);
 
   // Frustum planes in lattice coordinates (Gribb–Hartmann): a block is skipped when its box
   // is wholly outside one plane.

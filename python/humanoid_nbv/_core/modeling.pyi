@@ -522,6 +522,11 @@ class StageTimes:
     def posture(self) -> float:
         ...
     @property
+    def registration(self) -> float:
+        """
+        drift, landmark measurements, RANSAC, tracks, model quality (0 when off)
+        """
+    @property
     def sense(self) -> float:
         ...
     @property

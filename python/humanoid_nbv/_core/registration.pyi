@@ -8,12 +8,12 @@ import humanoid_nbv._core.sensor
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['LandmarkTrack', 'ModelQuality', 'RegistrationOptions', 'RegistrationRecord', 'RegistrationState', 'RigidFit', 'drift_increment', 'head_noise', 'model_quality', 'ransac_rigid', 'transform_cloud']
+__all__: list[str] = ['FeatureLandmark', 'LandmarkTrack', 'ModelQuality', 'RegistrationOptions', 'RegistrationRecord', 'RegistrationState', 'RigidFit', 'drift_increment', 'head_noise', 'model_quality', 'ransac_rigid', 'transform_cloud']
 class RegistrationOptions:
     """
     Odometry drift and landmark registration (issue 17): the believed pose drifts from the true one with the distance walked and the turn between views; landmarks seen again register each view. Off by default.
     
-    RegistrationOptions(**fields): every field by keyword (validated); fields: drift, drift_position_per_metre, drift_position_per_radian, drift_yaw_per_metre, drift_yaw_per_radian, head_position_sigma, head_angle_sigma, register_views, disparity_sigma, pixel_sigma, false_match_fraction, ransac_iterations, inlier_threshold, min_inliers. to_dict()/from_dict(), to_toml()/from_toml() and pickling round-trip every field; see docs/configuration.md (section [registration]).
+    RegistrationOptions(**fields): every field by keyword (validated); fields: drift, drift_position_per_metre, drift_position_per_radian, drift_yaw_per_metre, drift_yaw_per_radian, head_position_sigma, head_angle_sigma, register_views, disparity_sigma, pixel_sigma, false_match_fraction, ransac_iterations, inlier_threshold, min_inliers, landmarks, feature_detector, max_features, epipolar_tolerance, match_ratio, landmark_feature_radius, features_per_landmark, texture_seed, texture_cell. to_dict()/from_dict(), to_toml()/from_toml() and pickling round-trip every field; see docs/configuration.md (section [registration]).
     """
     __hash__: typing.ClassVar[None] = None
     section: typing.ClassVar[str] = 'registration'
@@ -122,12 +122,36 @@ class RegistrationOptions:
     def drift_yaw_per_radian(self, arg1: typing.Any) -> None:
         ...
     @property
+    def epipolar_tolerance(self) -> float:
+        """
+        Feature path: row difference allowed between a left and a right feature (the renders are a rectified pair). Unit: px. Range: ≥ 0. Default: 1.5.
+        """
+    @epipolar_tolerance.setter
+    def epipolar_tolerance(self, arg1: typing.Any) -> None:
+        ...
+    @property
     def false_match_fraction(self) -> float:
         """
         Share of detections matched to a wrong landmark. Range: in [0, 1]. Default: 0.1.
         """
     @false_match_fraction.setter
     def false_match_fraction(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def feature_detector(self) -> str:
+        """
+        Feature path: OpenCV's detector and descriptor (ORB: Hamming distance; SIFT: Euclidean). Default: 'orb'.
+        """
+    @feature_detector.setter
+    def feature_detector(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def features_per_landmark(self) -> int:
+        """
+        Feature path: features kept per landmark at most (the nearest to its point). Range: in [1, 1000]. Default: 8.
+        """
+    @features_per_landmark.setter
+    def features_per_landmark(self, arg1: typing.Any) -> None:
         ...
     @property
     def head_angle_sigma(self) -> float:
@@ -152,6 +176,38 @@ class RegistrationOptions:
         """
     @inlier_threshold.setter
     def inlier_threshold(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def landmark_feature_radius(self) -> float:
+        """
+        Feature path: a feature of the view that picks a landmark is kept for it when its map point lies within this distance of the landmark's point. Unit: m. Range: > 0. Default: 0.15.
+        """
+    @landmark_feature_radius.setter
+    def landmark_feature_radius(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def landmarks(self) -> str:
+        """
+        Landmark measurements: the synthetic re-detection (fast), or features (ORB / SIFT) found in textured stereo renders of the object, triangulated and matched by descriptor to the features kept at the map's landmarks. Default: 'synthetic'.
+        """
+    @landmarks.setter
+    def landmarks(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def match_ratio(self) -> float:
+        """
+        Feature path: Lowe's ratio test (best distance < ratio · second best), left/right and against the map's features. Range: in [0.01, 1]. Default: 0.8.
+        """
+    @match_ratio.setter
+    def match_ratio(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def max_features(self) -> int:
+        """
+        Feature path: features detected per image at most. Range: in [1, 100000]. Default: 1000.
+        """
+    @max_features.setter
+    def max_features(self, arg1: typing.Any) -> None:
         ...
     @property
     def min_inliers(self) -> int:
@@ -184,6 +240,22 @@ class RegistrationOptions:
         """
     @register_views.setter
     def register_views(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def texture_cell(self) -> float:
+        """
+        Feature path: edge of the procedural texture's coarse cubes (fine ones: 0.4 of it). Unit: m. Range: in [0.001, 10]. Default: 0.03.
+        """
+    @texture_cell.setter
+    def texture_cell(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def texture_seed(self) -> int:
+        """
+        Feature path: seed of the object's procedural texture. Range: in [0, 2147483647]. Default: 1.
+        """
+    @texture_seed.setter
+    def texture_seed(self, arg1: typing.Any) -> None:
         ...
 class RigidFit:
     """
@@ -247,11 +319,45 @@ class LandmarkTrack:
         """
         (3,) true world frame, m
         """
+class FeatureLandmark:
+    """
+    A feature kept at a landmark (the feature path): its map point, true point (simulation) and descriptor (registration/view_registration.h).
+    """
+    def __init__(self, track: int, map_point: numpy.typing.ArrayLike, true_point: numpy.typing.ArrayLike, descriptor: bytes) -> None:
+        ...
+    @property
+    def descriptor(self) -> bytes:
+        """
+        32 (ORB) or 128 (SIFT) bytes
+        """
+    @property
+    def map_point(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (3,) map frame, m
+        """
+    @property
+    def track(self) -> int:
+        """
+        index of its landmark's track
+        """
+    @property
+    def true_point(self) -> numpy.typing.NDArray[numpy.float64]:
+        """
+        (3,) true world frame, m
+        """
 class RegistrationState:
     """
     What the registration stage carries between views.
     """
     def __init__(self) -> None:
+        ...
+    @property
+    def features(self) -> list[FeatureLandmark]:
+        """
+        FeatureLandmark list (the feature path; empty otherwise)
+        """
+    @features.setter
+    def features(self, arg0: list[FeatureLandmark]) -> None:
         ...
     @property
     def last_believed(self) -> humanoid_nbv._core.core.CameraPose | None:
@@ -329,6 +435,16 @@ class RegistrationRecord:
     def inliers(self) -> int:
         ...
     @property
+    def keypoints(self) -> int:
+        """
+        feature path: features detected in the left image
+        """
+    @property
+    def map_features(self) -> int:
+        """
+        feature path: features kept at the map's landmarks before this view
+        """
+    @property
     def matches(self) -> int:
         ...
     @property
@@ -349,6 +465,11 @@ class RegistrationRecord:
     def residual(self) -> float:
         """
         m, RMS over the inliers
+        """
+    @property
+    def stereo_features(self) -> int:
+        """
+        feature path: features matched left/right and triangulated
         """
     @property
     def success(self) -> bool:

@@ -4,6 +4,8 @@
 // deterministic for a seed, and the map is carved at the believed pose without registration.
 #include <gtest/gtest.h>
 
+#include <iostream>
+
 #include "humanoid_nbv/modeling/session.h"
 #include "humanoid_nbv/registration/odometry.h"
 
@@ -150,4 +152,45 @@ TEST(SessionRegistration, BadOptionsAreRejected) {
     EXPECT_NE(std::string(e.what()).find("registration.false_match_fraction"), std::string::npos)
         << e.what();
   }
+}
+
+TEST(SessionRegistration, FeaturePathWithoutDriftKeepsTheTruePose) {
+  // The feature path (textured stereo renders, ORB, triangulation, descriptor matching) with
+  // registration on and no drift: every registered view lands within 0.2 m and 0.05 rad of its
+  // true pose — the triangulation's error (a centimetre at a few metres) over the small object's
+  // 0.6–0.8 m tilts the fit by a degree or two, metres from it — and the run repeats bit for bit.
+  Small fx;
+  fx.camera = StereoCamera::hrp2Default();  // 320×240: enough pixels for the features
+  RegistrationOptions r;
+  r.registerViews = true;
+  r.landmarks = LandmarkSource::Features;
+  std::vector<ViewRecord> a;
+  try {
+    a = fx.run(r);
+  } catch (const std::runtime_error& e) {
+    GTEST_SKIP() << "no GL: " << e.what();
+  }
+  const std::vector<ViewRecord> b = fx.run(r);
+  ASSERT_EQ(a.size(), b.size());
+  int registered = 0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const RegistrationRecord& g = a[i].registration;
+    ASSERT_TRUE(g.active);
+    EXPECT_GT(g.keypoints, 50) << i;
+    EXPECT_GT(g.stereoFeatures, 20) << i;
+    EXPECT_GT(a[i].seconds.registration, 0.0);
+    EXPECT_EQ(g.truePose.vector(), g.believedPose.vector());  // no drift
+    EXPECT_EQ(g.correctedPose.vector(), b[i].registration.correctedPose.vector());
+    EXPECT_EQ(g.matches, b[i].registration.matches);
+    EXPECT_EQ(a[i].occupiedVoxels, b[i].occupiedVoxels);
+    if (!g.attempted) continue;
+    EXPECT_GT(g.mapFeatures, 0) << i;
+    if (!g.success) continue;
+    ++registered;
+    std::cout << "view " << i << ": " << g.matches << " matches, " << g.inliers << " inliers, "
+              << g.positionError << " m, " << g.angleError << " rad\n";
+    EXPECT_LT(g.positionError, 0.2) << i;
+    EXPECT_LT(g.angleError, 0.05) << i;
+  }
+  EXPECT_GE(registered, 1);
 }
