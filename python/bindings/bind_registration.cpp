@@ -189,6 +189,8 @@ void bind_registration(py::module_ m) {
       .def_readonly("matches", &RegistrationRecord::matches)
       .def_readonly("false_matches", &RegistrationRecord::falseMatches)
       .def_readonly("inliers", &RegistrationRecord::inliers)
+      .def_readonly("inlier_landmarks", &RegistrationRecord::inlierLandmarks,
+                    "distinct landmark tracks among the inliers")
       .def_readonly("false_inliers", &RegistrationRecord::falseInliers)
       .def_readonly("residual", &RegistrationRecord::residual, "m, RMS over the inliers")
       .def_readonly("believed_position_error", &RegistrationRecord::believedPositionError, "m")

@@ -19,7 +19,8 @@ SCHEMA = "humanoid_nbv.run_log"
 #: 2: posture attempts carry posture_status (issue 14); version-1 logs lack it.
 #: 3: the config's "registration" section and each view's "registration" record (issue 17:
 #: odometry drift and landmark registration; null when both are off); version-2 logs lack them.
-#: 4: the registration record's feature counts (keypoints, stereo_features, map_features) and
+#: 4: the registration record's feature counts (keypoints, stereo_features, map_features),
+#: inlier_landmarks and
 #: the registration stage's own timing (timings.views[].registration; issue 17, session 6).
 SCHEMA_VERSION = 4
 
@@ -86,6 +87,7 @@ def registration_dict(g) -> dict[str, Any] | None:
         "matches": int(g.matches),
         "false_matches": int(g.false_matches),
         "inliers": int(g.inliers),
+        "inlier_landmarks": int(g.inlier_landmarks),
         "false_inliers": int(g.false_inliers),
         "residual": float(g.residual),
         "believed_position_error": float(g.believed_position_error),

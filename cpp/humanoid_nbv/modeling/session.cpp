@@ -629,21 +629,30 @@ void ModelingSession::setStartExecutor(std::shared_ptr<StartExecutor> executor) 
 StereoFeatures ModelingSession::viewFeatures(const CameraPose& truePose) const {
   // The GL backend of the visibility counter when modeling.backend names one, else the default
   // (HNBV_GL, or the first that starts): the feature path needs GL even with backend "raycast".
-  const GLBackend backend = options_.backend == "osmesa" || options_.backend == "egl"
-                                ? parseGLBackend(options_.backend)
-                                : defaultGLBackend();
   SurfaceTexture texture;
   texture.seed = std::uint64_t(registration_.textureSeed);
   texture.cell = registration_.textureCell;
   // One renderer (one GL context) per view, as the visibility counter: no context outlives the
   // step, so that step() may run on any thread (an EGL context is bound to its thread).
-  TexturedStereoRenderer renderer(scene_, camera_.intrinsics, texture, backend);
+  std::unique_ptr<TexturedStereoRenderer> renderer;
+  try {
+    const GLBackend backend = options_.backend == "osmesa" || options_.backend == "egl"
+                                  ? parseGLBackend(options_.backend)
+                                  : defaultGLBackend();
+    renderer =
+        std::make_unique<TexturedStereoRenderer>(scene_, camera_.intrinsics, texture, backend);
+  } catch (const std::runtime_error& e) {
+    throw std::runtime_error(
+        concat("registration.landmarks = 'features' renders the stereo "
+               "pair with GL, which did not start: ",
+               e.what()));
+  }
   StereoFeatureOptions fo;
   fo.detector = registration_.featureDetector;
   fo.maxFeatures = registration_.maxFeatures;
   fo.epipolarTolerance = registration_.epipolarTolerance;
   fo.matchRatio = registration_.matchRatio;
-  return detectStereoFeatures(renderer.renderStereo(truePose, camera_.baseline), camera_, fo);
+  return detectStereoFeatures(renderer->renderStereo(truePose, camera_.baseline), camera_, fo);
 }
 
 RenderOptions ModelingSession::renderOptions() const {

@@ -45,6 +45,9 @@ const OptionTable<RegistrationOptions>& RegistrationOptions::table() {
               "measurement.")
         .integer("min_inliers", &O::minInliers, "", R::closed(3, 100000),
                  "Inliers needed for a registration to succeed (minimum sample: 3).")
+        .integer("min_inlier_landmarks", &O::minInlierLandmarks, "", R::closed(1, 100000),
+                 "Distinct landmarks the inliers must lie on for a registration to succeed "
+                 "(inliers on one or two landmarks barely constrain the rotation).")
         .choice("landmarks", &O::landmarks,
                 {{LandmarkSource::Synthetic, "synthetic"}, {LandmarkSource::Features, "features"}},
                 "Landmark measurements: the synthetic re-detection (fast), or features (ORB / "

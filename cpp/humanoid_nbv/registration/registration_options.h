@@ -53,6 +53,9 @@ struct RegistrationOptions {
   int ransacIterations = 200;
   double inlierThreshold = 0.1;
   int minInliers = 6;
+  /// ... on at least this many distinct landmarks (inliers within a few decimetres of each other
+  /// barely constrain the rotation: the feature path keeps several features per landmark).
+  int minInlierLandmarks = 3;
   /// The landmarks' measurements: the synthetic re-detection (the default: fast), or the
   /// real-image path — the object rendered with a procedural texture as the sensor's stereo pair
   /// (render/textured_stereo.h), features detected and matched left/right and triangulated,

@@ -57,12 +57,13 @@ CameraPose beginRegistrationView(const RegistrationOptions& o, RegistrationState
 namespace {
 
 /// RANSAC + Umeyama from the measured camera-frame points `src` to their matched map points
-/// `dst` (isFalse: which matches the simulation knows to be wrong), and the pose to carve at.
+/// `dst` (track: the landmark track each match is matched to; isFalse: which matches the
+/// simulation knows to be wrong), and the pose to carve at.
 CameraPose registerMatches(const RegistrationOptions& o, RegistrationState& s,
                            const CameraPose& truePose, const CameraPose& believed,
                            const Eigen::Matrix3Xd& src, const Eigen::Matrix3Xd& dst,
-                           const std::vector<bool>& isFalse, const RegistrationSeeds& seeds,
-                           RegistrationRecord& rec) {
+                           const std::vector<int>& track, const std::vector<bool>& isFalse,
+                           const RegistrationSeeds& seeds, RegistrationRecord& rec) {
   rec.matches = int(src.cols());
   rec.falseMatches = int(std::count(isFalse.begin(), isFalse.end(), true));
   RigidRansacOptions ro;
@@ -77,7 +78,22 @@ CameraPose registerMatches(const RegistrationOptions& o, RegistrationState& s,
     if (fit.inlier[i] && isFalse[i]) ++rec.falseInliers;
   rec.success = fit.success;
   rec.reason = fit.reason;
-  if (!fit.success) return believed;
+  if (fit.success) {
+    // Inliers on too few landmarks (the feature path keeps several features per landmark, all
+    // within a few decimetres): the rotation is barely constrained, the fit may swing the
+    // camera by metres. Refused like too few inliers.
+    std::vector<int> on;
+    for (std::size_t i = 0; i < track.size(); ++i)
+      if (fit.inlier[i]) on.push_back(track[i]);
+    std::sort(on.begin(), on.end());
+    rec.inlierLandmarks = int(std::unique(on.begin(), on.end()) - on.begin());
+    if (rec.inlierLandmarks < o.minInlierLandmarks) {
+      rec.success = false;
+      rec.reason = concat(fit.inliers, " inliers on ", rec.inlierLandmarks,
+                          " landmarks, fewer than min_inlier_landmarks ", o.minInlierLandmarks);
+    }
+  }
+  if (!rec.success) return believed;
   const CameraPose corrected = poseFromIsometry(fit.transform);
   // The error left: the map now places the camera at `corrected`, truly at truePose.
   s.odometryError = (fit.transform * truePose.isometry().inverse()).matrix();
@@ -100,12 +116,14 @@ CameraPose registerView(const RegistrationOptions& o, RegistrationState& s, int 
       redetectLandmarks(s.tracks, truePose, caster, model, seeds.detection);
   Eigen::Matrix3Xd src(3, Eigen::Index(found.size())), dst(3, Eigen::Index(found.size()));
   std::vector<bool> isFalse(found.size());
+  std::vector<int> track(found.size());
   for (std::size_t i = 0; i < found.size(); ++i) {
     src.col(Eigen::Index(i)) = found[i].cameraPoint;
     dst.col(Eigen::Index(i)) = s.tracks[std::size_t(found[i].matched)].mapPoint;
+    track[i] = found[i].matched;
     isFalse[i] = found[i].falseMatch();
   }
-  return registerMatches(o, s, truePose, believed, src, dst, isFalse, seeds, rec);
+  return registerMatches(o, s, truePose, believed, src, dst, track, isFalse, seeds, rec);
 }
 
 CameraPose registerViewFeatures(const RegistrationOptions& o, RegistrationState& s, int view,
@@ -132,15 +150,17 @@ CameraPose registerViewFeatures(const RegistrationOptions& o, RegistrationState&
           : std::vector<DescriptorMatch>{};
   Eigen::Matrix3Xd src(3, Eigen::Index(matches.size())), dst(3, Eigen::Index(matches.size()));
   std::vector<bool> isFalse(matches.size());
+  std::vector<int> track(matches.size());
   const Eigen::Isometry3d trueFromHead = truePose.isometry();
   for (std::size_t i = 0; i < matches.size(); ++i) {
     const FeatureLandmark& f = s.features[std::size_t(matches[i].train)];
     src.col(Eigen::Index(i)) = features.points.col(matches[i].query);
     dst.col(Eigen::Index(i)) = f.mapPoint;
+    track[i] = f.track;
     isFalse[i] =
         (trueFromHead * features.points.col(matches[i].query) - f.truePoint).norm() > voxelSize;
   }
-  return registerMatches(o, s, truePose, believed, src, dst, isFalse, seeds, rec);
+  return registerMatches(o, s, truePose, believed, src, dst, track, isFalse, seeds, rec);
 }
 
 int keepLandmarkFeatures(const RegistrationOptions& o, RegistrationState& s, std::size_t firstTrack,

@@ -60,8 +60,9 @@ struct RegistrationRecord {
   /// two measurements, both in the true world frame, lie more than one voxel apart.
   int falseMatches = 0;
   int inliers = 0;
-  int falseInliers = 0;                                          ///< false matches RANSAC kept
-  double residual = 0.0;                                         ///< m, RMS over the inliers
+  int inlierLandmarks = 0;  ///< distinct landmark tracks among the inliers (0 without a fit)
+  int falseInliers = 0;     ///< false matches RANSAC kept
+  double residual = 0.0;    ///< m, RMS over the inliers
   double believedPositionError = 0.0, believedAngleError = 0.0;  ///< m, rad: believed vs true
   double positionError = 0.0, angleError = 0.0;  ///< m, rad: corrected (carved) vs true
   /// Model quality after carving this view (registration/model_quality.h).

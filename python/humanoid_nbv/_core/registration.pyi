@@ -13,7 +13,7 @@ class RegistrationOptions:
     """
     Odometry drift and landmark registration (issue 17): the believed pose drifts from the true one with the distance walked and the turn between views; landmarks seen again register each view. Off by default.
     
-    RegistrationOptions(**fields): every field by keyword (validated); fields: drift, drift_position_per_metre, drift_position_per_radian, drift_yaw_per_metre, drift_yaw_per_radian, head_position_sigma, head_angle_sigma, register_views, disparity_sigma, pixel_sigma, false_match_fraction, ransac_iterations, inlier_threshold, min_inliers, landmarks, feature_detector, max_features, epipolar_tolerance, match_ratio, landmark_feature_radius, features_per_landmark, texture_seed, texture_cell. to_dict()/from_dict(), to_toml()/from_toml() and pickling round-trip every field; see docs/configuration.md (section [registration]).
+    RegistrationOptions(**fields): every field by keyword (validated); fields: drift, drift_position_per_metre, drift_position_per_radian, drift_yaw_per_metre, drift_yaw_per_radian, head_position_sigma, head_angle_sigma, register_views, disparity_sigma, pixel_sigma, false_match_fraction, ransac_iterations, inlier_threshold, min_inliers, min_inlier_landmarks, landmarks, feature_detector, max_features, epipolar_tolerance, match_ratio, landmark_feature_radius, features_per_landmark, texture_seed, texture_cell. to_dict()/from_dict(), to_toml()/from_toml() and pickling round-trip every field; see docs/configuration.md (section [registration]).
     """
     __hash__: typing.ClassVar[None] = None
     section: typing.ClassVar[str] = 'registration'
@@ -208,6 +208,14 @@ class RegistrationOptions:
         """
     @max_features.setter
     def max_features(self, arg1: typing.Any) -> None:
+        ...
+    @property
+    def min_inlier_landmarks(self) -> int:
+        """
+        Distinct landmarks the inliers must lie on for a registration to succeed (inliers on one or two landmarks barely constrain the rotation). Range: in [1, 100000]. Default: 3.
+        """
+    @min_inlier_landmarks.setter
+    def min_inlier_landmarks(self, arg1: typing.Any) -> None:
         ...
     @property
     def min_inliers(self) -> int:
@@ -431,6 +439,11 @@ class RegistrationRecord:
     @property
     def false_matches(self) -> int:
         ...
+    @property
+    def inlier_landmarks(self) -> int:
+        """
+        distinct landmark tracks among the inliers
+        """
     @property
     def inliers(self) -> int:
         ...

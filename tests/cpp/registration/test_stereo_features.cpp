@@ -172,8 +172,31 @@ TEST(StereoFeatures, RegistrationWithoutDriftReturnsTheTruePose) {
   EXPECT_LT(positionError(carved, truth), 0.2);  // measured: 0.127 m, 0.0275 rad
   EXPECT_LT(angleError(carved, truth), 0.04);
   EXPECT_GT(positionError(believed, truth), 0.5);  // far closer than the belief
+  EXPECT_GE(rec.inlierLandmarks, o.minInlierLandmarks);
   // The error left after it is the registration's.
   EXPECT_LT((Eigen::Matrix4d(s.odometryError) - Eigen::Matrix4d::Identity()).norm(), 0.2);
+
+  // The same with the map's features of one landmark only: enough inliers, but on one landmark
+  // (a patch a decimetre or two wide): refused, the believed pose kept.
+  std::vector<int> perTrack(s.tracks.size(), 0);
+  for (const FeatureLandmark& f : s.features) ++perTrack[std::size_t(f.track)];
+  const int busiest = int(std::max_element(perTrack.begin(), perTrack.end()) - perTrack.begin());
+  RegistrationState one;
+  one.tracks = s.tracks;
+  for (const FeatureLandmark& f : s.features)
+    if (f.track == busiest) one.features.push_back(f);
+  o.minInliers = 4;
+  RegistrationRecord rec1;
+  rec1.correctedPose = believed;
+  const CameraPose unchanged = registerViewFeatures(o, one, 1, truth, believed, fx.features(truth),
+                                                    0.1, RegistrationSeeds{}, rec1);
+  ASSERT_GE(rec1.inliers, o.minInliers) << rec1.reason;
+  EXPECT_FALSE(rec1.success);
+  EXPECT_EQ(rec1.inlierLandmarks, 1);
+  EXPECT_NE(rec1.reason.find("on 1 landmarks, fewer than min_inlier_landmarks 3"),
+            std::string::npos)
+      << rec1.reason;
+  EXPECT_EQ(unchanged.vector(), believed.vector());
 }
 
 TEST(StereoFeatures, DescriptorMatchingKeepsDistinctNearestMatches) {
