@@ -4,40 +4,17 @@
 #include <cstdlib>
 #include <cstring>
 #include <string>
+#include <utility>
 
 #include "humanoid_nbv/core/check.h"
+#include "humanoid_nbv/render/gl_program.h"
 #include "humanoid_nbv/render/view_geometry.h"
 
 namespace hnbv {
 
 namespace {
 
-using Matrix4dCol = Eigen::Matrix<double, 4, 4, Eigen::ColMajor>;
-
-/// Head frame (x optical axis, y left, z up) → GL eye frame (x right, y up, looking along −z).
-Eigen::Matrix3d headToEye() {
-  Eigen::Matrix3d e;
-  e << 0, -1, 0,  //
-      0, 0, 1,    //
-      -1, 0, 0;
-  return e;
-}
-
-/// Projection such that NDC x = 2u/W − 1 and NDC y = 1 − 2v/H for the image point (u, v) of
-/// CameraIntrinsics::project: GL window pixel (i, j) has its centre at image point
-/// (i + 0.5, H − j − 0.5), i.e. the window's row j is image row H − 1 − j.
-Matrix4dCol projection(const CameraIntrinsics& k, double n, double f) {
-  const double W = k.width, H = k.height;
-  Matrix4dCol p = Matrix4dCol::Zero();
-  p(0, 0) = 2.0 * k.fx / W;
-  p(0, 2) = 1.0 - 2.0 * k.cx / W;
-  p(1, 1) = 2.0 * k.fy / H;
-  p(1, 2) = 2.0 * k.cy / H - 1.0;
-  p(2, 2) = -(f + n) / (f - n);
-  p(2, 3) = -2.0 * f * n / (f - n);
-  p(3, 2) = -1.0;
-  return p;
-}
+using detail::Matrix4dCol;
 
 // Vertex stage: drops back faces exactly (the eye must lie on the free side of the quad's
 // plane), grows each quad by `margin` lattice units in its plane, so that the rasteriser's
@@ -100,45 +77,62 @@ void main() {
 }
 )glsl";
 
-unsigned compileProgram(const GLFunctions& gl, const char* backend) {
-  auto compile = [&](GLenum type, const char* source, const char* what) {
-    const GLuint shader = gl.glCreateShader(type);
-    gl.glShaderSource(shader, 1, &source, nullptr);
-    gl.glCompileShader(shader);
-    GLint ok = 0;
-    gl.glGetShaderiv(shader, GL_COMPILE_STATUS, &ok);
-    if (!ok) {
-      char log[2048] = {0};
-      gl.glGetShaderInfoLog(shader, sizeof(log) - 1, nullptr, log);
-      gl.glDeleteShader(shader);
-      throw std::runtime_error(concat(backend, ": the ", what, " shader does not compile: ", log));
-    }
-    return shader;
-  };
-  const GLuint vs = compile(GL_VERTEX_SHADER, kVertexShader, "vertex");
-  const GLuint fs = compile(GL_FRAGMENT_SHADER, kFragmentShader, "fragment");
-  const GLuint program = gl.glCreateProgram();
-  gl.glAttachShader(program, vs);
-  gl.glAttachShader(program, fs);
-  gl.glLinkProgram(program);
-  gl.glDeleteShader(vs);
-  gl.glDeleteShader(fs);
-  GLint ok = 0;
-  gl.glGetProgramiv(program, GL_LINK_STATUS, &ok);
-  if (!ok) {
-    char log[2048] = {0};
-    gl.glGetProgramInfoLog(program, sizeof(log) - 1, nullptr, log);
-    gl.glDeleteProgram(program);
-    throw std::runtime_error(concat(backend, ": the shader program does not link: ", log));
-  }
-  return program;
-}
-
 /// HNBV_GL_EXACT=0 turns the exact per-fragment test off (plain rasterisation), to measure its
 /// cost; default on.
 bool exactFromEnv() {
   const char* env = std::getenv("HNBV_GL_EXACT");
   return !(env && std::string(env) == "0");
+}
+
+}  // namespace
+
+namespace {
+
+/// A GL context of one backend and size with the counter's program compiled and its state set
+/// up, kept by a thread between counters (GLVisibilityCounter's context cache).
+struct CachedTarget {
+  std::unique_ptr<GLContext> context;
+  unsigned program = 0;
+  int uLatticeToClip = -1, uEye = -1, uMargin = -1, uLinearStride = -1;
+
+  CachedTarget() = default;
+  CachedTarget(CachedTarget&&) = default;
+  CachedTarget& operator=(CachedTarget&&) = default;
+  ~CachedTarget() {
+    if (!context || !program) return;
+    try {
+      context->makeCurrent();
+      context->gl().glDeleteProgram(program);
+    } catch (...) {  // the context goes away anyway
+    }
+  }
+};
+
+/// Contexts left by the counters destroyed on this thread, for the next counters built here
+/// (at most kCachedTargets; destroyed with the thread). A planner is rebuilt for every view
+/// (NbvPlanner): a fresh OSMesa context, its framebuffer and the shaders' compilation and
+/// first JIT cost about 25 ms per build (BENCHMARKS.md "NBV worker pool").
+constexpr std::size_t kCachedTargets = 2;
+thread_local std::vector<CachedTarget> tCachedTargets;
+
+/// HNBV_GL_REUSE=0: every counter starts its own context (to measure what the cache saves).
+bool reuseFromEnv() {
+  const char* env = std::getenv("HNBV_GL_REUSE");
+  return !(env && std::string(env) == "0");
+}
+
+/// A cached target of this thread for `backend` at width × height, or an empty one.
+CachedTarget takeCachedTarget(GLBackend backend, int width, int height) {
+  if (!reuseFromEnv() || !glBackendDisabledReason(backend).empty()) return {};
+  for (auto it = tCachedTargets.begin(); it != tCachedTargets.end(); ++it) {
+    if (it->context->backend() == backend && it->context->width() == width &&
+        it->context->height() == height && it->context->currentOnThisThread()) {
+      CachedTarget target = std::move(*it);
+      tCachedTargets.erase(it);
+      return target;
+    }
+  }
+  return {};
 }
 
 }  // namespace
@@ -150,33 +144,51 @@ GLVisibilityCounter::GLVisibilityCounter(const GridSnapshot& snapshot,
     : intrinsics_(options.renderIntrinsics(intrinsics)),
       options_(options),
       mesh_(snapshot, landmarks) {
-  context_ = std::make_unique<GLContext>(backend, intrinsics_.width, intrinsics_.height);
-  tally_.reset(&mesh_.ids);
-  context_->makeCurrent();
-  const GLFunctions& gl = context_->gl();
-  gl.glViewport(0, 0, intrinsics_.width, intrinsics_.height);
-  gl.glClearColor(0.f, 0.f, 0.f, 0.f);
-  gl.glClearDepth(1.0);
-  gl.glEnable(GL_DEPTH_TEST);
-  gl.glDepthFunc(GL_LESS);
-  gl.glDepthMask(GL_TRUE);
-  // No GL_CULL_FACE: the vertex stage drops back faces exactly; the rasteriser would decide
-  // from snapped positions and could drop an almost edge-on front face.
-  gl.glDisable(GL_CULL_FACE);
-  gl.glDisable(GL_DITHER);
-  gl.glDisable(GL_BLEND);
-  gl.glDisable(GL_MULTISAMPLE);
-  gl.glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
-  program_ = compileProgram(gl, toString(backend));
-  gl.glUseProgram(program_);
-  uLatticeToClip_ = gl.glGetUniformLocation(program_, "latticeToClip");
-  uEye_ = gl.glGetUniformLocation(program_, "eye");
+  CachedTarget cached = takeCachedTarget(backend, intrinsics_.width, intrinsics_.height);
   exact_ = exactFromEnv();
   frontToBack_ =
       !(std::getenv("HNBV_GL_ORDER") && std::string(std::getenv("HNBV_GL_ORDER")) == "0");
-  gl.glUniform1f(gl.glGetUniformLocation(program_, "margin"), exact_ ? kMargin : 0.0f);
-  gl.glUniform3i(gl.glGetUniformLocation(program_, "linearStride"), mesh_.dims.y() * mesh_.dims.z(),
-                 mesh_.dims.z(), 1);
+  int uMargin = -1, uLinearStride = -1;
+  if (cached.context) {
+    // A context of this thread, left by an earlier counter: its state below is as set up then,
+    // its program compiled; only the mesh and the per-mesh uniforms are new.
+    context_ = std::move(cached.context);
+    program_ = std::exchange(cached.program, 0u);
+    uLatticeToClip_ = cached.uLatticeToClip;
+    uEye_ = cached.uEye;
+    uMargin = cached.uMargin;
+    uLinearStride = cached.uLinearStride;
+    context_->makeCurrent();
+  } else {
+    context_ = std::make_unique<GLContext>(backend, intrinsics_.width, intrinsics_.height);
+    context_->makeCurrent();
+    const GLFunctions& gl = context_->gl();
+    gl.glViewport(0, 0, intrinsics_.width, intrinsics_.height);
+    gl.glClearColor(0.f, 0.f, 0.f, 0.f);
+    gl.glClearDepth(1.0);
+    gl.glEnable(GL_DEPTH_TEST);
+    gl.glDepthFunc(GL_LESS);
+    gl.glDepthMask(GL_TRUE);
+    // No GL_CULL_FACE: the vertex stage drops back faces exactly; the rasteriser would decide
+    // from snapped positions and could drop an almost edge-on front face.
+    gl.glDisable(GL_CULL_FACE);
+    gl.glDisable(GL_DITHER);
+    gl.glDisable(GL_BLEND);
+    gl.glDisable(GL_MULTISAMPLE);
+    gl.glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    program_ = detail::compileProgram(gl, toString(backend), kVertexShader, kFragmentShader);
+    gl.glUseProgram(program_);
+    uLatticeToClip_ = gl.glGetUniformLocation(program_, "latticeToClip");
+    uEye_ = gl.glGetUniformLocation(program_, "eye");
+    uMargin = gl.glGetUniformLocation(program_, "margin");
+    uLinearStride = gl.glGetUniformLocation(program_, "linearStride");
+  }
+  uMargin_ = uMargin;
+  uLinearStride_ = uLinearStride;
+  tally_.reset(&mesh_.ids);
+  const GLFunctions& gl = context_->gl();
+  gl.glUniform1f(uMargin, exact_ ? kMargin : 0.0f);
+  gl.glUniform3i(uLinearStride, mesh_.dims.y() * mesh_.dims.z(), mesh_.dims.z(), 1);
   gl.glGenVertexArrays(1, &vertexArray_);
   gl.glBindVertexArray(vertexArray_);
   gl.glGenBuffers(1, &vertexBuffer_);
@@ -197,15 +209,36 @@ GLVisibilityCounter::GLVisibilityCounter(const GridSnapshot& snapshot,
   counts_.reserve(mesh_.blocks.size() * VoxelFaceMesh::kDirections);
 }
 
+std::size_t GLVisibilityCounter::cachedContextsOnThisThread() { return tCachedTargets.size(); }
+
 GLVisibilityCounter::~GLVisibilityCounter() {
-  if (context_ && vertexBuffer_) {
-    try {
-      context_->makeCurrent();
-      context_->gl().glDeleteBuffers(1, &vertexBuffer_);
-      context_->gl().glDeleteVertexArrays(1, &vertexArray_);
-      context_->gl().glDeleteProgram(program_);
-    } catch (...) {  // the context goes away anyway
+  if (!context_) return;
+  try {
+    context_->makeCurrent();
+    const GLFunctions& gl = context_->gl();
+    if (vertexBuffer_) gl.glDeleteBuffers(1, &vertexBuffer_);
+    if (vertexArray_) {
+      gl.glBindVertexArray(0);
+      gl.glDeleteVertexArrays(1, &vertexArray_);
     }
+    // Kept for the next counter of this thread when it could be made current here (EGL refuses
+    // a context current in another thread) and nothing went wrong with it; otherwise it goes
+    // away with its program.
+    if (program_ && reuseFromEnv() && gl.glGetError() == GL_NO_ERROR &&
+        context_->currentOnThisThread() && glBackendDisabledReason(context_->backend()).empty()) {
+      if (tCachedTargets.size() >= kCachedTargets) tCachedTargets.erase(tCachedTargets.begin());
+      CachedTarget target;
+      target.context = std::move(context_);
+      target.program = std::exchange(program_, 0u);
+      target.uLatticeToClip = uLatticeToClip_;
+      target.uEye = uEye_;
+      target.uMargin = uMargin_;
+      target.uLinearStride = uLinearStride_;
+      tCachedTargets.push_back(std::move(target));
+      return;
+    }
+    if (program_) gl.glDeleteProgram(program_);
+  } catch (...) {  // the context goes away anyway
   }
 }
 
@@ -220,11 +253,11 @@ const std::uint32_t* GLVisibilityCounter::render(const CameraPose& pose) {
   const GLFunctions& gl = context_->gl();
 
   // Lattice → eye: p_eye = E·Rᵀ·(origin + r·g − C).
-  const Eigen::Matrix3d er = headToEye() * view.rotation.transpose();
+  const Eigen::Matrix3d er = detail::headToEye() * view.rotation.transpose();
   Matrix4dCol modelView = Matrix4dCol::Identity();
   modelView.topLeftCorner<3, 3>() = mesh_.resolution * er;
   modelView.topRightCorner<3, 1>() = er * (mesh_.origin - pose.position());
-  const Matrix4dCol proj = projection(intrinsics_, view.nearPlane, view.farPlane);
+  const Matrix4dCol proj = detail::glProjection(intrinsics_, view.nearPlane, view.farPlane);
 
   // Frustum planes in lattice coordinates (Gribb–Hartmann): a block is skipped when its box
   // is wholly outside one plane.
@@ -297,7 +330,17 @@ void GLVisibilityCounter::tally(const std::uint32_t* pixels) {
   tally_.begin();
   if (!pixels) return;
   const std::size_t n = static_cast<std::size_t>(intrinsics_.width) * intrinsics_.height;
-  for (std::size_t i = 0; i < n; ++i) tally_.add(pixels[i]);
+  // Runs of equal ids (a face covers neighbouring pixels, the background is 0): one stamp
+  // check per run; the same counts as add() per pixel.
+  std::uint32_t id = n > 0 ? pixels[0] : 0u;
+  std::size_t start = 0;
+  for (std::size_t i = 1; i < n; ++i) {
+    if (pixels[i] == id) continue;
+    tally_.addRun(id, static_cast<std::int64_t>(i - start));
+    id = pixels[i];
+    start = i;
+  }
+  tally_.addRun(id, static_cast<std::int64_t>(n - start));
 }
 
 VisibilityCounts GLVisibilityCounter::count(const CameraPose& pose) {
