@@ -27,6 +27,18 @@ Matrix4dCol glProjection(const CameraIntrinsics& k, double n, double f) {
   return p;
 }
 
+void setOpaqueDepthState(const GLFunctions& gl) {
+  gl.glClearDepth(1.0);
+  gl.glEnable(GL_DEPTH_TEST);
+  gl.glDepthFunc(GL_LESS);
+  gl.glDepthMask(GL_TRUE);
+  gl.glDisable(GL_CULL_FACE);
+  gl.glDisable(GL_DITHER);
+  gl.glDisable(GL_BLEND);
+  gl.glDisable(GL_MULTISAMPLE);
+  gl.glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+}
+
 unsigned compileProgram(const GLFunctions& gl, const char* backend, const char* vertexSource,
                         const char* fragmentSource) {
   auto compile = [&](GLenum type, const char* source, const char* what) {

@@ -20,6 +20,14 @@ Eigen::Matrix3d headToEye();
 /// [nearPlane, farPlane] (m along the optical axis).
 Matrix4dCol glProjection(const CameraIntrinsics& k, double nearPlane, double farPlane);
 
+/// The fixed-function state both renderers draw with, in the current context of `gl`: depth
+/// test (less, cleared to 1), writes to depth and every colour channel, and no face culling,
+/// dithering, blending or multisampling — each pixel holds exactly one fragment's colour (an id
+/// or a texture value), never a mix. No culling: the visibility counter's vertex stage drops
+/// back faces exactly (the rasteriser would decide from snapped positions and could drop an
+/// almost edge-on front face), and user meshes need not be wound consistently.
+void setOpaqueDepthState(const GLFunctions& gl);
+
 /// Compiles and links a vertex + fragment shader pair in the current context of `gl`; throws
 /// std::runtime_error naming `backend` and the compiler's or linker's log on failure.
 unsigned compileProgram(const GLFunctions& gl, const char* backend, const char* vertexSource,

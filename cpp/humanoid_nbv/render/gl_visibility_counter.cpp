@@ -165,17 +165,7 @@ GLVisibilityCounter::GLVisibilityCounter(const GridSnapshot& snapshot,
     const GLFunctions& gl = context_->gl();
     gl.glViewport(0, 0, intrinsics_.width, intrinsics_.height);
     gl.glClearColor(0.f, 0.f, 0.f, 0.f);
-    gl.glClearDepth(1.0);
-    gl.glEnable(GL_DEPTH_TEST);
-    gl.glDepthFunc(GL_LESS);
-    gl.glDepthMask(GL_TRUE);
-    // No GL_CULL_FACE: the vertex stage drops back faces exactly; the rasteriser would decide
-    // from snapped positions and could drop an almost edge-on front face.
-    gl.glDisable(GL_CULL_FACE);
-    gl.glDisable(GL_DITHER);
-    gl.glDisable(GL_BLEND);
-    gl.glDisable(GL_MULTISAMPLE);
-    gl.glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+    detail::setOpaqueDepthState(gl);
     program_ = detail::compileProgram(gl, toString(backend), kVertexShader, kFragmentShader);
     gl.glUseProgram(program_);
     uLatticeToClip_ = gl.glGetUniformLocation(program_, "latticeToClip");

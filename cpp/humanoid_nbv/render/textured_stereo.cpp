@@ -88,15 +88,7 @@ TexturedStereoRenderer::TexturedStereoRenderer(const Scene& scene,
   context_->makeCurrent();
   const GLFunctions& gl = context_->gl();
   gl.glViewport(0, 0, context_->width(), context_->height());
-  gl.glClearDepth(1.0);
-  gl.glEnable(GL_DEPTH_TEST);
-  gl.glDepthFunc(GL_LESS);
-  gl.glDepthMask(GL_TRUE);
-  gl.glDisable(GL_CULL_FACE);  // user meshes need not be wound consistently
-  gl.glDisable(GL_DITHER);
-  gl.glDisable(GL_BLEND);
-  gl.glDisable(GL_MULTISAMPLE);
-  gl.glColorMask(GL_TRUE, GL_TRUE, GL_TRUE, GL_TRUE);
+  detail::setOpaqueDepthState(gl);
   program_ = detail::compileProgram(gl, toString(backend), kVertexShader, kFragmentShader);
   gl.glUseProgram(program_);
   uWorldToClip_ = gl.glGetUniformLocation(program_, "worldToClip");
