@@ -44,6 +44,7 @@ from .sweeps import (
     OUTCOME_COLUMNS,
     QUICK_RUN_OPTIONS,
     QUICK_RUN_PARAMETERS,
+    build_identity,
     default_executor,
     outcomes_of_log,
     parameter_grid,
@@ -78,4 +79,5 @@ __all__ = [
     "sweep",
     "task_config",
     "task_key",
+    "build_identity",
 ]

@@ -8,6 +8,7 @@ built on it: humanoid_nbv.planner_comparison.
 from __future__ import annotations
 
 import concurrent.futures as _cf
+import functools
 import hashlib
 import itertools
 import json
@@ -108,6 +109,25 @@ def _task_name(task: Callable[..., Any]) -> str:
     return name
 
 
+@functools.lru_cache(maxsize=1)
+def build_identity() -> str:
+    """SHA-256 (hex, 16 digits) of the installed library itself: every file of the package
+    folder — the compiled extension (all C++ stages are linked into it), the Python modules,
+    the stubs and the shipped data (presets, robot files) — by relative path and content. Part
+    of every task's cache key: the version number alone stays the same from commit to commit,
+    so a cache written by other code was read back as current. Rebuilding the same sources
+    gives the same files and keeps the cache; the shared libraries it links (NLopt, OctoMap,
+    Ipopt, Mesa) are not covered. Computed once per process (~5 MB hashed, ~10 ms)."""
+    root = Path(__file__).resolve().parent
+    h = hashlib.sha256()
+    for path in sorted(root.rglob("*")):
+        if not path.is_file() or "__pycache__" in path.parts:
+            continue
+        h.update(path.relative_to(root).as_posix().encode() + b"\0")
+        h.update(hashlib.sha256(path.read_bytes()).digest())
+    return h.hexdigest()[:16]
+
+
 def task_key(
     task: Callable[..., Any] | str,
     parameters: Mapping[str, Any],
@@ -116,7 +136,8 @@ def task_key(
     options: Mapping[str, Any] | None,
 ) -> str:
     """The cache key of one task: SHA-256 (hex, 24 digits) of the task's name, the library
-    version and the canonical JSON of its inputs."""
+    version, the library's build identity (:func:`build_identity`: another build's cache is a
+    miss, never a stale hit) and the canonical JSON of its inputs."""
     from . import __version__
 
     name = task if isinstance(task, str) else _task_name(task)
@@ -125,6 +146,7 @@ def task_key(
         {
             "task": name,
             "version": __version__,
+            "build": build_identity(),
             "parameters": _canonical(dict(parameters)),
             "scene": scene,
             "seed": int(seed),
@@ -214,7 +236,8 @@ def sweep(
             Its workers start by 'forkserver' or 'spawn': a script calling sweep() needs the
             usual ``if __name__ == "__main__":`` guard (notebooks do not).
         cache_dir: one JSON file per finished task, ``<task_key>.json``; tasks found there are
-            not run again (an interrupted sweep resumes). None: no cache.
+            not run again (an interrupted sweep resumes). The key holds the library's build
+            identity: after a code change the tasks run again. None: no cache.
         task: a module-level (picklable) function with run_task's signature returning a dict.
         progress: a tqdm progress bar over the tasks.
         keep_curves: keep list-valued outcomes (e.g. coverage_curve) as object columns;

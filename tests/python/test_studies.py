@@ -44,6 +44,45 @@ def test_parameter_grid_and_task_key() -> None:
         studies.sweep([{"a": 1}], "s", 1, task=lambda p, s, seed, o: {}, progress=False)
 
 
+def test_task_key_carries_the_build(tmp_path, monkeypatch) -> None:
+    """Another build of the library (a code change without a version change) never reads a
+    cache back as current: its key differs, so the sweep runs the task again."""
+    from humanoid_nbv import sweeps
+
+    ident = studies.build_identity()
+    assert len(ident) == 16 and int(ident, 16) >= 0
+    sweeps.build_identity.cache_clear()  # hashed again from the package files: the same
+    assert studies.build_identity() == ident
+    key = studies.task_key(_square_task, {"a": 1}, "small", 0, None)
+    with cf.ThreadPoolExecutor(1) as pool:
+        table = studies.sweep(
+            [{"a": 1, "b": 0}],
+            ["s1"],
+            [0],
+            None,
+            cache_dir=tmp_path,
+            task=_square_task,
+            progress=False,
+            executor=pool,
+        )
+    assert not table["cached"].any()
+    monkeypatch.setattr(sweeps, "build_identity", lambda: "0" * 16)
+    assert studies.task_key(_square_task, {"a": 1}, "small", 0, None) != key
+    with cf.ThreadPoolExecutor(1) as pool:
+        table = studies.sweep(
+            [{"a": 1, "b": 0}],
+            ["s1"],
+            [0],
+            None,
+            cache_dir=tmp_path,
+            task=_square_task,
+            progress=False,
+            executor=pool,
+        )
+    assert not table["cached"].any()  # the other build's file is not read back
+    assert len(list(tmp_path.glob("*.json"))) == 2
+
+
 def test_sweep_table_order_cache_and_resume(tmp_path, monkeypatch) -> None:
     sets = studies.parameter_grid(a=[1, 2, 3], b=[0, 1])
     options = {"fail_on": 3}
