@@ -12,6 +12,7 @@
 #include <utility>
 #include <vector>
 
+#include "copy_property.h"
 #include "gl_probe.h"
 #include "humanoid_nbv/modeling/session.h"
 #include "humanoid_nbv/modeling/view_planner.h"
@@ -162,20 +163,22 @@ void bind_modeling(py::module_ m) {
                     "registration.RegistrationRecord (active only with drift or registration)")
       .def_readonly("seconds", &ViewRecord::seconds);
 
-  py::class_<SessionState>(m, "SessionState", "Where the loop stands between two views.")
-      .def(py::init<>())
+  // The poses, joint vector, lists and the registration state are copies (copy_property.h).
+  py::class_<SessionState> sessionState(m, "SessionState",
+                                        "Where the loop stands between two views.");
+  sessionState.def(py::init<>())
       .def_readwrite("next_view", &SessionState::nextView)
-      .def_readwrite("next_desired", &SessionState::nextDesired)
-      .def_readwrite("next_pose", &SessionState::nextPose)
-      .def_readwrite("next_q", &SessionState::nextQ)
       .def_readwrite("next_predicted", &SessionState::nextPredicted)
       .def_readwrite("next_predicted_at_achieved", &SessionState::nextPredictedAtAchieved)
-      .def_readwrite("landmarks", &SessionState::landmarks)
-      .def_readwrite("forbidden", &SessionState::forbidden)
       .def_readwrite("finished", &SessionState::finished)
-      .def_readwrite("stop_reason", &SessionState::stopReason)
-      .def_readwrite("registration", &SessionState::registration,
-                     "registration.RegistrationState (odometry error, landmark tracks)");
+      .def_readwrite("stop_reason", &SessionState::stopReason);
+  defCopy(sessionState, "next_desired", &SessionState::nextDesired);
+  defCopy(sessionState, "next_pose", &SessionState::nextPose);
+  defCopy(sessionState, "next_q", &SessionState::nextQ);
+  defCopy(sessionState, "landmarks", &SessionState::landmarks);
+  defCopy(sessionState, "forbidden", &SessionState::forbidden);
+  defCopy(sessionState, "registration", &SessionState::registration,
+          "registration.RegistrationState (odometry error, landmark tracks)");
 
   py::class_<ModelingEvent>(m, "ModelingEvent", "Given to the progress callback.")
       .def_readonly("stage", &ModelingEvent::stage)
@@ -236,7 +239,9 @@ makes the desired pose forbidden and the search runs again). Deterministic for a
       .def_property_readonly("start_executor", &ModelingSession::startExecutor)
       .def_property_readonly("finished", &ModelingSession::finished)
       .def_property_readonly("stop_reason", &ModelingSession::stopReason)
-      .def_property_readonly("state", &ModelingSession::state, "a copy of the SessionState")
+      .def_property_readonly(
+          "state", [](const ModelingSession& s) -> SessionState { return s.state(); },
+          "a copy of the SessionState")
       .def("restore", &ModelingSession::restore, py::arg("grid"), py::arg("state"),
            "Continue from a checkpoint (grid after the last completed view, its state).")
       .def(

@@ -5,6 +5,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include "copy_property.h"
 #include "humanoid_nbv/registration/model_quality.h"
 #include "humanoid_nbv/registration/odometry.h"
 #include "humanoid_nbv/registration/registration_options.h"
@@ -149,20 +150,21 @@ void bind_registration(py::module_ m) {
           },
           "32 (ORB) or 128 (SIFT) bytes");
 
-  py::class_<RegistrationState>(m, "RegistrationState",
-                                "What the registration stage carries between views.")
-      .def(py::init<>())
+  py::class_<RegistrationState> registrationState(
+      m, "RegistrationState", "What the registration stage carries between views.");
+  registrationState.def(py::init<>())
       .def_property(
           "odometry_error", [](const RegistrationState& s) { return s.odometryError; },
           [](RegistrationState& s, const py::object& t) {
             s.odometryError = rigidFrom(t, "odometry_error");
           },
-          "(4, 4) E: true world → map (registration/odometry.h)")
-      .def_readwrite("last_believed", &RegistrationState::lastBelieved,
-                     "the last view's believed (or registered) camera pose; None before view 0")
-      .def_readwrite("tracks", &RegistrationState::tracks, "LandmarkTrack per landmark")
-      .def_readwrite("features", &RegistrationState::features,
-                     "FeatureLandmark list (the feature path; empty otherwise)");
+          "(4, 4) E: true world → map (registration/odometry.h)");
+  // Copies (copy_property.h): a kept track list must not point into a vector that grows.
+  defCopy(registrationState, "last_believed", &RegistrationState::lastBelieved,
+          "the last view's believed (or registered) camera pose; None before view 0");
+  defCopy(registrationState, "tracks", &RegistrationState::tracks, "LandmarkTrack per landmark");
+  defCopy(registrationState, "features", &RegistrationState::features,
+          "FeatureLandmark list (the feature path; empty otherwise)");
 
   py::class_<RegistrationRecord>(m, "RegistrationRecord",
                                  "One view's drift and registration (the run log's "

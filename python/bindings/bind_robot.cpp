@@ -6,6 +6,7 @@
 
 #include <variant>
 
+#include "copy_property.h"
 #include "humanoid_nbv/robot/capsule_fit.h"
 #include "humanoid_nbv/robot/mesh_bounds.h"
 #include "humanoid_nbv/robot/robot_model.h"
@@ -70,12 +71,12 @@ world-frame angular velocity per unit q̇.)doc";
                       "], b=[", c.b.x(), ", ", c.b.y(), ", ", c.b.z(), "], radius=", c.radius, ")");
       });
 
-  py::class_<RobotFrames>(m, "RobotFrames", R"doc(
+  py::class_<RobotFrames> robotFrames(m, "RobotFrames", R"doc(
 What a URDF does not say: the camera frame (x optical axis, y left, z up), the two sole frames
 (origin at the sole rectangle's centre on its contact plane, z up), the sole size (m), explicit
 capsules (empty: from the URDF's collision geometry), excluded self-collision link pairs and the
-reference (half-sitting) joint values (rad or m).)doc")
-      .def(py::init<>())
+reference (half-sitting) joint values (rad or m).)doc");
+  robotFrames.def(py::init<>())
       .def_static("hrp2", &RobotFrames::hrp2, "The settings of the shipped HRP-2-like URDF.")
       .def_readwrite("camera", &RobotFrames::camera)
       .def_readwrite("camera_convention", &RobotFrames::cameraConvention,
@@ -86,7 +87,6 @@ reference (half-sitting) joint values (rad or m).)doc")
       .def_readwrite("sole_length", &RobotFrames::soleLength,
                      "m, along the sole's x (0 with sole_width 0: from the foot's geometry)")
       .def_readwrite("sole_width", &RobotFrames::soleWidth, "m, along the sole's y")
-      .def_readwrite("capsules", &RobotFrames::capsules)
       .def_readwrite("excluded_pairs", &RobotFrames::excludedPairs)
       .def_readwrite("max_capsules_per_mesh", &RobotFrames::maxCapsulesPerMesh,
                      "mesh capsules: at most this many per collision mesh (1: one fit_capsule)")
@@ -98,6 +98,7 @@ reference (half-sitting) joint values (rad or m).)doc")
       .def_readwrite("package_directories", &RobotFrames::packageDirectories,
                      "extra folders holding package:// packages")
       .def_readwrite("reference_posture", &RobotFrames::referencePosture, "joint name → value");
+  defCopy(robotFrames, "capsules", &RobotFrames::capsules);  // copies (copy_property.h)
 
   py::class_<CollisionPairReason>(m, "CollisionPairReason",
                                   "Whether a pair of rigid bodies is checked for self-collision.")

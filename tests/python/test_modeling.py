@@ -371,3 +371,30 @@ def test_run_logs_follow_the_json_schema(reference):
     bad["views"][-1]["stop_reason"] = "tired"
     del bad["views"][0]["revealed"]
     assert len(list(validator.iter_errors(bad))) == 2
+
+
+def test_session_state_and_its_lists_are_copies_that_outlive_later_views() -> None:
+    """session.state is a copy, and the lists it hands out own their elements: before, `state`
+    was a view of the live session and each landmark of a kept list pointed into the C++
+    vector, which reallocates as views add landmarks — a list kept from view 0 then read freed
+    memory (garbage ids and voxels)."""
+    session = modeling.build_session(_config())
+    session.step()
+    state = session.state
+    kept = session.state.landmarks  # the temporary state is gone after this line
+    first = [(lm.id, tuple(int(x) for x in lm.voxel), lm.min_pixels) for lm in kept]
+    pose, q = state.next_pose, state.next_q.copy()
+    assert first and state.next_view == 1
+    while not session.finished:
+        session.step()
+    later = session.state.landmarks
+    assert len(later) > len(kept)  # the vector grew (and moved) since
+    assert [(lm.id, tuple(int(x) for x in lm.voxel), lm.min_pixels) for lm in kept] == first
+    assert [(lm.id, tuple(int(x) for x in lm.voxel)) for lm in later[: len(first)]] == [
+        f[:2] for f in first
+    ]
+    assert state.next_view == 1  # a copy: the session moved on without it
+    assert (state.next_pose.vector() == pose.vector()).all() and (state.next_q == q).all()
+    # Assigning a list field does not touch the lists handed out before.
+    state.landmarks = []
+    assert [lm.id for lm in kept] == [f[0] for f in first] and state.landmarks == []

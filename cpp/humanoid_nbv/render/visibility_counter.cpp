@@ -79,6 +79,10 @@ VoxelIds::VoxelIds(const GridSnapshot& snapshot, const std::vector<Landmark>& la
   requireArg(snapshot.size() + static_cast<std::int64_t>(landmarks.size()) < 0xFFFFFFF0ll,
              "snapshot too large for 32-bit voxel ids: ", snapshot.size(), " voxels");
   voxelCount_ = static_cast<std::uint32_t>(snapshot.size());
+  landmarksByVoxel_.reserve(landmarkIdVoxels_.size());
+  for (std::size_t n = 0; n < landmarkIdVoxels_.size(); ++n)
+    landmarksByVoxel_.emplace_back(landmarkIdVoxels_[n], static_cast<std::uint32_t>(n + 1));
+  std::sort(landmarksByVoxel_.begin(), landmarksByVoxel_.end());
 }
 
 std::int64_t VoxelIds::voxelOfId(std::uint32_t id) const {
@@ -97,7 +101,8 @@ Eigen::Vector3i VoxelIds::voxelCoordsOfId(std::uint32_t id) const {
 
 std::size_t VoxelIds::byteSize() const {
   return sizeof(*this) + landmarkIdVoxels_.capacity() * sizeof(std::int64_t) +
-         landmarkIds_.capacity() * sizeof(std::uint32_t);
+         landmarkIds_.capacity() * sizeof(std::uint32_t) +
+         landmarksByVoxel_.capacity() * sizeof(landmarksByVoxel_[0]);
 }
 
 void VoxelIds::landmarkPixelsFromIdCounts(const std::vector<std::int32_t>& perId,

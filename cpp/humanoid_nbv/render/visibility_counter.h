@@ -8,10 +8,12 @@
 // axis (m), sees the first voxel face that it crosses from a free voxel into a non-free one
 // (unknown or occupied) — exactly the faces that the GL backends draw (faces bordering free
 // space, back faces culled, clipped by the near and far planes).
+#include <algorithm>
 #include <cstdint>
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "humanoid_nbv/core/camera_intrinsics.h"
@@ -102,9 +104,15 @@ class VoxelIds {
   std::uint32_t idOfLandmark(std::size_t landmark) const { return landmarkIds_[landmark]; }
   /// Id of the voxel with linear index `index` and state `state`: its landmark id, else
   /// 1 + L + index when unknown, else 0.
+  /// O(log L) (a sorted copy of the landmark voxels): the face mesh asks it for every border
+  /// voxel and the ray cast for every pixel, with hundreds of landmarks late in a run.
   std::uint32_t idOfVoxel(std::int64_t index, VoxelState state) const {
-    for (std::size_t n = 0; n < landmarkIdVoxels_.size(); ++n)
-      if (landmarkIdVoxels_[n] == index) return static_cast<std::uint32_t>(n + 1);
+    if (!landmarksByVoxel_.empty()) {
+      const auto it = std::lower_bound(landmarksByVoxel_.begin(), landmarksByVoxel_.end(), index,
+                                       [](const std::pair<std::int64_t, std::uint32_t>& e,
+                                          std::int64_t i) { return e.first < i; });
+      if (it != landmarksByVoxel_.end() && it->first == index) return it->second;
+    }
     return state == VoxelState::Unknown ? 1 + landmarkIdCount() + static_cast<std::uint32_t>(index)
                                         : 0u;
   }
@@ -127,7 +135,9 @@ class VoxelIds {
   Eigen::Vector3i dims_ = Eigen::Vector3i::Zero();
   std::uint32_t voxelCount_ = 0;
   std::vector<std::int64_t> landmarkIdVoxels_;  // linear index of landmark id (1 + n)
-  std::vector<std::uint32_t> landmarkIds_;      // per landmark in the list: its id
+  // (linear index, landmark id), sorted by index: idOfVoxel's lookup.
+  std::vector<std::pair<std::int64_t, std::uint32_t>> landmarksByVoxel_;
+  std::vector<std::uint32_t> landmarkIds_;  // per landmark in the list: its id
 };
 
 /// Counts distinct ids with a stamp array (no clearing between views: one generation number

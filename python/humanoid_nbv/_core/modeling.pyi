@@ -653,7 +653,7 @@ class SessionState:
         registration.RegistrationState (odometry error, landmark tracks)
         """
     @registration.setter
-    def registration(self, arg0: humanoid_nbv._core.registration.RegistrationState) -> None:
+    def registration(self, arg1: humanoid_nbv._core.registration.RegistrationState) -> None:
         ...
 class ModelingEvent:
     """

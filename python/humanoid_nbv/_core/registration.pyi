@@ -365,7 +365,7 @@ class RegistrationState:
         FeatureLandmark list (the feature path; empty otherwise)
         """
     @features.setter
-    def features(self, arg0: list[FeatureLandmark]) -> None:
+    def features(self, arg1: list[FeatureLandmark]) -> None:
         ...
     @property
     def last_believed(self) -> humanoid_nbv._core.core.CameraPose | None:
@@ -373,7 +373,7 @@ class RegistrationState:
         the last view's believed (or registered) camera pose; None before view 0
         """
     @last_believed.setter
-    def last_believed(self, arg0: humanoid_nbv._core.core.CameraPose | None) -> None:
+    def last_believed(self, arg1: humanoid_nbv._core.core.CameraPose | None) -> None:
         ...
     @property
     def odometry_error(self) -> numpy.typing.NDArray[numpy.float64]:
@@ -389,7 +389,7 @@ class RegistrationState:
         LandmarkTrack per landmark
         """
     @tracks.setter
-    def tracks(self, arg0: list[LandmarkTrack]) -> None:
+    def tracks(self, arg1: list[LandmarkTrack]) -> None:
         ...
 class RegistrationRecord:
     """
