@@ -233,3 +233,21 @@ def test_carving_setup_far_plane() -> None:
     far = studies.make_evaluation_function(setup)
     pose = hn.CameraPose([2.5, 0.0, 1.3], [0.0, 0.3, math.pi])
     assert far.evaluate(pose).unknown_voxels > 20 and near.evaluate(pose).unknown_voxels == 0
+
+
+def test_cache_folder_is_created_and_keyed_on_the_build(tmp_path, monkeypatch) -> None:
+    """`reproduce --cache DIR` with a DIR that does not exist yet used to compute Fig. 2 and
+    then fail to write it; and a pickle from another build was read back as current."""
+    from humanoid_nbv import paper, sweeps
+
+    calls: list[int] = []
+
+    def compute() -> int:
+        calls.append(1)
+        return len(calls)
+
+    folder = tmp_path / "new" / "cache"
+    assert paper.cached(folder, "fig2", paper.QUICK, compute) == (1, False)
+    assert folder.is_dir() and paper.cached(folder, "fig2", paper.QUICK, compute) == (1, True)
+    monkeypatch.setattr(sweeps, "build_identity", lambda: "0" * 16)  # another build
+    assert paper.cached(folder, "fig2", paper.QUICK, compute) == (2, False)

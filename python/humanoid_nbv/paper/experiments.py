@@ -296,15 +296,21 @@ def criterion_study(
 
 
 def cached(folder: str | os.PathLike[str] | None, name: str, config: ReproduceConfig, compute):
-    """compute(), or its pickle in `folder` under `name` and a hash of `config` (written when
-    missing; folder None: always compute). Returns (value, read_from_cache). Pickles are a
-    cache of this machine's own results: only read folders this program wrote."""
+    """compute(), or its pickle in `folder` (created if missing, before computing) under `name`
+    and a hash of `config` and of the library's build (sweeps.build_identity: another build's
+    pickle is not read back as current), written when missing; folder None: always compute.
+    Returns (value, read_from_cache). Pickles are a cache of this machine's own results: only
+    read folders this program wrote."""
     import hashlib
     import pickle
 
+    from ..sweeps import build_identity
+
     if folder is None:
         return compute(), False
-    key = hashlib.sha256(repr(dataclasses.asdict(config)).encode()).hexdigest()[:16]
+    Path(folder).mkdir(parents=True, exist_ok=True)
+    keyed = repr((dataclasses.asdict(config), build_identity()))
+    key = hashlib.sha256(keyed.encode()).hexdigest()[:16]
     path = Path(folder) / f"{name}-{key}.pkl"
     if path.is_file():
         return pickle.loads(path.read_bytes()), True
