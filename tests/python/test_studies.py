@@ -54,32 +54,25 @@ def test_task_key_carries_the_build(tmp_path, monkeypatch) -> None:
     sweeps.build_identity.cache_clear()  # hashed again from the package files: the same
     assert studies.build_identity() == ident
     key = studies.task_key(_square_task, {"a": 1}, "small", 0, None)
-    with cf.ThreadPoolExecutor(1) as pool:
-        table = studies.sweep(
-            [{"a": 1, "b": 0}],
-            ["s1"],
-            [0],
-            None,
-            cache_dir=tmp_path,
-            task=_square_task,
-            progress=False,
-            executor=pool,
-        )
-    assert not table["cached"].any()
+
+    def run_once():
+        with cf.ThreadPoolExecutor(1) as pool:
+            return studies.sweep(
+                [{"a": 1, "b": 0}],
+                ["s1"],
+                [0],
+                None,
+                cache_dir=tmp_path,
+                task=_square_task,
+                progress=False,
+                executor=pool,
+            )
+
+    assert not run_once()["cached"].any()
+    assert run_once()["cached"].all()  # the same build reads its cache back
     monkeypatch.setattr(sweeps, "build_identity", lambda: "0" * 16)
     assert studies.task_key(_square_task, {"a": 1}, "small", 0, None) != key
-    with cf.ThreadPoolExecutor(1) as pool:
-        table = studies.sweep(
-            [{"a": 1, "b": 0}],
-            ["s1"],
-            [0],
-            None,
-            cache_dir=tmp_path,
-            task=_square_task,
-            progress=False,
-            executor=pool,
-        )
-    assert not table["cached"].any()  # the other build's file is not read back
+    assert not run_once()["cached"].any()  # the other build's file is not read back
     assert len(list(tmp_path.glob("*.json"))) == 2
 
 
