@@ -509,14 +509,9 @@ void OccupancyGrid::fromOctree(const octomap::OcTree& tree) {
   dirty_.clear();
 }
 
-void OccupancyGrid::requireGridFileExtension(const std::string& path) {
+std::string OccupancyGrid::serialize(const std::string& path) const {
   const std::string ext = extensionOf(path);
   requireArg(ext == ".bt" || ext == ".ot", "grid files must end in .bt or .ot, got '", path, "'");
-}
-
-std::string OccupancyGrid::serialize(const std::string& path) const {
-  requireGridFileExtension(path);
-  const std::string ext = extensionOf(path);
   const UseGuard::Exclusive busy(use_);
   syncOctree();
   std::ostringstream out(std::ios::binary);

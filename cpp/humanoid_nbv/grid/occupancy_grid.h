@@ -194,8 +194,6 @@ class OccupancyGrid {
   /// std::invalid_argument), serialised in memory: ModelingSession::step hands them to a
   /// writer thread.
   std::string serialize(const std::string& path) const;
-  /// std::invalid_argument unless `path` ends in ".bt" or ".ot" (what save() accepts).
-  static void requireGridFileExtension(const std::string& path);
   /// Reads a .bt or .ot file written by save() (or any OctoMap OcTree file) into a grid over
   /// `regionOfInterest` at the file's resolution; the voxels of the ROI absent from the tree are
   /// unknown. A missing/unreadable file → std::runtime_error; a file that is not a valid OcTree

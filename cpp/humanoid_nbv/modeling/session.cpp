@@ -339,7 +339,10 @@ ViewRecord ModelingSession::step(const ModelingCallback& callback,
                                  const std::vector<std::string>& gridFiles) {
   const UseGuard::Exclusive busy(use_);
   if (state_.finished) throw std::logic_error("the modeling session has finished");
-  for (const std::string& path : gridFiles) OccupancyGrid::requireGridFileExtension(path);
+  for (const std::string& path : gridFiles) {
+    const std::string ext = path.size() >= 3 ? path.substr(path.size() - 3) : path;
+    requireArg(ext == ".bt" || ext == ".ot", "grid files must end in .bt or .ot, got '", path, "'");
+  }
   // If the step throws, the future's destructor waits for the writes (std::async) and their
   // own error, if any, gives way to the step's.
   std::future<void> gridWrites;
