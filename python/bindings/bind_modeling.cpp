@@ -221,17 +221,13 @@ makes the desired pose forbidden and the search runs again). Deterministic for a
                   "(nq,) half-sitting posture on the object's -y side, facing +y.")
       .def(
           "step",
-          [wrapCallback](ModelingSession& s, const py::object& cb,
-                         const std::vector<std::string>& gridFiles) {
+          [wrapCallback](ModelingSession& s, const py::object& cb) {
             ModelingCallback c = wrapCallback(cb);
             py::gil_scoped_release release;
-            return s.step(c, gridFiles);
+            return s.step(c);
           },
-          py::arg("callback") = py::none(), py::arg("grid_files") = std::vector<std::string>{},
-          "Senses one view and plans the next; callback(ModelingEvent) reports progress. "
-          "grid_files: .bt/.ot paths that get this view's grid (as save_grid after the step), "
-          "written on a second thread while the search runs; complete when step returns "
-          "(OSError naming the file if a write fails).")
+          py::arg("callback") = py::none(),
+          "Senses one view and plans the next; callback(ModelingEvent) reports progress.")
       .def(
           "set_start_executor",
           [](ModelingSession& s, std::shared_ptr<StartExecutor> executor) {

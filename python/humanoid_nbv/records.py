@@ -16,8 +16,6 @@ import numpy as np
 from ._core.modeling import PostureStatus, SessionState, StopReason, ViewRecord
 
 SCHEMA = "humanoid_nbv.run_log"
-#: A view's grid file in the run folder (run log "files"."grid"), by view index.
-GRID_FILE = "grids/view_{:02d}.bt"
 #: 2: posture attempts carry posture_status (issue 14); version-1 logs lack it.
 #: 3: the config's "registration" section and each view's "registration" record (issue 17:
 #: odometry drift and landmark registration; null when both are off); version-2 logs lack them.
@@ -129,7 +127,7 @@ def view_dict(r: ViewRecord) -> dict[str, Any]:
         "stop_reason": str(r.stop_reason) or None,
         "registration": registration_dict(r.registration),
         "files": {
-            "grid": GRID_FILE.format(r.index),
+            "grid": f"grids/view_{r.index:02d}.bt",
             "picture": f"views/view_{r.index:02d}.png",
         },
     }

@@ -42,7 +42,6 @@ from .checkpoint import CheckpointError, CheckpointWriter, read_checkpoint, scen
 from .config import RunConfig, build_session
 from .observable_cache import observable_mask
 from .records import (
-    GRID_FILE,
     OBSERVABLE_DEFINITION,
     SCHEMA,
     SCHEMA_VERSION,
@@ -280,18 +279,13 @@ def run_modeling(
             raise picture_worker_died(e) from None
     try:
         while not session.finished:
-            # The view's grid file and its checkpoint grid, written by the step itself while its
-            # NBV search runs (complete when it returns; OSError naming the file otherwise).
-            index = int(session.state.next_view)
-            grid_name = f"grid_{index:02d}.ot"
-            record = session.step(
-                callback, grid_files=[str(out / GRID_FILE.format(index)), str(ckpt_dir / grid_name)]
-            )
+            record = session.step(callback)
             if nbv_bar is not None:
                 nbv_bar.close()
                 nbv_bar = None
             view = view_dict(record)
             timing = timing_dict(record)
+            session.save_grid(str(out / view["files"]["grid"]))
             t_pic = time.perf_counter()
             if pictures is not None:
                 from .viz.run_plots import render_view_picture, view_picture_data
@@ -313,8 +307,10 @@ def run_modeling(
             state = session.state
             log["result"] = _summary(log, state, session)
             log["timings"]["total_seconds"] = base_seconds + time.perf_counter() - t_start
-            # Checkpoint: the grid (written by the step) and the view's log file first (new
-            # names), then the state naming them, each durably (humanoid_nbv.checkpoint).
+            # Checkpoint: the view's log file and the grid first (new names), then the state
+            # naming them, each durably (humanoid_nbv.checkpoint).
+            grid_name = f"grid_{record.index:02d}.ot"
+            session.save_grid(str(ckpt_dir / grid_name))
             checkpoints.write(grid_name, state_dict(state), log)
             _write_json(log_path, log)
             _log.debug(

@@ -398,24 +398,3 @@ def test_session_state_and_its_lists_are_copies_that_outlive_later_views() -> No
     # Assigning a list field does not touch the lists handed out before.
     state.landmarks = []
     assert [lm.id for lm in kept] == [f[0] for f in first] and state.landmarks == []
-
-
-def test_step_writes_the_views_grid_files_while_it_searches(tmp_path, monkeypatch) -> None:
-    """step(grid_files=...) writes the view's grid (serialised once carved, written on a
-    second thread during the search): the same bytes as save_grid after the step; a bad
-    extension is refused before the view; a failed write is an OSError naming the file."""
-    session = modeling.build_session(_config())
-    bt, ot = tmp_path / "view.bt", tmp_path / "grid.ot"
-    session.step(grid_files=[str(bt), str(ot)])
-    session.save_grid(str(tmp_path / "after.bt"))
-    session.save_grid(str(tmp_path / "after.ot"))
-    assert bt.read_bytes() == (tmp_path / "after.bt").read_bytes()
-    assert ot.read_bytes() == (tmp_path / "after.ot").read_bytes()
-    with pytest.raises(ValueError, match="must end in .bt or .ot"):
-        session.step(grid_files=[str(tmp_path / "grid.png")])
-    assert session.state.next_view == 1  # refused before the view was taken
-    monkeypatch.setenv("HNBV_FAULT_ENOSPC", "full.ot")
-    with pytest.raises(OSError, match="full.ot"):
-        session.step(grid_files=[str(tmp_path / "ok.bt"), str(tmp_path / "full.ot")])
-    assert (tmp_path / "ok.bt").is_file() and not (tmp_path / "full.ot").exists()
-    assert not [p for p in tmp_path.iterdir() if ".tmp" in p.name]

@@ -509,11 +509,13 @@ void OccupancyGrid::fromOctree(const octomap::OcTree& tree) {
   dirty_.clear();
 }
 
-std::string OccupancyGrid::serialize(const std::string& path) const {
+void OccupancyGrid::save(const std::string& path) const {
   const std::string ext = extensionOf(path);
   requireArg(ext == ".bt" || ext == ".ot", "grid files must end in .bt or .ot, got '", path, "'");
   const UseGuard::Exclusive busy(use_);
   syncOctree();
+  // Serialised in memory first, then written durably (temporary name, fsync, rename): a full
+  // disk is an exception naming the file and leaves a previous file intact (issue 18 W1).
   std::ostringstream out(std::ios::binary);
   bool ok;
   {
@@ -522,13 +524,7 @@ std::string OccupancyGrid::serialize(const std::string& path) const {
   }
   if (!ok || !out)
     throw std::runtime_error(concat("could not serialise the grid for '", path, "'"));
-  return out.str();
-}
-
-void OccupancyGrid::save(const std::string& path) const {
-  // Serialised in memory first, then written durably (temporary name, fsync, rename): a full
-  // disk is an exception naming the file and leaves a previous file intact (issue 18 W1).
-  writeFileDurably(path, serialize(path));
+  writeFileDurably(path, out.str());
 }
 
 namespace {

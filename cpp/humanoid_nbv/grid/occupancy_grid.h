@@ -190,10 +190,6 @@ class OccupancyGrid {
   /// octovis) or ".ot" (full log-odds). Other extensions → std::invalid_argument; a file that
   /// cannot be written → std::runtime_error. Only the ROI's voxels are in the tree.
   void save(const std::string& path) const;
-  /// The bytes save(path) writes, for `path`'s extension (".bt" or ".ot"; others →
-  /// std::invalid_argument), serialised in memory: ModelingSession::step hands them to a
-  /// writer thread.
-  std::string serialize(const std::string& path) const;
   /// Reads a .bt or .ot file written by save() (or any OctoMap OcTree file) into a grid over
   /// `regionOfInterest` at the file's resolution; the voxels of the ROI absent from the tree are
   /// unknown. A missing/unreadable file → std::runtime_error; a file that is not a valid OcTree

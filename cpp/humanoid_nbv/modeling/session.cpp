@@ -6,10 +6,8 @@
 #include <cstdio>
 #include <stdexcept>
 #include <tuple>
-#include <utility>
 
 #include "humanoid_nbv/core/check.h"
-#include "humanoid_nbv/core/durable_file.h"
 #include "humanoid_nbv/core/timing.h"
 #include "humanoid_nbv/grid/distance_field.h"
 #include "humanoid_nbv/grid/landmark_picking.h"
@@ -335,25 +333,9 @@ void ModelingSession::restoreFromFile(const std::string& gridPath, const Session
   restore(OccupancyGrid::load(gridPath, grid_.region()), state);
 }
 
-ViewRecord ModelingSession::step(const ModelingCallback& callback,
-                                 const std::vector<std::string>& gridFiles) {
+ViewRecord ModelingSession::step(const ModelingCallback& callback) {
   const UseGuard::Exclusive busy(use_);
   if (state_.finished) throw std::logic_error("the modeling session has finished");
-  for (const std::string& path : gridFiles) {
-    const std::string ext = path.size() >= 3 ? path.substr(path.size() - 3) : path;
-    requireArg(ext == ".bt" || ext == ".ot", "grid files must end in .bt or .ot, got '", path, "'");
-  }
-  // If the step throws, the future's destructor waits for the writes (std::async) and their
-  // own error, if any, gives way to the step's.
-  std::future<void> gridWrites;
-  ViewRecord rec = stepLocked(callback, gridFiles, gridWrites);
-  if (gridWrites.valid()) gridWrites.get();  // the view's grid files are complete, or this throws
-  return rec;
-}
-
-ViewRecord ModelingSession::stepLocked(const ModelingCallback& callback,
-                                       const std::vector<std::string>& gridFiles,
-                                       std::future<void>& gridWrites) {
   const auto tView = Clock::now();
   const int v = state_.nextView;
   auto report = [&](const char* stage, int attempt = 0, const SearchProgress* search = nullptr) {
@@ -472,15 +454,6 @@ ViewRecord ModelingSession::stepLocked(const ModelingCallback& callback,
   report("snapshot");
   t0 = Clock::now();
   const GridSnapshot snapshot = grid_.snapshot();
-  // The view's grid files: nothing below changes the grid, so its bytes are taken now and
-  // written durably on a second thread while the search and the posture run.
-  if (!gridFiles.empty()) {
-    std::vector<std::pair<std::string, std::string>> files;
-    for (const std::string& path : gridFiles) files.emplace_back(path, grid_.serialize(path));
-    gridWrites = std::async(std::launch::async, [files = std::move(files)] {
-      for (const auto& [path, bytes] : files) writeFileDurably(path, bytes);
-    });
-  }
   const auto counts = snapshot.counts();
   rec.freeVoxels = counts[0];
   rec.unknownLeft = counts[1];

@@ -29,7 +29,6 @@
 #include <Eigen/Core>
 #include <cstdint>
 #include <functional>
-#include <future>
 #include <memory>
 #include <optional>
 #include <string>
@@ -296,15 +295,7 @@ class ModelingSession {
 
   /// Senses the next view and plans the one after it (see the file comment). Throws
   /// std::logic_error when finished().
-  ///
-  /// `gridFiles`: paths (.bt or .ot; checked before anything else) to write this view's grid
-  /// to, durably, as saveGrid() would after the step — the grid is final once the view is
-  /// carved, so it is serialised then and a second thread writes the files while the NBV
-  /// search and the posture run (their fsyncs off the loop's critical path: ~3 s of the house
-  /// job, issue 20). step() returns only when the files are complete; a failed write throws
-  /// (std::runtime_error naming the file, as saveGrid), the session having moved past the view.
-  ViewRecord step(const ModelingCallback& callback = {},
-                  const std::vector<std::string>& gridFiles = {});
+  ViewRecord step(const ModelingCallback& callback = {});
   /// step() until finished(); returns the new records.
   std::vector<ViewRecord> run(const ModelingCallback& callback = {});
   bool finished() const { return state_.finished; }
@@ -374,10 +365,6 @@ class ModelingSession {
   std::unique_ptr<PostureGenerator> posture_;
   std::vector<std::uint8_t> observable_;
   std::int64_t observableCount_ = 0;
-  /// step()'s body, with the session held; launches the grid writes into `gridWrites`.
-  ViewRecord stepLocked(const ModelingCallback& callback, const std::vector<std::string>& gridFiles,
-                        std::future<void>& gridWrites);
-
   SessionState state_;
   std::string backendUsed_;
   std::vector<WorldStart> starts_;  ///< the object-centred start pattern (nbv/start_patterns.h)

@@ -710,9 +710,9 @@ class ModelingSession:
         """
     def snapshot(self) -> humanoid_nbv._core.grid.GridSnapshot:
         ...
-    def step(self, callback: typing.Any = None, grid_files: list[str] = []) -> ViewRecord:
+    def step(self, callback: typing.Any = None) -> ViewRecord:
         """
-        Senses one view and plans the next; callback(ModelingEvent) reports progress. grid_files: .bt/.ot paths that get this view's grid (as save_grid after the step), written on a second thread while the search runs; complete when step returns (OSError naming the file if a write fails).
+        Senses one view and plans the next; callback(ModelingEvent) reports progress.
         """
     def view_parameters(self, current: humanoid_nbv._core.core.CameraPose, view: int) -> humanoid_nbv._core.nbv.NbvParameters:
         """
