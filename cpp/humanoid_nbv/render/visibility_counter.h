@@ -148,19 +148,7 @@ class IdTally {
   void reset(const VoxelIds* ids);
   /// Starts a view.
   void begin();
-  void add(std::uint32_t id) {
-    if (id == 0) return;
-    if (id <= landmarkIdCount_) {
-      ++landmarkIdPixels_[id];
-      return;
-    }
-    if (id >= stamps_.size()) return;  // cannot happen with a consistent renderer; ignore
-    ++unknownPixels_;
-    if (stamps_[id] != generation_) {
-      stamps_[id] = generation_;
-      seen_.push_back(id);
-    }
-  }
+  void add(std::uint32_t id) { addRun(id, 1); }
   /// add(id) `n` times (a run of equal pixels: one stamp check).
   void addRun(std::uint32_t id, std::int64_t n) {
     if (id == 0 || n <= 0) return;
