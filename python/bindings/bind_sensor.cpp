@@ -251,11 +251,12 @@ if include_ground, the ground plane z = 0.
       .def(py::init<const Scene&, const StereoCamera&>(), py::arg("scene"),
            py::arg("camera") = StereoCamera::hrp2Default())
       .def_property_readonly("camera", &StereoSensor::camera)
-      .def("depth", &StereoSensor::depth, py::arg("pose"), py::call_guard<py::gil_scoped_release>())
+      .def("depth", &StereoSensor::depth, py::arg("pose"), py::arg("threads") = 1,
+           py::call_guard<py::gil_scoped_release>(), "threads: 1 or 2 (the same image)")
       .def("disparity", &StereoSensor::disparity, py::arg("pose"), py::arg("seed") = 0,
-           py::call_guard<py::gil_scoped_release>())
+           py::arg("threads") = 1, py::call_guard<py::gil_scoped_release>())
       .def("capture", &StereoSensor::capture, py::arg("pose"), py::arg("seed") = 0,
-           py::call_guard<py::gil_scoped_release>(),
+           py::arg("threads") = 1, py::call_guard<py::gil_scoped_release>(),
            "Render, convert to disparity (seeded noise) and back-project: a PointCloud.");
 }
 

@@ -62,6 +62,12 @@ def test_disparity_and_point_cloud() -> None:
     np.testing.assert_allclose(pc.points[on_face, 0], 0.37, atol=1e-9)
     np.testing.assert_allclose(pc.normals[on_face], [[1, 0, 0]] * on_face.sum(), atol=1e-12)
     assert len(pc) + pc.free_ray_ends.shape[0] == 80 * 60
+    # The ray cast on two threads (what the modeling loop uses) gives the same cloud.
+    two = sens.capture(pose, threads=2)
+    np.testing.assert_array_equal(two.points, pc.points)
+    np.testing.assert_array_equal(two.triangle_ids, pc.triangle_ids)
+    with pytest.raises(ValueError, match="render threads must be 1 or 2, got 3"):
+        sens.capture(pose, threads=3)
     # Quantisation: every disparity a multiple of the step.
     quant = sensor.StereoSensor(s, _camera()).disparity(pose).disparity
     valid = quant[quant > 0]

@@ -367,12 +367,9 @@ ViewRecord ModelingSession::step(const ModelingCallback& callback) {
   }
   double registrationSeconds = secondsSince(t0);  // the registration stage's own time
   const auto tCapture = Clock::now();
-  // sensor_->capture(sensedPose, seed) with its ray cast on two threads (RayCaster::render: the
-  // same image as on one): the NBV workers are idle while the robot senses (issue 20).
-  PointCloud cloud =
-      toPointCloud(toDisparity(sensor_->rayCaster().render(sensedPose, camera_.intrinsics, 2),
-                               camera_, viewSeed(options_.seed, v, 0)),
-                   sensedPose, camera_, &scene_.object);
+  // The ray cast on two threads (the same image as on one): the NBV workers are idle while
+  // the robot senses (issue 20).
+  PointCloud cloud = sensor_->capture(sensedPose, viewSeed(options_.seed, v, 0), 2);
   rec.points = cloud.size();
   rec.seconds.sense = secondsSince(tCapture);
   CameraPose mapPose = rec.achieved;

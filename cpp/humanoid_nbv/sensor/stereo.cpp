@@ -209,16 +209,17 @@ StereoSensor::StereoSensor(const Scene& scene, const StereoCamera& camera)
   camera_.validate();
 }
 
-DepthImage StereoSensor::depth(const CameraPose& pose) const {
-  return caster_.render(pose, camera_.intrinsics);
+DepthImage StereoSensor::depth(const CameraPose& pose, int threads) const {
+  return caster_.render(pose, camera_.intrinsics, threads);
 }
 
-DisparityMap StereoSensor::disparity(const CameraPose& pose, std::uint64_t seed) const {
-  return toDisparity(depth(pose), camera_, seed);
+DisparityMap StereoSensor::disparity(const CameraPose& pose, std::uint64_t seed,
+                                     int threads) const {
+  return toDisparity(depth(pose, threads), camera_, seed);
 }
 
-PointCloud StereoSensor::capture(const CameraPose& pose, std::uint64_t seed) const {
-  return toPointCloud(disparity(pose, seed), pose, camera_, &object_);
+PointCloud StereoSensor::capture(const CameraPose& pose, std::uint64_t seed, int threads) const {
+  return toPointCloud(disparity(pose, seed, threads), pose, camera_, &object_);
 }
 
 }  // namespace hnbv

@@ -91,14 +91,16 @@ PointCloud toPointCloud(const DisparityMap& disparity, const CameraPose& pose,
                         const StereoCamera& camera, const TriangleMesh* mesh = nullptr);
 
 /// The camera and a ray caster of one scene: capture() renders, converts and back-projects.
+/// `threads` (1 or 2, else std::invalid_argument): the ray cast's threads (RayCaster::render;
+/// the same image on either).
 class StereoSensor {
  public:
   StereoSensor(const Scene& scene, const StereoCamera& camera = StereoCamera::hrp2Default());
   const StereoCamera& camera() const { return camera_; }
   const RayCaster& rayCaster() const { return caster_; }
-  DepthImage depth(const CameraPose& pose) const;
-  DisparityMap disparity(const CameraPose& pose, std::uint64_t seed = 0) const;
-  PointCloud capture(const CameraPose& pose, std::uint64_t seed = 0) const;
+  DepthImage depth(const CameraPose& pose, int threads = 1) const;
+  DisparityMap disparity(const CameraPose& pose, std::uint64_t seed = 0, int threads = 1) const;
+  PointCloud capture(const CameraPose& pose, std::uint64_t seed = 0, int threads = 1) const;
 
  private:
   StereoCamera camera_;

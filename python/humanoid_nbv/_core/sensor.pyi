@@ -282,13 +282,15 @@ class StereoSensor:
     """
     def __init__(self, scene: humanoid_nbv._core.scene.Scene, camera: StereoCamera = ...) -> None:
         ...
-    def capture(self, pose: humanoid_nbv._core.core.CameraPose, seed: int = 0) -> PointCloud:
+    def capture(self, pose: humanoid_nbv._core.core.CameraPose, seed: int = 0, threads: int = 1) -> PointCloud:
         """
         Render, convert to disparity (seeded noise) and back-project: a PointCloud.
         """
-    def depth(self, pose: humanoid_nbv._core.core.CameraPose) -> DepthImage:
-        ...
-    def disparity(self, pose: humanoid_nbv._core.core.CameraPose, seed: int = 0) -> DisparityMap:
+    def depth(self, pose: humanoid_nbv._core.core.CameraPose, threads: int = 1) -> DepthImage:
+        """
+        threads: 1 or 2 (the same image)
+        """
+    def disparity(self, pose: humanoid_nbv._core.core.CameraPose, seed: int = 0, threads: int = 1) -> DisparityMap:
         ...
     @property
     def camera(self) -> StereoCamera:
