@@ -383,7 +383,7 @@ an octomap::OcTree on save().
       .def(
           "counts", [](const OccupancyGrid& g) { return countsDict(g.counts()); },
           "{'free': n, 'unknown': n, 'occupied': n} inside the ROI.")
-      .def_property_readonly("landmarks", &OccupancyGrid::landmarks,
+      .def_property_readonly("landmarks", &OccupancyGrid::landmarks, py::return_value_policy::copy,
                              "Every landmark picked on this grid (pick_landmarks), copies.")
       .def("save", &OccupancyGrid::save, py::arg("path"),
            "Write a .bt (binary, max-likelihood) or .ot (full log-odds) OctoMap file.")

@@ -265,16 +265,22 @@ makes the desired pose forbidden and the search runs again). Deterministic for a
       .def("restore_from_file", &ModelingSession::restoreFromFile, py::arg("grid_path"),
            py::arg("state"), "restore() from a .ot file written by save_grid.")
       .def("snapshot", [](const ModelingSession& s) { return s.grid().snapshot(); })
+      // Live, read-only views (not copied: large, and nothing of theirs can be set from Python).
       .def_property_readonly("ground_truth", &ModelingSession::groundTruth,
-                             py::return_value_policy::reference_internal)
+                             py::return_value_policy::reference_internal,
+                             "the session's SurfaceGroundTruth (a live, read-only view)")
       .def_property_readonly("scene", &ModelingSession::scene,
-                             py::return_value_policy::reference_internal)
+                             py::return_value_policy::reference_internal,
+                             "the session's Scene (a live, read-only view)")
       .def_property_readonly("robot", &ModelingSession::robot,
-                             py::return_value_policy::reference_internal)
-      .def_property_readonly("camera", &ModelingSession::camera)
-      .def_property_readonly("nbv_parameters", &ModelingSession::nbvParameters)
-      .def_property_readonly("options", &ModelingSession::options)
-      .def_property_readonly("registration_options", &ModelingSession::registrationOptions)
+                             py::return_value_policy::reference_internal,
+                             "the session's RobotModel (a live, read-only view)")
+      .def_property_readonly("camera", &ModelingSession::camera, py::return_value_policy::copy)
+      .def_property_readonly("nbv_parameters", &ModelingSession::nbvParameters,
+                             py::return_value_policy::copy)
+      .def_property_readonly("options", &ModelingSession::options, py::return_value_policy::copy)
+      .def_property_readonly("registration_options", &ModelingSession::registrationOptions,
+                             py::return_value_policy::copy)
       .def("view_parameters", &ModelingSession::viewParameters, py::arg("current"), py::arg("view"),
            "NbvParameters of one view (ring starts appended).")
       .def_property_readonly("backend_used", &ModelingSession::backendUsed)

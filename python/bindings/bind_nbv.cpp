@@ -366,11 +366,12 @@ The counter and the distance field are kept alive by this object. The value give
       .def_property_readonly("evaluations", &EvaluationFunction::evaluations)
       .def_property_readonly("non_finite_evaluations", &EvaluationFunction::nonFiniteEvaluations)
       .def_property("parameters", &EvaluationFunction::parameters,
-                    &EvaluationFunction::setParameters, "Term and search parameters (copy).")
+                    &EvaluationFunction::setParameters, py::return_value_policy::copy,
+                    "Term and search parameters (copy).")
       .def_property(
           "forbidden", &EvaluationFunction::forbidden,
           [](EvaluationFunction& f, const py::object& poses) { f.setForbidden(posesFrom(poses)); },
-          "Forbidden poses of eq. 12 (list of CameraPose).")
+          py::return_value_policy::copy, "Forbidden poses of eq. 12 (list of CameraPose).")
       .def("add_forbidden", &EvaluationFunction::addForbidden, py::arg("pose"))
       .def_property_readonly("landmark_count",
                              [](const EvaluationFunction& f) { return f.landmarks().size(); })
@@ -587,19 +588,24 @@ thread (per process for GL backends).
       .def("evaluate", &NbvPlanner::evaluate, py::arg("pose"), "Every term of f_e at pose.")
       .def("add_forbidden", &NbvPlanner::addForbidden, py::arg("pose"),
            "A pose the posture generator could not reach: later plans avoid it (eq. 12).")
-      .def_property_readonly("snapshot", &NbvPlanner::snapshot)
+      .def_property_readonly("snapshot", &NbvPlanner::snapshot, py::return_value_policy::copy,
+                             "The planning snapshot (a copy).")
       .def_property_readonly("distance_field", &NbvPlanner::distanceField)
       .def_property_readonly("evaluation_function", &NbvPlanner::evaluationFunction,
-                             py::return_value_policy::reference_internal)
+                             py::return_value_policy::reference_internal,
+                             "The planner's own f_e (a live view: what it counts, the planner "
+                             "counted).")
       .def_property_readonly("counter", &NbvPlanner::counter,
-                             py::return_value_policy::reference_internal)
-      .def_property_readonly("landmarks", &NbvPlanner::landmarks)
-      .def_property_readonly("forbidden", &NbvPlanner::forbidden)
-      .def_property_readonly("parameters", &NbvPlanner::parameters)
+                             py::return_value_policy::reference_internal,
+                             "The planner's own visibility counter (a live view).")
+      .def_property_readonly("landmarks", &NbvPlanner::landmarks, py::return_value_policy::copy)
+      .def_property_readonly("forbidden", &NbvPlanner::forbidden, py::return_value_policy::copy)
+      .def_property_readonly("parameters", &NbvPlanner::parameters, py::return_value_policy::copy)
       .def_property_readonly("backend", &NbvPlanner::backend)
       .def_property_readonly("backend_used", &NbvPlanner::backendUsed)
-      .def_property_readonly("intrinsics", &NbvPlanner::sensorIntrinsics)
-      .def_property_readonly("render", &NbvPlanner::renderOptions)
+      .def_property_readonly("intrinsics", &NbvPlanner::sensorIntrinsics,
+                             py::return_value_policy::copy)
+      .def_property_readonly("render", &NbvPlanner::renderOptions, py::return_value_policy::copy)
       .def_property_readonly("render_intrinsics",
                              [](const NbvPlanner& p) {
                                return NbvPlanner::renderIntrinsics(p.sensorIntrinsics(),

@@ -139,7 +139,8 @@ half-sitting posture moved to the target position and yaw (paper §II-F).)doc");
   gen.def(py::init<const RobotModel&, const PostureOptions&>(), py::arg("model"),
           py::arg("options") = PostureOptions())
       .def_property_readonly("model", &PostureGenerator::model)
-      .def_property("options", &PostureGenerator::options, &PostureGenerator::setOptions)
+      .def_property("options", &PostureGenerator::options, &PostureGenerator::setOptions,
+                    py::return_value_policy::copy)
       .def(
           "set_obstacles",
           [](PostureGenerator& g, const py::object& boxes) { g.setObstacles(toObstacles(boxes)); },

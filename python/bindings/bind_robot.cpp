@@ -201,7 +201,7 @@ Jacobian convention). Frames are links, named or by index.)doc")
       .def_property_readonly("lower_limits", &RobotModel::lowerLimits, "(nq,), -inf for free")
       .def_property_readonly("upper_limits", &RobotModel::upperLimits, "(nq,), inf for free")
       .def_property_readonly("total_mass", &RobotModel::totalMass, "kg")
-      .def_property_readonly("frames", &RobotModel::frames)
+      .def_property_readonly("frames", &RobotModel::frames, py::return_value_policy::copy)
       .def_property_readonly("link_names", &RobotModel::linkNames, "frame names, index order")
       .def("has_frame", &RobotModel::hasFrame, py::arg("frame"))
       .def("frame_index", &RobotModel::frameIndex, py::arg("frame"))
@@ -263,7 +263,7 @@ Jacobian convention). Frames are links, named or by index.)doc")
                 r.centerOfMassJacobian(Eigen::VectorXd(toVector(q, r.nq(), "q"))));
           },
           py::arg("q"), "(3, nq) Jacobian of the centre of mass.")
-      .def_property_readonly("capsules", &RobotModel::capsules)
+      .def_property_readonly("capsules", &RobotModel::capsules, py::return_value_policy::copy)
       .def_property_readonly("self_collision_pairs", &RobotModel::selfCollisionPairs,
                              "capsule index pairs checked for self-collision")
       .def_property_readonly("self_collision_report", &RobotModel::selfCollisionReport,

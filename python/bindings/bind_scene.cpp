@@ -137,7 +137,8 @@ obstacle boxes (humanoid_nbv.core.ObstacleBox).
            "Validated: the object must be a non-empty valid mesh.")
       .def_readonly("name", &Scene::name)
       .def_readonly("object", &Scene::object, "The object mesh.")
-      .def_readonly("obstacles", &Scene::obstacles, "List of ObstacleBox (copies).")
+      .def_readonly("obstacles", &Scene::obstacles, py::return_value_policy::copy,
+                    "List of ObstacleBox (copies).")
       .def(
           "object_bounds",
           [](const Scene& s) {

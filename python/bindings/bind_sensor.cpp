@@ -250,7 +250,7 @@ if include_ground, the ground plane z = 0.
   py::class_<StereoSensor>(m, "StereoSensor", "A stereo camera and a ray caster of one scene.")
       .def(py::init<const Scene&, const StereoCamera&>(), py::arg("scene"),
            py::arg("camera") = StereoCamera::hrp2Default())
-      .def_property_readonly("camera", &StereoSensor::camera)
+      .def_property_readonly("camera", &StereoSensor::camera, py::return_value_policy::copy)
       .def("depth", &StereoSensor::depth, py::arg("pose"), py::arg("threads") = 1,
            py::call_guard<py::gil_scoped_release>(), "threads: 1 or 2 (the same image)")
       .def("disparity", &StereoSensor::disparity, py::arg("pose"), py::arg("seed") = 0,

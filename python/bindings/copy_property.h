@@ -6,6 +6,14 @@
 // values, or a crash. For every field of a container of bound objects, or of a nested struct,
 // use defCopy: the getter returns the value (each list element a Python-owned copy), the setter
 // assigns it.
+//
+// The same holds for def_property_readonly / def_property / def_readonly over a getter that
+// returns a const reference into a live object (a planner's forbidden poses, a grid's
+// landmarks, a session's camera or options): pass py::return_value_policy::copy, or a list
+// kept across add_forbidden reads freed memory and an attribute set on the part changes the
+// owner behind its setter's checks (tests/python/test_safety.py, parts of live objects). Only a
+// part handed out on purpose as a live view says so in its docstring and keeps
+// reference_internal (planner.counter, planner.evaluation_function, session.robot, ...).
 #include <pybind11/pybind11.h>
 
 #include <utility>

@@ -398,3 +398,11 @@ def test_session_state_and_its_lists_are_copies_that_outlive_later_views() -> No
     # Assigning a list field does not touch the lists handed out before.
     state.landmarks = []
     assert [lm.id for lm in kept] == [f[0] for f in first] and state.landmarks == []
+    # The session's settings are copies too: setting an attribute of one changes no session.
+    width, eta = session.camera.intrinsics.width, session.nbv_parameters.eta
+    session.camera.intrinsics.width = width + 1
+    session.nbv_parameters.eta = 2 * eta
+    views = session.options.max_views
+    session.options.max_views = views + 1
+    assert session.camera.intrinsics.width == width and session.nbv_parameters.eta == eta
+    assert session.options.max_views == views

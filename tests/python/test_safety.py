@@ -62,7 +62,7 @@ def test_posture_solve_from_four_threads_is_serialised_and_exact() -> None:
         """
         import threading
         import humanoid_nbv as hn
-        from humanoid_nbv import posture, robot
+        from humanoid_nbv import core, posture, robot
         model = robot.RobotModel.hrp2_default()
         shared = posture.PostureGenerator(model)
         targets = [hn.CameraPose([0.2 * i, 0.1, 1.15 + 0.02 * i], [0, 0.08 * i, 0.2])
@@ -660,3 +660,66 @@ def test_benchmark_scripts_write_their_results_through_the_durable_writer() -> N
     assert not found, "\n".join(found)
     uses = [s.name for s in (REPO / "benchmarks").glob("*.py") if "durabl" in s.read_text()]
     assert len(uses) >= 8, uses
+
+
+def test_parts_of_live_objects_are_handed_out_as_copies() -> None:
+    """A getter of a part of a live object returns a copy (python/bindings/copy_property.h):
+    pybind11's default for a property hands out a reference into the owner, so that a list kept
+    while the owner's vector grew read freed memory (planner.forbidden after add_forbidden gave
+    ~1e-310 positions), and an attribute set on the part changed the owner behind its setter's
+    checks (planner.parameters.eta = 0.5 changed the planner's η)."""
+    from humanoid_nbv import core, posture, robot
+
+    s, g, k, clouds, poses = _box_world()
+    for cloud in clouds:
+        g.carve(cloud)
+    grid.pick_landmarks(g, clouds[0], poses[0], k, count=4, seed=1)
+    kept = g.landmarks
+    first = [(lm.id, tuple(int(v) for v in lm.voxel), lm.min_pixels) for lm in kept]
+    for i in range(1, 4):
+        grid.pick_landmarks(g, clouds[i], poses[i], k, count=4, seed=i, view_index=i)
+    assert first and len(g.landmarks) > len(kept)
+    assert [(lm.id, tuple(int(v) for v in lm.voxel), lm.min_pixels) for lm in kept] == first
+    kept[0].min_pixels = 12345.0
+    assert g.landmarks[0].min_pixels == first[0][2]
+
+    planner = nbv.NbvPlanner(g.snapshot(), intrinsics=k, landmarks=g.landmarks, backend="raycast")
+    planner.add_forbidden(hn.CameraPose([1.0, 2.0, 3.0], [0.0, 0.0, 0.0]))
+    forbidden = planner.forbidden
+    f = planner.evaluation_function
+    f_forbidden = f.forbidden
+    for i in range(200):  # the vector moves many times
+        planner.add_forbidden(hn.CameraPose([float(i), 0.0, 1.0], [0.0, 0.0, 0.0]))
+    assert list(forbidden[0].position) == [1.0, 2.0, 3.0]
+    assert list(f_forbidden[0].position) == [1.0, 2.0, 3.0] and len(f.forbidden) == 201
+    eta = planner.parameters.eta
+    planner.parameters.eta = 0.5
+    f.parameters.eta = 0.5
+    assert planner.parameters.eta == eta and f.parameters.eta == eta
+    planner.landmarks[0].min_pixels = 1e6
+    assert planner.landmarks[0].min_pixels == first[0][2]
+    planner.intrinsics.width = 7
+    planner.render.near_plane = 0.5
+    assert planner.intrinsics.width == k.width and planner.render.near_plane != 0.5
+    probabilities = planner.snapshot.probabilities
+    planner.snapshot.probabilities = np.full(probabilities.shape, 0.9, np.float32)
+    np.testing.assert_array_equal(planner.snapshot.probabilities, probabilities)
+
+    stereo = sensor.StereoSensor(s, sensor.StereoCamera(k))
+    stereo.camera.intrinsics.width = 7
+    assert stereo.camera.intrinsics.width == k.width
+
+    model = robot.RobotModel.hrp2_default()
+    radius = model.capsules[0].radius
+    model.capsules[0].radius = 9.0
+    camera_frame = model.frames.camera
+    model.frames.camera = "nowhere"
+    assert model.capsules[0].radius == radius and model.frames.camera == camera_frame
+    gen = posture.PostureGenerator(model)
+    iterations = gen.options.max_iterations
+    gen.options.max_iterations = iterations + 1
+    assert gen.options.max_iterations == iterations
+
+    walled = scene.Scene("walled", s.object, [core.ObstacleBox([2, 2, 0], [3, 3, 1])])
+    walled.obstacles[0].occludes_view = False
+    assert walled.obstacles[0].occludes_view

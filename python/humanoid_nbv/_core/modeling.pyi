@@ -754,7 +754,9 @@ class ModelingSession:
         """
     @property
     def ground_truth(self) -> humanoid_nbv._core.grid.SurfaceGroundTruth:
-        ...
+        """
+        the session's SurfaceGroundTruth (a live, read-only view)
+        """
     @property
     def nbv_parameters(self) -> humanoid_nbv._core.nbv.NbvParameters:
         ...
@@ -772,10 +774,14 @@ class ModelingSession:
         ...
     @property
     def robot(self) -> humanoid_nbv._core.robot.RobotModel:
-        ...
+        """
+        the session's RobotModel (a live, read-only view)
+        """
     @property
     def scene(self) -> humanoid_nbv._core.scene.Scene:
-        ...
+        """
+        the session's Scene (a live, read-only view)
+        """
     @property
     def start_executor(self) -> humanoid_nbv._core.nbv.StartExecutor:
         ...

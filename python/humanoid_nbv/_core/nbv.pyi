@@ -1005,13 +1005,17 @@ class NbvPlanner:
         ...
     @property
     def counter(self) -> humanoid_nbv._core.render.VisibilityCounter:
-        ...
+        """
+        The planner's own visibility counter (a live view).
+        """
     @property
     def distance_field(self) -> humanoid_nbv._core.grid.DistanceField:
         ...
     @property
     def evaluation_function(self) -> EvaluationFunction:
-        ...
+        """
+        The planner's own f_e (a live view: what it counts, the planner counted).
+        """
     @property
     def forbidden(self) -> list[humanoid_nbv._core.core.CameraPose]:
         ...
@@ -1032,7 +1036,9 @@ class NbvPlanner:
         ...
     @property
     def snapshot(self) -> humanoid_nbv._core.grid.GridSnapshot:
-        ...
+        """
+        The planning snapshot (a copy).
+        """
     @property
     def starts(self) -> list[tuple]:
         ...
