@@ -88,32 +88,12 @@ bool exactFromEnv() {
 
 namespace {
 
-/// A GL context of one backend and size with the counter's program compiled and its state set
-/// up, kept by a thread between counters (GLVisibilityCounter's context cache).
-struct CachedTarget {
-  std::unique_ptr<GLContext> context;
-  unsigned program = 0;
-  int uLatticeToClip = -1, uEye = -1, uMargin = -1, uLinearStride = -1;
-
-  CachedTarget() = default;
-  CachedTarget(CachedTarget&&) = default;
-  CachedTarget& operator=(CachedTarget&&) = default;
-  ~CachedTarget() {
-    if (!context || !program) return;
-    try {
-      context->makeCurrent();
-      context->gl().glDeleteProgram(program);
-    } catch (...) {  // the context goes away anyway
-    }
-  }
-};
-
 /// Contexts left by the counters destroyed on this thread, for the next counters built here
 /// (at most kCachedTargets; destroyed with the thread). A planner is rebuilt for every view
 /// (NbvPlanner): a fresh OSMesa context, its framebuffer and the shaders' compilation and
 /// first JIT cost about 25 ms per build (BENCHMARKS.md "NBV worker pool").
 constexpr std::size_t kCachedTargets = 2;
-thread_local std::vector<CachedTarget> tCachedTargets;
+thread_local std::vector<detail::GLCounterTarget> tCachedTargets;
 
 /// HNBV_GL_REUSE=0: every counter starts its own context (to measure what the cache saves).
 bool reuseFromEnv() {
@@ -122,12 +102,12 @@ bool reuseFromEnv() {
 }
 
 /// A cached target of this thread for `backend` at width × height, or an empty one.
-CachedTarget takeCachedTarget(GLBackend backend, int width, int height) {
+detail::GLCounterTarget takeCachedTarget(GLBackend backend, int width, int height) {
   if (!reuseFromEnv() || !glBackendDisabledReason(backend).empty()) return {};
   for (auto it = tCachedTargets.begin(); it != tCachedTargets.end(); ++it) {
     if (it->context->backend() == backend && it->context->width() == width &&
         it->context->height() == height && it->context->currentOnThisThread()) {
-      CachedTarget target = std::move(*it);
+      detail::GLCounterTarget target = std::move(*it);
       tCachedTargets.erase(it);
       return target;
     }
@@ -137,48 +117,48 @@ CachedTarget takeCachedTarget(GLBackend backend, int width, int height) {
 
 }  // namespace
 
+detail::GLCounterTarget::~GLCounterTarget() {
+  if (!context || !program) return;
+  try {
+    context->makeCurrent();
+    context->gl().glDeleteProgram(program);
+  } catch (...) {  // the context goes away anyway
+  }
+}
+
 GLVisibilityCounter::GLVisibilityCounter(const GridSnapshot& snapshot,
                                          const std::vector<Landmark>& landmarks,
                                          const CameraIntrinsics& intrinsics, RenderOptions options,
                                          GLBackend backend)
     : intrinsics_(options.renderIntrinsics(intrinsics)),
       options_(options),
-      mesh_(snapshot, landmarks) {
-  CachedTarget cached = takeCachedTarget(backend, intrinsics_.width, intrinsics_.height);
+      mesh_(snapshot, landmarks),
+      // A context of this thread left by an earlier counter: its state is as set up below
+      // then, its program compiled; only the mesh and the per-mesh uniforms are new.
+      target_(takeCachedTarget(backend, intrinsics_.width, intrinsics_.height)) {
   exact_ = exactFromEnv();
   frontToBack_ =
       !(std::getenv("HNBV_GL_ORDER") && std::string(std::getenv("HNBV_GL_ORDER")) == "0");
-  int uMargin = -1, uLinearStride = -1;
-  if (cached.context) {
-    // A context of this thread, left by an earlier counter: its state below is as set up then,
-    // its program compiled; only the mesh and the per-mesh uniforms are new.
-    context_ = std::move(cached.context);
-    program_ = std::exchange(cached.program, 0u);
-    uLatticeToClip_ = cached.uLatticeToClip;
-    uEye_ = cached.uEye;
-    uMargin = cached.uMargin;
-    uLinearStride = cached.uLinearStride;
-    context_->makeCurrent();
+  if (target_.context) {
+    target_.context->makeCurrent();
   } else {
-    context_ = std::make_unique<GLContext>(backend, intrinsics_.width, intrinsics_.height);
-    context_->makeCurrent();
-    const GLFunctions& gl = context_->gl();
+    target_.context = std::make_unique<GLContext>(backend, intrinsics_.width, intrinsics_.height);
+    target_.context->makeCurrent();
+    const GLFunctions& gl = target_.context->gl();
     gl.glViewport(0, 0, intrinsics_.width, intrinsics_.height);
     gl.glClearColor(0.f, 0.f, 0.f, 0.f);
     detail::setOpaqueDepthState(gl);
-    program_ = detail::compileProgram(gl, toString(backend), kVertexShader, kFragmentShader);
-    gl.glUseProgram(program_);
-    uLatticeToClip_ = gl.glGetUniformLocation(program_, "latticeToClip");
-    uEye_ = gl.glGetUniformLocation(program_, "eye");
-    uMargin = gl.glGetUniformLocation(program_, "margin");
-    uLinearStride = gl.glGetUniformLocation(program_, "linearStride");
+    target_.program = detail::compileProgram(gl, toString(backend), kVertexShader, kFragmentShader);
+    gl.glUseProgram(target_.program);
+    target_.uLatticeToClip = gl.glGetUniformLocation(target_.program, "latticeToClip");
+    target_.uEye = gl.glGetUniformLocation(target_.program, "eye");
+    target_.uMargin = gl.glGetUniformLocation(target_.program, "margin");
+    target_.uLinearStride = gl.glGetUniformLocation(target_.program, "linearStride");
   }
-  uMargin_ = uMargin;
-  uLinearStride_ = uLinearStride;
   tally_.reset(&mesh_.ids);
-  const GLFunctions& gl = context_->gl();
-  gl.glUniform1f(uMargin, exact_ ? kMargin : 0.0f);
-  gl.glUniform3i(uLinearStride, mesh_.dims.y() * mesh_.dims.z(), mesh_.dims.z(), 1);
+  const GLFunctions& gl = target_.context->gl();
+  gl.glUniform1f(target_.uMargin, exact_ ? kMargin : 0.0f);
+  gl.glUniform3i(target_.uLinearStride, mesh_.dims.y() * mesh_.dims.z(), mesh_.dims.z(), 1);
   gl.glGenVertexArrays(1, &vertexArray_);
   gl.glBindVertexArray(vertexArray_);
   gl.glGenBuffers(1, &vertexBuffer_);
@@ -202,10 +182,11 @@ GLVisibilityCounter::GLVisibilityCounter(const GridSnapshot& snapshot,
 std::size_t GLVisibilityCounter::cachedContextsOnThisThread() { return tCachedTargets.size(); }
 
 GLVisibilityCounter::~GLVisibilityCounter() {
-  if (!context_) return;
+  GLContext* context = target_.context.get();
+  if (!context) return;
   try {
-    context_->makeCurrent();
-    const GLFunctions& gl = context_->gl();
+    context->makeCurrent();
+    const GLFunctions& gl = context->gl();
     if (vertexBuffer_) gl.glDeleteBuffers(1, &vertexBuffer_);
     if (vertexArray_) {
       gl.glBindVertexArray(0);
@@ -213,34 +194,27 @@ GLVisibilityCounter::~GLVisibilityCounter() {
     }
     // Kept for the next counter of this thread when it could be made current here (EGL refuses
     // a context current in another thread) and nothing went wrong with it; otherwise it goes
-    // away with its program.
-    if (program_ && reuseFromEnv() && gl.glGetError() == GL_NO_ERROR &&
-        context_->currentOnThisThread() && glBackendDisabledReason(context_->backend()).empty()) {
+    // away with its program (target_'s destructor).
+    if (target_.program && reuseFromEnv() && gl.glGetError() == GL_NO_ERROR &&
+        context->currentOnThisThread() && glBackendDisabledReason(context->backend()).empty()) {
       if (tCachedTargets.size() >= kCachedTargets) tCachedTargets.erase(tCachedTargets.begin());
-      CachedTarget target;
-      target.context = std::move(context_);
-      target.program = std::exchange(program_, 0u);
-      target.uLatticeToClip = uLatticeToClip_;
-      target.uEye = uEye_;
-      target.uMargin = uMargin_;
-      target.uLinearStride = uLinearStride_;
-      tCachedTargets.push_back(std::move(target));
-      return;
+      tCachedTargets.push_back(std::move(target_));
     }
-    if (program_) gl.glDeleteProgram(program_);
   } catch (...) {  // the context goes away anyway
   }
 }
 
-const char* GLVisibilityCounter::backendName() const { return toString(context_->backend()); }
+const char* GLVisibilityCounter::backendName() const {
+  return toString(target_.context->backend());
+}
 
 const std::uint32_t* GLVisibilityCounter::render(const CameraPose& pose) {
   const detail::ViewGeometry view =
       detail::makeViewGeometry(mesh_.origin, mesh_.resolution, mesh_.dims, pose, options_);
   lastSubmittedFaces_ = 0;
   if (view.empty || mesh_.blocks.empty()) return nullptr;
-  context_->makeCurrent();
-  const GLFunctions& gl = context_->gl();
+  target_.context->makeCurrent();
+  const GLFunctions& gl = target_.context->gl();
 
   // Lattice → eye: p_eye = E·Rᵀ·(origin + r·g − C).
   const Eigen::Matrix3d er = detail::headToEye() * view.rotation.transpose();
@@ -307,13 +281,13 @@ const std::uint32_t* GLVisibilityCounter::render(const CameraPose& pose) {
   gl.glClear(GL_DEPTH_BUFFER_BIT);
   if (!firsts_.empty()) {
     const Eigen::Matrix4f clipF = clip.cast<float>();
-    gl.glUniformMatrix4fv(uLatticeToClip_, 1, GL_FALSE, clipF.data());
+    gl.glUniformMatrix4fv(target_.uLatticeToClip, 1, GL_FALSE, clipF.data());
     const Eigen::Vector3f eyeF = view.eye.cast<float>();
-    gl.glUniform3f(uEye_, eyeF.x(), eyeF.y(), eyeF.z());
+    gl.glUniform3f(target_.uEye, eyeF.x(), eyeF.y(), eyeF.z());
     gl.glMultiDrawArrays(GL_QUADS, firsts_.data(), counts_.data(),
                          static_cast<GLsizei>(firsts_.size()));
   }
-  return context_->readPixels();
+  return target_.context->readPixels();
 }
 
 void GLVisibilityCounter::tally(const std::uint32_t* pixels) {

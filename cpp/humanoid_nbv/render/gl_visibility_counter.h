@@ -11,6 +11,24 @@
 
 namespace hnbv {
 
+namespace detail {
+/// A GL context of one backend and size with GLVisibilityCounter's program compiled, its
+/// uniforms located and its fixed state set up: what a counter renders with, and what the
+/// per-thread cache keeps between counters (moved in and out whole). Deletes the program, if
+/// any, with its context.
+struct GLCounterTarget {
+  std::unique_ptr<GLContext> context;
+  unsigned int program = 0;
+  int uLatticeToClip = -1, uEye = -1, uMargin = -1, uLinearStride = -1;
+
+  GLCounterTarget() = default;
+  // A moved-from target has no context: its destructor deletes nothing.
+  GLCounterTarget(GLCounterTarget&&) noexcept = default;
+  GLCounterTarget& operator=(GLCounterTarget&&) noexcept = default;
+  ~GLCounterTarget();
+};
+}  // namespace detail
+
 /// GL backend of VisibilityCounter. Builds the face mesh of `snapshot` once (snapshot and
 /// landmarks are not kept), owns one GL context of the render size and uploads the mesh to it.
 /// Its context (with the compiled program) outlives it: a counter destroyed on the thread where
@@ -51,9 +69,9 @@ class GLVisibilityCounter : public VisibilityCounter {
   const VoxelFaceMesh& mesh() const { return mesh_; }
   const CameraIntrinsics& intrinsics() const { return intrinsics_; }
   const RenderOptions& options() const { return options_; }
-  GLBackend backend() const { return context_->backend(); }
+  GLBackend backend() const { return target_.context->backend(); }
   /// GL vendor / renderer / version of the context.
-  const std::string& renderer() const { return context_->renderer(); }
+  const std::string& renderer() const { return target_.context->renderer(); }
   /// Faces submitted to GL by the last render (after block culling).
   std::int64_t lastSubmittedFaces() const { return lastSubmittedFaces_; }
   /// GL contexts that counters destroyed on this thread left for the next ones (0 … 2).
@@ -68,11 +86,10 @@ class GLVisibilityCounter : public VisibilityCounter {
   CameraIntrinsics intrinsics_;
   RenderOptions options_;
   VoxelFaceMesh mesh_;
-  std::unique_ptr<GLContext> context_;
+  detail::GLCounterTarget target_;
   /// Lattice units each quad grows by in its plane (the exact fragment test trims it back).
   static constexpr float kMargin = 0.1f;
-  unsigned int vertexBuffer_ = 0, vertexArray_ = 0, program_ = 0;
-  int uLatticeToClip_ = -1, uEye_ = -1, uMargin_ = -1, uLinearStride_ = -1;
+  unsigned int vertexBuffer_ = 0, vertexArray_ = 0;
   bool exact_ = true;
   bool frontToBack_ = true;
   std::vector<std::pair<float, int>> order_;  // (squared distance, block) of visible blocks

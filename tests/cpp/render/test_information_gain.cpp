@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <random>
+#include <string>
 
 #include "carved_house.h"
 #include "humanoid_nbv/render/information_gain.h"
@@ -61,6 +62,40 @@ void expectAllEqual(const GainValues& a, const GainValues& b, double rel) {
   EXPECT_EQ(a.vgOccplane, b.vgOccplane);
   EXPECT_EQ(a.vgUnobserved, b.vgUnobserved);
   EXPECT_EQ(a.voxelVisits, b.voxelVisits);
+}
+
+/// The exact reference and the fast engine, vectorised where the CPU allows and scalar, over
+/// one snapshot at width × height.
+struct ThreeEngines {
+  ReferenceGainEngine reference;
+  FastGainEngine fast, scalar;
+  ThreeEngines(const GridSnapshot& s, const RenderOptions& o)
+      : reference(s, test::testIntrinsics(), o),
+        fast(s, test::testIntrinsics(), o),
+        scalar(s, test::testIntrinsics(), o) {
+    scalar.setVectorised(false);
+  }
+  /// Both fast engines equal the reference at `pose` (1e-9 relative), through the full layout
+  /// and each metric through its own (coarser) layout, as the planner's counter asks for it;
+  /// returns the reference's values.
+  GainValues expectAgreement(const CameraPose& pose, const std::string& what) {
+    const GainValues a = reference.evaluate(pose);
+    expectAllEqual(a, fast.evaluate(pose), 1e-9);
+    expectAllEqual(a, scalar.evaluate(pose), 1e-9);
+    for (int m = 0; m < 8; ++m) {
+      const GainMetric metric = static_cast<GainMetric>(m);
+      EXPECT_NEAR(fast.value(pose, metric), a[metric], 1e-9 * std::max(1.0, std::abs(a[metric])))
+          << toString(metric) << what;
+    }
+    return a;
+  }
+};
+
+RenderOptions ofSize(int width, int height) {
+  RenderOptions o;
+  o.width = width;
+  o.height = height;
+  return o;
 }
 
 }  // namespace
@@ -177,32 +212,18 @@ TEST(InformationGain, FastAgreesWithTheReferenceOnTheHouseLikeGrid) {
     if (s.states()[q] == VoxelState::Free && q % 3 == 0)
       p[q] = occupancy::probabilityOfLogOdds(misses(rng) * occupancy::kMiss);
   s.setProbabilities(p);
-  RenderOptions o;
-  o.width = 64;
-  o.height = 48;
-  const CameraIntrinsics k = test::testIntrinsics();
-  ReferenceGainEngine reference(s, k, o);
-  FastGainEngine fast(s, k, o);
+  ThreeEngines e(s, ofSize(64, 48));
+  FastGainEngine& fast = e.fast;
   EXPECT_GT(fast.signatureCount(), 5u);
   // The metrics' own layouts read less, so they have fewer signatures and longer runs.
   EXPECT_LT(fast.signatureCount(GainMetric::RearSideVoxel), fast.signatureCount());
   EXPECT_GE(fast.meanReach(GainMetric::OcclusionAware), fast.meanReach());
   EXPECT_THROW(fast.value(test::randomPoses(s, 1, 3)[0], GainMetric::None), std::invalid_argument);
-  FastGainEngine scalar(s, k, o);
-  scalar.setVectorised(false);
-  EXPECT_FALSE(scalar.vectorised());
+  EXPECT_FALSE(e.scalar.vectorised());
   int withRearSide = 0;
   for (const CameraPose& pose : test::randomPoses(s, 6, 3)) {
-    const GainValues a = reference.evaluate(pose), b = fast.evaluate(pose);
-    expectAllEqual(a, b, 1e-9);
-    expectAllEqual(a, scalar.evaluate(pose), 1e-9);
-    EXPECT_EQ(b.traversalSteps, scalar.evaluate(pose).traversalSteps);
-    // Each metric through its own (coarser) layout, as the planner's counter asks for it.
-    for (int m = 0; m < 8; ++m) {
-      const GainMetric metric = static_cast<GainMetric>(m);
-      EXPECT_NEAR(fast.value(pose, metric), a[metric], 1e-9 * std::max(1.0, std::abs(a[metric])))
-          << toString(metric);
-    }
+    const GainValues a = e.expectAgreement(pose, "");
+    EXPECT_EQ(fast.evaluate(pose).traversalSteps, e.scalar.evaluate(pose).traversalSteps);
     EXPECT_EQ(fast.value(pose, GainMetric::RearSideVoxel), a[GainMetric::RearSideVoxel]);
     withRearSide += a[GainMetric::RearSideVoxel] > 0;
   }
@@ -219,28 +240,14 @@ TEST(InformationGain, VectorisedAndScalarAgreeForManySignatures) {
       if (s.states()[q] == VoxelState::Free)
         p[q] = 0.05f + 0.3f * static_cast<float>(q % levels) / static_cast<float>(levels);
     s.setProbabilities(p);
-    RenderOptions o;
-    o.width = 40;
-    o.height = 30;
-    const CameraIntrinsics k = test::testIntrinsics();
-    ReferenceGainEngine reference(s, k, o);
-    FastGainEngine fast(s, k, o), scalar(s, k, o);
-    scalar.setVectorised(false);
-    EXPECT_EQ(fast.signatureCount(GainMetric::OcclusionAware), std::size_t(levels) + 2);
-    EXPECT_GT(fast.signatureCount(), std::size_t(levels) + 2);
-    EXPECT_EQ(fast.vectorisedFor(GainMetric::OcclusionAware),
+    ThreeEngines e(s, ofSize(40, 30));
+    EXPECT_EQ(e.fast.signatureCount(GainMetric::OcclusionAware), std::size_t(levels) + 2);
+    EXPECT_GT(e.fast.signatureCount(), std::size_t(levels) + 2);
+    EXPECT_EQ(e.fast.vectorisedFor(GainMetric::OcclusionAware),
               FastGainEngine::vectorisedAvailable());
-    EXPECT_FALSE(scalar.vectorisedFor(GainMetric::OcclusionAware));
-    for (const CameraPose& pose : test::randomPoses(s, 4, 9)) {
-      const GainValues a = reference.evaluate(pose);
-      expectAllEqual(a, fast.evaluate(pose), 1e-9);
-      expectAllEqual(a, scalar.evaluate(pose), 1e-9);
-      for (int m = 0; m < 8; ++m) {
-        const GainMetric metric = static_cast<GainMetric>(m);
-        EXPECT_NEAR(fast.value(pose, metric), a[metric], 1e-9 * std::max(1.0, std::abs(a[metric])))
-            << toString(metric) << ", " << levels << " levels";
-      }
-    }
+    EXPECT_FALSE(e.scalar.vectorisedFor(GainMetric::OcclusionAware));
+    for (const CameraPose& pose : test::randomPoses(s, 4, 9))
+      e.expectAgreement(pose, ", " + std::to_string(levels) + " levels");
   }
 }
 
