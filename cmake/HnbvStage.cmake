@@ -22,5 +22,12 @@ function(hnbv_add_stage_tests stage)
   target_link_libraries(test_${stage} PRIVATE hnbv::${stage} ${ARG_DEPS} GTest::gtest_main)
   target_compile_definitions(test_${stage}
                              PRIVATE HNBV_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-  gtest_discover_tests(test_${stage} PROPERTIES LABELS ${stage} DISCOVERY_TIMEOUT 60)
+  # testing::TempDir() is this build tree's own scratch folder (TEST_TMPDIR), not /tmp: the
+  # suites of two checkouts, or the plain and sanitizer builds, run beside each other and write
+  # files of the same names.
+  set(_scratch ${CMAKE_BINARY_DIR}/test_scratch)
+  file(MAKE_DIRECTORY ${_scratch})
+  gtest_discover_tests(test_${stage}
+                       PROPERTIES LABELS ${stage} ENVIRONMENT "TEST_TMPDIR=${_scratch}/"
+                       DISCOVERY_TIMEOUT 60)
 endfunction()
