@@ -19,9 +19,7 @@ namespace hnbv::bench {
 
 /// 160×120 with the far plane at the stereo range: nothing beyond it can be carved.
 inline RenderOptions houseRender(const StereoCamera& camera) {
-  RenderOptions render;
-  render.width = 160;
-  render.height = 120;
+  RenderOptions render = RenderOptions::ofSize(160, 120);
   render.farPlane = camera.maxRange;
   return render;
 }

@@ -114,13 +114,6 @@ Rate run(VisibilityCounter& counter, const std::vector<CameraPose>& poses, doubl
   return r;
 }
 
-RenderOptions sized(int w, int h) {
-  RenderOptions o;
-  o.width = w;
-  o.height = h;
-  return o;
-}
-
 /// `processes` forked workers, each with its own counter of `backend`, started together;
 /// returns the total evaluations per second of wall time (and the summed CPU time).
 Rate runProcesses(const House& h, const std::string& backend, const RenderOptions& o, int processes,
@@ -188,7 +181,8 @@ std::string num(double v) {
 
 int million(const std::string& out) {
   const House h = carvedHouse(0.1);
-  auto counter = makeVisibilityCounter("gl", h.snapshot, h.landmarks, h.intrinsics, sized(64, 48));
+  auto counter = makeVisibilityCounter("gl", h.snapshot, h.landmarks, h.intrinsics,
+                                       RenderOptions::ofSize(64, 48));
   std::ostringstream json;  // written durably at the end (core/durable_file)
   json << "{\n  \"backend\": \"" << counter->backendName()
        << "\",\n  \"resolution_m\": 0.1,\n  \"image\": [64, 48],\n  \"rss_kib\": [";
@@ -271,7 +265,7 @@ int main(int argc, char** argv) {
     }
     for (const auto& s : sizes) {
       if (onlyWidth > 0 && (s[0] != onlyWidth || s[1] != onlyHeight)) continue;
-      const RenderOptions o = sized(s[0], s[1]);
+      const RenderOptions o = RenderOptions::ofSize(s[0], s[1]);
       // Processes first: the parent holds no GL context when it forks.
       const Rate two = runProcesses(h, "osmesa", o, 2, seconds);
       const Rate twoEgl = runProcesses(h, "egl", o, 2, seconds);

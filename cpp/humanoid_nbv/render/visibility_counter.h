@@ -62,6 +62,13 @@ struct RenderOptions {
   /// m; nullopt = no limit (everything in the snapshot box is in range).
   std::optional<double> farPlane;
 
+  /// width × height pixels, every other field its default.
+  static RenderOptions ofSize(int width, int height) {
+    RenderOptions o;
+    o.width = width;
+    o.height = height;
+    return o;
+  }
   /// The field table (core/options.h); defaults are the member initialisers above.
   static const OptionTable<RenderOptions>& table();
   /// Throws std::invalid_argument naming the bad field ("render.far_plane ...").

@@ -12,9 +12,7 @@ namespace hnbv {
 namespace {
 
 std::unique_ptr<VisibilityCounter> raycastCounter(const testing::WindowScene& scene) {
-  RenderOptions o;
-  o.width = scene.intrinsics.width;
-  o.height = scene.intrinsics.height;
+  const RenderOptions o = RenderOptions::ofSize(scene.intrinsics.width, scene.intrinsics.height);
   return makeVisibilityCounter("raycast", scene.snapshot, scene.landmarks, scene.intrinsics, o);
 }
 

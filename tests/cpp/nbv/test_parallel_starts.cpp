@@ -19,9 +19,8 @@ NbvPlanner windowPlanner() {
   NbvParameters p;
   p.nlmMin = 1.0;
   for (Vector6d& o : p.startOffsets) o.head<2>() *= 0.5;  // the 2.5× smaller scene (test_search)
-  RenderOptions render;
-  render.width = scene.intrinsics.width;
-  render.height = scene.intrinsics.height;
+  const RenderOptions render =
+      RenderOptions::ofSize(scene.intrinsics.width, scene.intrinsics.height);
   return NbvPlanner(scene.snapshot, scene.landmarks, p, "raycast", scene.intrinsics, render, {},
                     {{Eigen::Vector2d(-2.0, -1.0), 0.3}});
 }
@@ -110,9 +109,7 @@ TEST(ParallelStarts, AMissingOutcomeIsAnError) {
 
 TEST(CoarseToFine, RenderAndLandmarkPixelsScaleTogether) {
   const CameraIntrinsics sensor = CameraIntrinsics::fromHorizontalFov(25.0, 320, 240);
-  RenderOptions full;
-  full.width = 160;
-  full.height = 120;
+  const RenderOptions full = RenderOptions::ofSize(160, 120);
   const RenderOptions small = coarseRender(full, sensor, 2);
   EXPECT_EQ(small.width, 80);
   EXPECT_EQ(small.height, 60);

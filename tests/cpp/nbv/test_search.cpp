@@ -18,9 +18,7 @@ namespace {
 // stage's own ray march below).
 std::unique_ptr<VisibilityCounter> raycast(const testing::WindowScene& scene,
                                            const std::vector<Landmark>& landmarks) {
-  RenderOptions o;
-  o.width = scene.intrinsics.width;
-  o.height = scene.intrinsics.height;
+  const RenderOptions o = RenderOptions::ofSize(scene.intrinsics.width, scene.intrinsics.height);
   return makeVisibilityCounter("raycast", scene.snapshot, landmarks, scene.intrinsics, o);
 }
 

@@ -19,9 +19,7 @@ namespace hnbv {
 namespace {
 
 RenderOptions sceneOptions(const testing::WindowScene& scene) {
-  RenderOptions o;
-  o.width = scene.intrinsics.width;
-  o.height = scene.intrinsics.height;
+  const RenderOptions o = RenderOptions::ofSize(scene.intrinsics.width, scene.intrinsics.height);
   return o;
 }
 

@@ -91,13 +91,6 @@ struct ThreeEngines {
   }
 };
 
-RenderOptions ofSize(int width, int height) {
-  RenderOptions o;
-  o.width = width;
-  o.height = height;
-  return o;
-}
-
 }  // namespace
 
 TEST(InformationGain, HandComputedRowWithARearSide) {
@@ -212,7 +205,7 @@ TEST(InformationGain, FastAgreesWithTheReferenceOnTheHouseLikeGrid) {
     if (s.states()[q] == VoxelState::Free && q % 3 == 0)
       p[q] = occupancy::probabilityOfLogOdds(misses(rng) * occupancy::kMiss);
   s.setProbabilities(p);
-  ThreeEngines e(s, ofSize(64, 48));
+  ThreeEngines e(s, RenderOptions::ofSize(64, 48));
   FastGainEngine& fast = e.fast;
   EXPECT_GT(fast.signatureCount(), 5u);
   // The metrics' own layouts read less, so they have fewer signatures and longer runs.
@@ -240,7 +233,7 @@ TEST(InformationGain, VectorisedAndScalarAgreeForManySignatures) {
       if (s.states()[q] == VoxelState::Free)
         p[q] = 0.05f + 0.3f * static_cast<float>(q % levels) / static_cast<float>(levels);
     s.setProbabilities(p);
-    ThreeEngines e(s, ofSize(40, 30));
+    ThreeEngines e(s, RenderOptions::ofSize(40, 30));
     EXPECT_EQ(e.fast.signatureCount(GainMetric::OcclusionAware), std::size_t(levels) + 2);
     EXPECT_GT(e.fast.signatureCount(), std::size_t(levels) + 2);
     EXPECT_EQ(e.fast.vectorisedFor(GainMetric::OcclusionAware),
@@ -289,9 +282,7 @@ TEST(InformationGain, FastEqualsTheReferenceOn100HousePoses) {
 TEST(InformationGain, CounterCarriesTheMetricAndTheInnerCounts) {
   const GridSnapshot s = test::houseLikeSnapshot(0.2);
   const auto landmarks = test::houseLandmarks(s);
-  RenderOptions o;
-  o.width = 40;
-  o.height = 30;
+  const RenderOptions o = RenderOptions::ofSize(40, 30);
   const CameraIntrinsics k = test::testIntrinsics();
   auto plain = makeVisibilityCounter("raycast", s, landmarks, k, o);
   auto counter = makeGainCounter(GainMetric::OcclusionAware, "raycast", s, landmarks, k, o,

@@ -329,9 +329,7 @@ TEST(RenderContextCache, AReusedContextCountsLikeAFreshOne) {
   const GridSnapshot first = test::houseLikeSnapshot(0.2);
   const test::CarvedHouse h = test::carvedHouse(0.1);
   ASSERT_NE(first.dims(), h.snapshot.dims());
-  RenderOptions o;
-  o.width = 80;
-  o.height = 60;
+  const RenderOptions o = RenderOptions::ofSize(80, 60);
   const auto poses = test::posesAroundBox(h.snapshot, 30, 7);
   for (GLBackend b : {GLBackend::OSMesa, GLBackend::EGL}) {
     std::vector<std::vector<std::int64_t>> ids;
@@ -428,9 +426,7 @@ TEST(RenderMemory, LongLoopDoesNotGrow) {
 #endif
   // 100 000 evaluations (the benchmark runs a million) at 16 × 12 on the hand-made house.
   const GridSnapshot s = test::houseLikeSnapshot(0.2);
-  RenderOptions o;
-  o.width = 16;
-  o.height = 12;
+  const RenderOptions o = RenderOptions::ofSize(16, 12);
   auto gl = tryGL(defaultGLBackend(), s, test::houseLandmarks(s), test::testIntrinsics(), o);
   if (!gl) GTEST_SKIP() << "no GL";
   const auto poses = test::randomPoses(s, 1000, 5);
