@@ -38,6 +38,7 @@
 #include "humanoid_nbv/render/raycast_visibility_counter.h"
 #include "humanoid_nbv/scene/scene.h"
 #include "humanoid_nbv/sensor/stereo.h"
+#include "resident_memory.h"
 
 using namespace hnbv;
 
@@ -55,13 +56,6 @@ double threadCpuNow() {
   timespec t;
   clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
   return t.tv_sec + 1e-9 * t.tv_nsec;
-}
-long rssKiB() {
-  std::ifstream status("/proc/self/status");
-  std::string line;
-  while (std::getline(status, line))
-    if (line.rfind("VmRSS:", 0) == 0) return std::stol(line.substr(6));
-  return -1;
 }
 double loadAverage() {
   std::ifstream f("/proc/loadavg");
@@ -190,7 +184,7 @@ int million(const std::string& out) {
   long first = 0;
   for (long n = 0; n <= 1000000; ++n) {
     if (n % 100000 == 0) {
-      const long rss = rssKiB();
+      const long rss = bench::rssKiB();
       if (n == 0) first = rss;
       json << (n ? ", " : "") << "[" << n << ", " << rss << "]";
       std::printf("%8ld evaluations  RSS %ld KiB  (%.0f s)\n", n, rss, now() - w0);
@@ -198,7 +192,7 @@ int million(const std::string& out) {
     }
     if (n < 1000000) counter->count(h.poses[n % h.poses.size()]);
   }
-  const long last = rssKiB();
+  const long last = bench::rssKiB();
   json << "],\n  \"rss_growth_kib\": " << last - first << ",\n  \"wall_s\": " << num(now() - w0)
        << ",\n  \"load_average\": " << num(loadAverage()) << "\n}\n";
   writeFileDurably(out, json.str());

@@ -5,7 +5,6 @@
 
 #include <algorithm>
 #include <cstdlib>
-#include <fstream>
 #include <random>
 #include <set>
 #include <string>
@@ -13,6 +12,7 @@
 #include "baselines/octomap_visibility_counter.h"
 #include "humanoid_nbv/render/gl_visibility_counter.h"
 #include "humanoid_nbv/render/raycast_visibility_counter.h"
+#include "resident_memory.h"
 #include "test_support.h"
 
 namespace hnbv {
@@ -412,14 +412,6 @@ TEST(RenderIds, TallyOfRunsEqualsPixelByPixel) {
   }
 }
 
-long rssKiB() {
-  std::ifstream status("/proc/self/status");
-  std::string line;
-  while (std::getline(status, line))
-    if (line.rfind("VmRSS:", 0) == 0) return std::stol(line.substr(6));
-  return -1;
-}
-
 TEST(RenderMemory, LongLoopDoesNotGrow) {
 #if defined(__SANITIZE_ADDRESS__)
   GTEST_SKIP() << "AddressSanitizer's quarantine holds freed memory: RSS says nothing here";
@@ -433,11 +425,11 @@ TEST(RenderMemory, LongLoopDoesNotGrow) {
   std::int64_t sum = 0;
   for (int rep = 0; rep < 5; ++rep)
     for (const CameraPose& p : poses) sum += gl->count(p).unknownVoxels;  // warm-up
-  const long before = rssKiB();
+  const long before = bench::rssKiB();
   ASSERT_GT(before, 0) << "cannot read VmRSS from /proc/self/status";
   for (int rep = 0; rep < 100; ++rep)
     for (const CameraPose& p : poses) sum += gl->count(p).unknownVoxels;
-  const long after = rssKiB();
+  const long after = bench::rssKiB();
   ASSERT_GT(after, 0) << "cannot read VmRSS from /proc/self/status";
   EXPECT_GT(sum, 0);
   EXPECT_LT(after - before, 2048) << "RSS grew from " << before << " to " << after << " KiB";
