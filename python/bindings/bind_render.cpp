@@ -68,6 +68,14 @@ py::array_t<int> voxelRows(const VoxelIds& ids, const std::vector<std::int64_t>&
   return out;
 }
 
+/// The sorted ids of the unknown voxels `c` sees from `pose` (a CameraPose or (6,)), counted
+/// with the GIL released.
+std::vector<std::int64_t> visibleUnknownIdsAt(VisibilityCounter& c, const py::object& pose) {
+  const CameraPose p = toPose(pose);
+  py::gil_scoped_release release;
+  return c.visibleUnknownIds(p);
+}
+
 // Serialised counter inputs for worker processes (ParallelCounter): snapshot, landmarks,
 // intrinsics and options as one bytes object, whatever binds those types.
 template <typename T>
@@ -367,12 +375,7 @@ crosses from a free voxel into a non-free one, at depth in [near, far].
       .def(
           "visible_unknown_ids",
           [](VisibilityCounter& c, const py::object& pose) {
-            const CameraPose p = toPose(pose);
-            std::vector<std::int64_t> ids;
-            {
-              py::gil_scoped_release release;
-              ids = c.visibleUnknownIds(p);
-            }
+            const std::vector<std::int64_t> ids = visibleUnknownIdsAt(c, pose);
             py::array_t<std::int64_t> out(static_cast<py::ssize_t>(ids.size()));
             std::copy(ids.begin(), ids.end(), out.mutable_data());
             return out;
@@ -381,13 +384,7 @@ crosses from a free voxel into a non-free one, at depth in [near, far].
       .def(
           "visible_unknown_voxels",
           [](VisibilityCounter& c, const py::object& pose) {
-            const CameraPose p = toPose(pose);
-            std::vector<std::int64_t> ids;
-            {
-              py::gil_scoped_release release;
-              ids = c.visibleUnknownIds(p);
-            }
-            return voxelRows(c.voxelIds(), ids);
+            return voxelRows(c.voxelIds(), visibleUnknownIdsAt(c, pose));
           },
           py::arg("pose"), "Voxel coordinates (N, 3) int of the visible unknown voxels.")
       .def_property_readonly(
