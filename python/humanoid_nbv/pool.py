@@ -3,8 +3,9 @@
 
 llvmpipe renders on the calling thread and two GL contexts in one process do not scale, two
 processes do (BENCHMARKS.md "Visibility counter": ×2.0 on two). :class:`PlanningPool` with
-``workers`` = N computes on N processes: this one (a thread that runs tasks on the caller's
-own planner while the caller waits) and N − 1 worker processes kept for a whole run. Each
+``workers`` = N computes on N processes: this one (the calling thread runs tasks on the
+caller's own planner, while a feeder thread hands tasks to the workers) and N − 1 worker
+processes kept for a whole run. Each
 worker builds the step's :class:`~humanoid_nbv.nbv.NbvPlanner` (its own GL context, distance
 field and face mesh) from the planning snapshot, which the parent writes once per step into one
 shared-memory block (``multiprocessing.shared_memory``: its states and, for a gain criterion,
@@ -116,7 +117,7 @@ class PlanningPool(StartExecutor):
 
     # --- lifetime -------------------------------------------------------------------------
     def _start_workers(self) -> None:
-        # This process is one of the `workers`: it runs tasks on a thread while it waits.
+        # This process is one of the `workers`: the calling thread runs tasks too.
         self._procs = [_Worker(i) for i in range(self._processes)]
 
     def _kill_workers(self) -> None:
@@ -278,31 +279,24 @@ class PlanningPool(StartExecutor):
         on_result: Callable[[int, Any], None] | None,
         order: Sequence[int] | None = None,
     ) -> list[Any]:
-        """Hands out the tasks one at a time to each worker process and to a thread of this
-        process (on `planner` itself, GIL released), as each becomes free, in `order`."""
+        """Hands out the tasks one at a time to each worker process as each becomes free, in
+        `order`, from a feeder thread, while the calling thread runs this process's share on
+        `planner` itself (GIL released). The share runs on the calling thread because that is
+        the thread that built the planner: EGL refuses to make a context current on a second
+        thread (EGL_BAD_ACCESS), which failed every pooled search on an EGL-only machine when
+        the share ran on a helper thread. `on_result` is called on the calling thread."""
         results: list[Any] = [None] * len(tasks)
         todo = collections.deque(range(len(tasks)) if order is None else order)
-        lock = threading.Lock()  # todo is shared with the local thread
-        inflight: dict[int, int] = {}  # worker index → task index
-        local_results: queue.SimpleQueue = queue.SimpleQueue()
-        wake_read, wake_write = socket.socketpair()
+        lock = threading.Lock()  # todo is shared with the feeder
+        inflight: dict[int, int] = {}  # worker index → task index (the feeder's)
+        replies: queue.SimpleQueue = queue.SimpleQueue()  # (task, result) from the workers
+        failure: list[BaseException] = []  # the feeder's error, raised on the calling thread
         stop = threading.Event()
+        wake_read, wake_write = socket.socketpair()  # wakes the feeder when the caller stops
 
         def next_task() -> int | None:
             with lock:
                 return todo.popleft() if todo else None
-
-        def local() -> None:
-            while not stop.is_set():
-                i = next_task()
-                if i is None:
-                    break
-                try:
-                    local_results.put((i, _run_here(planner, tasks[i]), None))
-                except BaseException as error:  # re-raised by the dispatching thread
-                    local_results.put((i, None, error))
-                    stop.set()
-                wake_write.send(b"x")
 
         def hand_out(w: _Worker) -> None:
             i = next_task()
@@ -317,64 +311,78 @@ class PlanningPool(StartExecutor):
                 raise w.died() from None
             inflight[w.index] = i
 
-        def finished(i: int, result: Any) -> None:
-            results[i] = result
-            if on_result is not None:
-                on_result(i, result)
-
-        for w in self._procs:
-            hand_out(w)
-        thread = threading.Thread(target=local, name="PlanningPool-local", daemon=True)
-        if self.local:
-            thread.start()
-        remaining = len(tasks)
-        by_fd = {w.conn.fileno(): w for w in self._procs}
-        try:
-            while remaining:
-                waiting = [self._procs[k].conn for k in inflight] + [wake_read]
-                ready = wait(waiting, timeout=self.timeout)
-                if not ready:
-                    w = self._procs[next(iter(inflight))] if inflight else None
-                    who = w.name if w is not None else "this process's planning thread"
-                    raise WorkerError(
-                        f"{who}: no reply within {self.timeout} s (PlanningPool.timeout)"
-                    )
-                for conn in ready:
-                    if conn is wake_read:
-                        wake_read.recv(4096)
-                        while not local_results.empty():
-                            i, result, error = local_results.get()
-                            if error is not None:
-                                raise error
-                            remaining -= 1
-                            finished(i, result)
-                        continue
-                    w = by_fd[conn.fileno()]  # type: ignore[union-attr]
-                    try:
-                        reply = w.conn.recv()
-                    except (EOFError, OSError):
-                        raise w.died() from None
-                    kind = reply[0]
-                    if kind == "ready":
-                        w.ready = True
-                        continue
-                    i = inflight.pop(w.index)
-                    if kind == "error":
-                        _, index, type_name, message, trace = reply
-                        error = _REraisable.get(type_name, RuntimeError)
-                        raise error(
-                            f"{w.name} failed on task {index}: {type_name}: {message}\n"
-                            f"--- worker traceback ---\n{trace}"
-                        )
-                    if reply[1] != i:
-                        raise WorkerError(f"{w.name} answered task {reply[1]}, expected {i}")
-                    remaining -= 1
-                    finished(i, reply[2])
+        def feed() -> None:
+            """Until no task is left and every worker has answered, or stop."""
+            by_fd = {w.conn.fileno(): w for w in self._procs}
+            try:
+                for w in self._procs:
                     hand_out(w)
+                while inflight and not stop.is_set():
+                    waiting = [self._procs[k].conn for k in inflight] + [wake_read]
+                    ready = wait(waiting, timeout=self.timeout)
+                    if not ready:
+                        w = self._procs[next(iter(inflight))]
+                        raise WorkerError(
+                            f"{w.name}: no reply within {self.timeout} s (PlanningPool.timeout)"
+                        )
+                    for conn in ready:
+                        if conn is wake_read:
+                            return  # the caller stopped
+                        w = by_fd[conn.fileno()]  # type: ignore[union-attr]
+                        try:
+                            reply = w.conn.recv()
+                        except (EOFError, OSError):
+                            raise w.died() from None
+                        kind = reply[0]
+                        if kind == "ready":
+                            w.ready = True
+                            continue
+                        i = inflight.pop(w.index)
+                        if kind == "error":
+                            _, index, type_name, message, trace = reply
+                            error = _REraisable.get(type_name, RuntimeError)
+                            raise error(
+                                f"{w.name} failed on task {index}: {type_name}: {message}\n"
+                                f"--- worker traceback ---\n{trace}"
+                            )
+                        if reply[1] != i:
+                            raise WorkerError(f"{w.name} answered task {reply[1]}, expected {i}")
+                        replies.put((i, reply[2]))
+                        hand_out(w)
+            except BaseException as error:  # raised by the calling thread
+                failure.append(error)
+                stop.set()
+
+        def collect() -> None:
+            while not replies.empty():
+                i, result = replies.get()
+                results[i] = result
+                if on_result is not None:
+                    on_result(i, result)
+
+        feeder = threading.Thread(target=feed, name="PlanningPool-feeder", daemon=True)
+        try:
+            if self.local:
+                feeder.start()
+                while not stop.is_set():
+                    i = next_task()
+                    if i is None:
+                        break
+                    results[i] = _run_here(planner, tasks[i])
+                    if on_result is not None:
+                        on_result(i, results[i])
+                    collect()
+                feeder.join()
+            else:
+                feed()
+            if failure:
+                raise failure[0]
+            collect()
         finally:
             stop.set()
-            if self.local:
-                thread.join()
+            if feeder.is_alive():
+                wake_write.send(b"x")
+                feeder.join()
             wake_read.close()
             wake_write.close()
         return results

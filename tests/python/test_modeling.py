@@ -340,6 +340,42 @@ def test_auto_backend_falls_back_explicitly_when_no_gl_starts(tmp_path):
     assert "ray-cast" in lines[0]
 
 
+def test_a_machine_without_osmesa_models_on_egl_with_the_same_views(tmp_path):
+    """Mesa may stop shipping OSMesa: with it switched off, `auto` takes EGL, and the default
+    run (two NBV workers: this process and one worker process) gives the same views. Before,
+    the pool ran this process's share of the starts on a helper thread, which EGL refuses
+    (EGL_BAD_ACCESS), and the run failed at its first search."""
+    params = json.loads(json.dumps(PARAMS))
+    params["modeling"].update({"backend": "auto", "max_views": 2, "workers": 2})
+    p = tmp_path / "params.json"
+    p.write_text(json.dumps(params))
+    logs = {}
+    for disabled in ("", "osmesa"):
+        out = tmp_path / f"run_{disabled or 'all'}"
+        env = _env()
+        env["HNBV_GL_DISABLE"] = disabled
+        r = subprocess.run(
+            [sys.executable, "-m", "humanoid_nbv", "model", "--scene", "small", "--seed", "3"]
+            + ["--params", str(p), "--out", str(out), "--no-pictures", "--quiet"],
+            capture_output=True,
+            text=True,
+            timeout=180,
+            env=env,
+        )
+        assert r.returncode == 0, r.stderr
+        logs[disabled] = json.loads((out / "run_log.json").read_text())
+    if logs[""]["backend"] != "osmesa" or logs["osmesa"]["backend"] != "egl":
+        pytest.skip(f"GL here: {logs['']['backend']} / {logs['osmesa']['backend']}")
+
+    def untimed(v):
+        if isinstance(v, dict):
+            return {k: untimed(x) for k, x in v.items() if not k.endswith("seconds")}
+        return [untimed(x) for x in v] if isinstance(v, list) else v
+
+    assert len(logs[""]["views"]) == 2
+    assert untimed(logs["osmesa"]["views"]) == untimed(logs[""]["views"])
+
+
 def test_run_logs_follow_the_json_schema(reference):
     jsonschema = pytest.importorskip("jsonschema")
     from humanoid_nbv import config

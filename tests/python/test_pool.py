@@ -102,6 +102,39 @@ def test_same_best_pose_for_1_and_2_workers(problem, pool3):
     )
 
 
+def test_egl_planner_searches_on_the_pool_as_in_one_process() -> None:
+    """EGL refuses a context made current on a second thread (EGL_BAD_ACCESS): the pool must
+    run this process's share of the starts on the thread that built the planner. Before, a
+    modeling run without OSMesa (as Debian may ship Mesa) failed at its first search with the
+    default two workers."""
+    small, camera = scene.builtin_scene("small"), sensor.StereoCamera.hrp2_default()
+    g = grid.OccupancyGrid.for_scene(small, resolution=0.1, margin=0.5)
+    pose = hn.CameraPose([0.0, -3.0, 1.2], [0.0, 0.2, np.pi / 2])
+    cloud = sensor.StereoSensor(small, camera).capture(pose, seed=0)
+    g.carve(cloud)
+    try:
+        planner = nbv.NbvPlanner.from_view(
+            g,
+            cloud,
+            pose,
+            intrinsics=camera.intrinsics,
+            landmarks=10,
+            parameters=nbv.NbvParameters(start_offsets=STARTS, max_restarts=1),
+            backend="egl",
+            render=render.RenderOptions(width=80, height=60, far_plane=camera.max_range),
+        )
+    except RuntimeError as e:
+        pytest.skip(f"no EGL here: {e}")
+    assert planner.backend_used == "egl"
+    reference = planner.plan(pose)
+    with PlanningPool(2) as pool:
+        _same_search(pool.plan(planner, pose), reference)
+        xs, ys = [-3.0, 1.0], [-3.0, 2.5]
+        here = nbv.compute_landscape(planner.evaluation_function, xs, ys, 1.2)
+        np.testing.assert_array_equal(pool.compute_landscape(planner, xs, ys, 1.2).f_e, here.f_e)
+    _same_search(planner.plan(pose), reference)  # still usable here afterwards
+
+
 def test_longest_start_first_same_result(problem):
     assert longest_first([5, 9, 5, 12], 4) == [3, 1, 0, 2]
     assert longest_first([5, 9], 3) is None  # another search: task order
