@@ -18,6 +18,8 @@ option(HNBV_BUILD_PYTHON "Build the pybind11 extension humanoid_nbv._core" OFF)
 option(HNBV_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(HNBV_BUILD_BENCHMARKS "Build the C++ benchmark programs" ON)
 option(HNBV_WITH_EGL "Build the EGL (surfaceless) GL backend beside OSMesa" ON)
+option(HNBV_WITH_OSMESA "Build the OSMesa GL backend where libOSMesa is found (OFF: EGL only, as \
+with a Mesa without OSMesa)" ON)
 option(HNBV_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 
 list(APPEND CMAKE_MODULE_PATH ${CMAKE_CURRENT_SOURCE_DIR}/cmake)
