@@ -20,8 +20,7 @@ echo "[egl-only] Python suite (pytest) on build/egl-only/python"
 PYTHONPATH="$repo/build/egl-only/python" .venv/bin/python - <<'PY'
 from humanoid_nbv import render
 
-assert not render.gl_backend_compiled(render.GLBackend.OSMESA), "OSMesa compiled in"
-assert render.gl_backend_compiled(render.GLBackend.EGL), "EGL not compiled in"
+assert render.compiled_gl_backends() == ["egl"], render.compiled_gl_backends()
 PY
 PYTHONPATH="$repo/build/egl-only/python" .venv/bin/python -m pytest -q -p no:cacheprovider \
   tests/python "$@"

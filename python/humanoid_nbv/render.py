@@ -68,6 +68,13 @@ def _switch_off_inherited() -> None:
 _switch_off_inherited()
 
 
+def compiled_gl_backends() -> list[str]:
+    """The GL backends this build has, in the order 'auto' and 'gl' try them: 'osmesa' where
+    libOSMesa was found at build time (Mesa 25.1 dropped it; ``-DHNBV_WITH_OSMESA=OFF``
+    builds without it), then 'egl'."""
+    return [b for b in ("osmesa", "egl") if gl_backend_compiled(GLBackend.__members__[b.upper()])]
+
+
 def gl_available(backend: GLBackend | str | None = None) -> bool:
     """Whether an off-screen GL context of `backend` (default: any) starts in this process.
 
@@ -221,8 +228,8 @@ def _isolate(backend: str) -> tuple[str | None, bool]:
     was a backend switched off before: its warning was given then)."""
     if backend not in ("auto", "gl", "osmesa", "egl"):
         return None, False
-    candidates = [backend] if backend in ("osmesa", "egl") else ["osmesa", "egl"]
-    candidates = [b for b in candidates if gl_backend_compiled(GLBackend.__members__[b.upper()])]
+    compiled = compiled_gl_backends()
+    candidates = [b for b in compiled if b == backend] if backend in ("osmesa", "egl") else compiled
     failed = {b: why for b, why in _probe_all(candidates).items() if why is not None}
     new = any(not why.startswith("disabled: ") for why in failed.values())
     if failed:

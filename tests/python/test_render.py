@@ -132,12 +132,7 @@ def test_bad_input_is_a_value_error() -> None:
 def test_no_gl_is_a_runtime_error_naming_what_was_tried(monkeypatch, no_gl) -> None:
     snapshot, landmarks, intrinsics, options = _hand_built()
     # Every GL backend compiled in is named (a build without OSMesa has only EGL).
-    tried = [
-        b
-        for b in ("osmesa", "egl")
-        if render.gl_backend_compiled(render.GLBackend.__members__[b.upper()])
-    ]
-    with pytest.raises(RuntimeError, match=".*".join(tried)):
+    with pytest.raises(RuntimeError, match=".*".join(render.compiled_gl_backends())):
         render.make_visibility_counter("gl", snapshot, landmarks, intrinsics, options)
     with pytest.raises(RuntimeError, match="disabled: test"):
         render.GLVisibilityCounter(snapshot, landmarks, intrinsics, options, render.GLBackend.EGL)

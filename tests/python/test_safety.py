@@ -22,13 +22,6 @@ import pytest
 from humanoid_nbv import grid, nbv, render, scene, sensor
 
 REPO = Path(__file__).resolve().parents[2]
-#: The GL backends of this build, in the order `auto` tries them (a build without OSMesa, as
-#: with a Mesa that has none, has EGL only: scripts/egl_only.sh).
-COMPILED_GL = [
-    b
-    for b in ("osmesa", "egl")
-    if render.gl_backend_compiled(render.GLBackend.__members__[b.upper()])
-]
 
 
 def _run_child(
@@ -270,7 +263,7 @@ def test_crashing_gl_driver_is_a_warning_and_the_cpu_fallback(tmp_path, driver) 
     warnings = [ln for ln in done.stderr.splitlines() if "warning" in ln]
     if not warnings:  # this Mesa survives the driver: then GL simply worked
         return
-    assert len(warnings) == 1 and COMPILED_GL[0] in warnings[0], done.stderr
+    assert len(warnings) == 1 and render.compiled_gl_backends()[0] in warnings[0], done.stderr
     # ... and nothing else: one line on stderr (the session's own fallback note is not repeated).
     assert [ln for ln in done.stderr.splitlines() if ln.strip()] == warnings, done.stderr
     import json
@@ -457,13 +450,15 @@ def test_make_visibility_counter_from_python_probes_gl_first() -> None:
     assert done.returncode == 0, done.stderr[-2000:]
     out = done.stdout.splitlines()
     assert out and out[0].split()[0] in ("backend", "error"), done.stdout
-    if out[0] == f"backend {COMPILED_GL[0]}":
+    if out[0] == f"backend {render.compiled_gl_backends()[0]}":
         return  # this Mesa survives the bogus driver: GL simply worked
     if out[0].startswith("backend"):  # the other GL backend, with a warning saying why
         assert out[0] == "backend egl"
         assert any(ln.startswith("warning RuntimeWarning GL backend unusable") for ln in out)
     else:  # none starts: one clear error naming each
-        assert "'gl' cannot start" in out[0] and all(b in out[0] for b in COMPILED_GL), out
+        assert "'gl' cannot start" in out[0] and all(
+            b in out[0] for b in render.compiled_gl_backends()
+        ), out
     # A CPU backend needs no probe and never warns.
     assert render.isolate_gl("raycast") is None
 
