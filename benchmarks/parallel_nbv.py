@@ -38,15 +38,6 @@ from humanoid_nbv._durable import write_text_durably
 ROOT = Path(__file__).resolve().parents[1]
 
 
-def untimed(value):
-    """The run log's views without wall-clock entries (keys ending in "seconds")."""
-    if isinstance(value, dict):
-        return {k: untimed(v) for k, v in value.items() if not k.endswith("seconds")}
-    if isinstance(value, list):
-        return [untimed(v) for v in value]
-    return value
-
-
 def _process_table() -> dict[int, tuple[int, str, float]]:
     """pid → (parent pid, command line, user + system CPU seconds) of every process (Linux)."""
     table = {}
@@ -154,7 +145,7 @@ def run_job(workers: int, out: Path, env: dict, extra: list[str]) -> dict:
         "nbv_seconds_sum": round(sum(nbv), 2),
         "stage_seconds_summed": {s: round(sum(v.get(s, 0.0) for v in views), 2) for s in stages},
         "backend": log["result"]["backend"],
-        "_views": untimed(log["views"]),
+        "_views": log["views"],  # no wall-clock time in them (that is the log's "timings")
     }
 
 

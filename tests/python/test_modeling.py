@@ -75,13 +75,16 @@ def _env() -> dict[str, str]:
     return env
 
 
-def _cli(*args: str, timeout: float = 120) -> subprocess.CompletedProcess:
+def _cli(
+    *args: str, timeout: float = 120, env: dict[str, str] | None = None
+) -> subprocess.CompletedProcess:
+    """`humanoid-nbv *args` in a child process; `env`: variables set on top of _env()."""
     return subprocess.run(
         [sys.executable, "-m", "humanoid_nbv", *args],
         capture_output=True,
         text=True,
         timeout=timeout,
-        env=_env(),
+        env={**_env(), **(env or {})},
     )
 
 
@@ -318,15 +321,10 @@ def test_auto_backend_falls_back_explicitly_when_no_gl_starts(tmp_path):
     p = tmp_path / "params.json"
     p.write_text(json.dumps(params))
     out = tmp_path / "run"
-    env = _env()
-    env["HNBV_GL_DISABLE"] = "osmesa,egl"
-    r = subprocess.run(
-        [sys.executable, "-m", "humanoid_nbv", "model", "--scene", "small", "--seed", "3"]
-        + ["--params", str(p), "--out", str(out), "--no-pictures", "--quiet"],
-        capture_output=True,
-        text=True,
-        timeout=120,
-        env=env,
+    r = _cli(
+        *("model", "--scene", "small", "--seed", "3", "--params", str(p), "--out", str(out)),
+        *("--no-pictures", "--quiet"),
+        env={"HNBV_GL_DISABLE": "osmesa,egl"},
     )
     assert r.returncode == 0, r.stderr
     log = json.loads((out / "run_log.json").read_text())
@@ -352,28 +350,19 @@ def test_a_machine_without_osmesa_models_on_egl_with_the_same_views(tmp_path):
     logs = {}
     for disabled in ("", "osmesa"):
         out = tmp_path / f"run_{disabled or 'all'}"
-        env = _env()
-        env["HNBV_GL_DISABLE"] = disabled
-        r = subprocess.run(
-            [sys.executable, "-m", "humanoid_nbv", "model", "--scene", "small", "--seed", "3"]
-            + ["--params", str(p), "--out", str(out), "--no-pictures", "--quiet"],
-            capture_output=True,
-            text=True,
+        r = _cli(
+            *("model", "--scene", "small", "--seed", "3", "--params", str(p), "--out", str(out)),
+            *("--no-pictures", "--quiet"),
             timeout=180,
-            env=env,
+            env={"HNBV_GL_DISABLE": disabled},
         )
         assert r.returncode == 0, r.stderr
         logs[disabled] = json.loads((out / "run_log.json").read_text())
     if logs[""]["backend"] != "osmesa" or logs["osmesa"]["backend"] != "egl":
         pytest.skip(f"GL here: {logs['']['backend']} / {logs['osmesa']['backend']}")
-
-    def untimed(v):
-        if isinstance(v, dict):
-            return {k: untimed(x) for k, x in v.items() if not k.endswith("seconds")}
-        return [untimed(x) for x in v] if isinstance(v, list) else v
-
     assert len(logs[""]["views"]) == 2
-    assert untimed(logs["osmesa"]["views"]) == untimed(logs[""]["views"])
+    # The view records hold no wall-clock time (that is the log's "timings" section).
+    assert logs["osmesa"]["views"] == logs[""]["views"]
 
 
 def test_run_logs_follow_the_json_schema(reference):

@@ -42,8 +42,8 @@ STARTS = [
 ]
 
 
-@pytest.fixture(scope="module")
-def problem():
+def _small_problem(backend: str = "auto"):
+    """(planner, current pose) after one view of the small scene, on `backend`."""
     small, camera = scene.builtin_scene("small"), sensor.StereoCamera.hrp2_default()
     g = grid.OccupancyGrid.for_scene(small, resolution=0.1, margin=0.5)
     pose = hn.CameraPose([0.0, -3.0, 1.2], [0.0, 0.2, np.pi / 2])
@@ -56,10 +56,16 @@ def problem():
         intrinsics=camera.intrinsics,
         landmarks=10,
         parameters=nbv.NbvParameters(start_offsets=STARTS, max_restarts=2),
+        backend=backend,
         render=render.RenderOptions(width=80, height=60, far_plane=camera.max_range),
         starts=[(2.0, 2.0, -2.3)],  # a world start too
     )
     return planner, pose
+
+
+@pytest.fixture(scope="module")
+def problem():
+    return _small_problem()
 
 
 @pytest.fixture(scope="module")
@@ -107,22 +113,8 @@ def test_egl_planner_searches_on_the_pool_as_in_one_process() -> None:
     run this process's share of the starts on the thread that built the planner. Before, a
     modeling run without OSMesa (as Debian may ship Mesa) failed at its first search with the
     default two workers."""
-    small, camera = scene.builtin_scene("small"), sensor.StereoCamera.hrp2_default()
-    g = grid.OccupancyGrid.for_scene(small, resolution=0.1, margin=0.5)
-    pose = hn.CameraPose([0.0, -3.0, 1.2], [0.0, 0.2, np.pi / 2])
-    cloud = sensor.StereoSensor(small, camera).capture(pose, seed=0)
-    g.carve(cloud)
     try:
-        planner = nbv.NbvPlanner.from_view(
-            g,
-            cloud,
-            pose,
-            intrinsics=camera.intrinsics,
-            landmarks=10,
-            parameters=nbv.NbvParameters(start_offsets=STARTS, max_restarts=1),
-            backend="egl",
-            render=render.RenderOptions(width=80, height=60, far_plane=camera.max_range),
-        )
+        planner, pose = _small_problem("egl")
     except RuntimeError as e:
         pytest.skip(f"no EGL here: {e}")
     assert planner.backend_used == "egl"
@@ -296,7 +288,8 @@ def test_modeling_run_same_views_for_1_and_2_workers(tmp_path, monkeypatch, coar
         params["modeling"]["workers"] = workers
         config = modeling.config_from_parameters(params, scene="small", seed=3, pictures=False)
         logs[workers] = modeling.run_modeling(config, tmp_path / f"w{workers}", progress=False).log
-    views = {w: _untimed(log["views"]) for w, log in logs.items()}
+    # The view records hold no wall-clock time (that is the log's "timings" section).
+    views = {w: log["views"] for w, log in logs.items()}
     assert len(views[1]) == 3 and views[1][1]["nbv_evaluations"] > 0
     # Every pose, count and posture of every view, bit for bit (JSON floats round-trip).
     assert json.dumps(views[1], sort_keys=True) == json.dumps(views[2], sort_keys=True)
@@ -306,15 +299,6 @@ def test_modeling_run_same_views_for_1_and_2_workers(tmp_path, monkeypatch, coar
         for w in (1, 2)
     ]
     assert keys[0] == keys[1]
-
-
-def _untimed(value):
-    """`value` without its wall-clock entries (keys ending in "seconds")."""
-    if isinstance(value, dict):
-        return {k: _untimed(v) for k, v in value.items() if not k.endswith("seconds")}
-    if isinstance(value, list):
-        return [_untimed(v) for v in value]
-    return value
 
 
 def test_sweep_schedule_fills_the_cores():
