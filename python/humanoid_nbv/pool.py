@@ -289,7 +289,7 @@ class PlanningPool(StartExecutor):
         todo = collections.deque(range(len(tasks)) if order is None else order)
         lock = threading.Lock()  # todo is shared with the feeder
         inflight: dict[int, int] = {}  # worker index → task index (the feeder's)
-        replies: queue.SimpleQueue = queue.SimpleQueue()  # (task, result) from the workers
+        replies: queue.SimpleQueue = queue.SimpleQueue()  # (task, result), wherever it ran
         failure: list[BaseException] = []  # the feeder's error, raised on the calling thread
         stop = threading.Event()
         wake_read, wake_write = socket.socketpair()  # wakes the feeder when the caller stops
@@ -353,7 +353,7 @@ class PlanningPool(StartExecutor):
                 failure.append(error)
                 stop.set()
 
-        def collect() -> None:
+        def collect() -> None:  # on the calling thread
             while not replies.empty():
                 i, result = replies.get()
                 results[i] = result
@@ -368,9 +368,7 @@ class PlanningPool(StartExecutor):
                     i = next_task()
                     if i is None:
                         break
-                    results[i] = _run_here(planner, tasks[i])
-                    if on_result is not None:
-                        on_result(i, results[i])
+                    replies.put((i, _run_here(planner, tasks[i])))
                     collect()
                 feeder.join()
             else:
